@@ -1,0 +1,58 @@
+cmake_minimum_required(VERSION 3.25)
+project(ffi_vtr VERSION 0.1.0 LANGUAGES CXX
+        DESCRIPTION "Visual teach and repeat after FFI-VTR: map toolkit and on-robot runtime")
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE Release CACHE STRING "Build type" FORCE)
+endif()
+
+option(FFI_BUILD_TESTS "Build the GoogleTest suites" ON)
+option(FFI_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+option(FFI_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI turns this on)" OFF)
+set(FFI_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
+    "Folder with the shared models/ and datasets/ (tests find the XFeat model and real data there)")
+
+include(GNUInstallDirs)
+include(CMakePackageConfigHelpers)
+
+# Dependencies: Debian packages only (scripts/install-deps.sh installs them).
+find_package(SQLite3 REQUIRED)
+find_package(nlohmann_json 3 REQUIRED)
+find_package(yaml-cpp REQUIRED)
+find_package(CLI11 REQUIRED)
+find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d calib3d dnn videoio)
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(fmt REQUIRED)
+
+# Warnings for our own targets only.
+add_library(ffi_warnings INTERFACE)
+target_compile_options(ffi_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
+                       $<$<BOOL:${FFI_WARNINGS_AS_ERRORS}>:-Werror>)
+install(TARGETS ffi_warnings EXPORT ffi_vtrTargets)
+
+# The software version is recorded in every session and map file.
+configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/include/ffi/version.hpp @ONLY)
+install(FILES ${CMAKE_BINARY_DIR}/generated/include/ffi/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ffi)
+
+add_subdirectory(mapformat)
+add_subdirectory(toolkit)
+
+if(FFI_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()
+
+# CMake package: find_package(ffi_vtr) gives ffi::mapformat and friends.
+install(EXPORT ffi_vtrTargets NAMESPACE ffi:: DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ffi_vtr)
+configure_package_config_file(cmake/ffi_vtrConfig.cmake.in
+  ${CMAKE_BINARY_DIR}/ffi_vtrConfig.cmake
+  INSTALL_DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ffi_vtr)
+write_basic_package_version_file(${CMAKE_BINARY_DIR}/ffi_vtrConfigVersion.cmake
+  COMPATIBILITY SameMinorVersion)
+install(FILES ${CMAKE_BINARY_DIR}/ffi_vtrConfig.cmake ${CMAKE_BINARY_DIR}/ffi_vtrConfigVersion.cmake
+  DESTINATION ${CMAKE_INSTALL_LIBDIR}/cmake/ffi_vtr)

@@ -1,0 +1,38 @@
+#!/usr/bin/env bash
+# Installs the Debian 12 packages that building and testing ffi-vtr need.
+# Idempotent: packages already present are left alone; `apt-get update` runs at most once,
+# and only when something is missing. Nothing comes from outside Debian's archive.
+set -euo pipefail
+
+packages=(
+  build-essential cmake pkg-config git
+  libopencv-dev          # images, features, RANSAC, DNN (XFeat on ONNX)
+  libeigen3-dev          # linear algebra
+  libsqlite3-dev sqlite3 # session and map stores; sqlite3 CLI for inspection and tests
+  libpcl-dev             # LiDAR point-cloud filtering
+  libgtest-dev libgmock-dev
+  libbenchmark-dev
+  libcli11-dev           # command lines
+  libyaml-cpp-dev        # configuration files
+  nlohmann-json3-dev     # --json output, telemetry
+  libspdlog-dev libfmt-dev
+)
+
+missing=()
+for p in "${packages[@]}"; do
+  if ! dpkg-query -W -f='${Status}' "$p" 2>/dev/null | grep -q "install ok installed"; then
+    missing+=("$p")
+  fi
+done
+
+if [ ${#missing[@]} -eq 0 ]; then
+  echo "install-deps: all ${#packages[@]} packages present"
+  exit 0
+fi
+
+SUDO=""
+if [ "$(id -u)" -ne 0 ]; then SUDO="sudo"; fi
+echo "install-deps: installing ${#missing[@]} missing packages: ${missing[*]}"
+export DEBIAN_FRONTEND=noninteractive
+$SUDO apt-get update -q
+$SUDO apt-get install -y -q --no-install-recommends "${missing[@]}"

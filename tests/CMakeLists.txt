@@ -1,0 +1,24 @@
+include(GoogleTest)
+
+# ffi_add_gtest(<target> SOURCES ... LIBS ...): one GoogleTest executable, its tests registered with CTest
+# under their GoogleTest names (Suite.Case), so `ctest -R Sigkill` selects them.
+function(ffi_add_gtest target)
+  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  add_executable(${target} ${ARG_SOURCES})
+  target_link_libraries(${target} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main ffi_warnings)
+  target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(${target} PRIVATE
+    FFI_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FFI_SHARED_DIR_DEFAULT="${FFI_SHARED_DIR}")
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+endfunction()
+
+ffi_add_gtest(mapformat_tests
+  SOURCES mapformat/session_store_test.cpp
+          mapformat/map_store_test.cpp
+          mapformat/map_scale_test.cpp
+          mapformat/bad_input_test.cpp
+          mapformat/sigkill_test.cpp
+          mapformat/schema_doc_test.cpp
+  LIBS ffi::mapformat SQLite::SQLite3)
+
+add_subdirectory(install)

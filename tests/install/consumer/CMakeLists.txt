@@ -1,0 +1,5 @@
+cmake_minimum_required(VERSION 3.25)
+project(ffi_vtr_consumer LANGUAGES CXX)
+find_package(ffi_vtr REQUIRED)
+add_executable(consumer main.cpp)
+target_link_libraries(consumer PRIVATE ffi::mapformat)

@@ -1,0 +1,1 @@
+# ffi-map: offline map toolkit (build, inspect, check, ...)
