@@ -12,6 +12,7 @@ endif()
 
 option(FFI_BUILD_TESTS "Build the GoogleTest suites" ON)
 option(FFI_BUILD_BENCHMARKS "Build the benchmark programs" ON)
+option(FFI_NATIVE_ARCH "Use AVX2/FMA (-march=x86-64-v3) when this machine has them: about 3x faster descriptor matching; turn off for binaries that must run on older CPUs" ON)
 option(FFI_WARNINGS_AS_ERRORS "Treat compiler warnings as errors (CI turns this on)" OFF)
 set(FFI_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
     "Folder with the shared models/ and datasets/ (tests find the XFeat model and real data there)")
@@ -28,6 +29,16 @@ find_package(OpenCV 4 REQUIRED COMPONENTS core imgproc imgcodecs features2d cali
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(fmt REQUIRED)
 
+if(FFI_NATIVE_ARCH AND CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64" AND EXISTS /proc/cpuinfo)
+  file(READ /proc/cpuinfo FFI_CPUINFO LIMIT 8192)
+  include(CheckCXXCompilerFlag)
+  check_cxx_compiler_flag(-march=x86-64-v3 FFI_HAS_X86_64_V3)
+  if(FFI_HAS_X86_64_V3 AND FFI_CPUINFO MATCHES " avx2 " AND FFI_CPUINFO MATCHES " fma ")
+    add_compile_options(-march=x86-64-v3)
+    message(STATUS "ffi-vtr: compiling for x86-64-v3 (AVX2, FMA)")
+  endif()
+endif()
+
 # Warnings for our own targets only.
 add_library(ffi_warnings INTERFACE)
 target_compile_options(ffi_warnings INTERFACE -Wall -Wextra -Wpedantic -Wshadow -Wnon-virtual-dtor
@@ -39,6 +50,7 @@ configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/include/ffi/ve
 install(FILES ${CMAKE_BINARY_DIR}/generated/include/ffi/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ffi)
 
 add_subdirectory(mapformat)
+add_subdirectory(runtime)
 add_subdirectory(toolkit)
 
 if(FFI_BUILD_TESTS)

@@ -22,3 +22,7 @@ ffi_add_gtest(mapformat_tests
   LIBS ffi::mapformat SQLite::SQLite3)
 
 add_subdirectory(install)
+
+ffi_add_gtest(vision_tests
+  SOURCES vision/michigan_flow_test.cpp
+  LIBS ffi::vision opencv_imgcodecs)

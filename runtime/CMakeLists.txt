@@ -1,0 +1,3 @@
+# runtime: the on-robot side. vision first (the toolkit uses it too), then teach and repeat.
+add_subdirectory(config)
+add_subdirectory(vision)

@@ -1,0 +1,57 @@
+#pragma once
+// XFeat (Potje et al., CVPR 2024) on OpenCV DNN with the ONNX export of ../shared/models.
+
+#include <filesystem>
+#include <memory>
+#include <string>
+
+#include "ffi/vision/feature_extractor.hpp"
+#include "ffi/vision/image_fit.hpp"
+#include "ffi/vision/xfeat_decoder.hpp"
+
+namespace ffi::vision {
+
+struct XFeatConfig {
+  // ONNX model file. Empty: $FFI_XFEAT_MODEL, then $FFI_SHARED_DIR/models/xfeat_480x640.onnx, then the
+  // shared folder the build was configured with (FFI_SHARED_DIR in CMake).
+  std::string model_path;
+  int top_k = 1000;                   // keypoint budget per image
+  float detection_threshold = 0.05f;  // minimum keypoint probability
+  int nms_size = 5;                   // non-maximum-suppression window (pixels of the network input)
+  int threads = 2;                    // OpenCV worker threads for the network (process-wide setting)
+  FitMode fit = FitMode::Letterbox;   // how other image sizes are brought to 640x480
+  int padding_margin_px = 8;          // keypoints closer than this to letterbox padding are dropped
+};
+
+inline constexpr const char* kXFeatModelFileName = "xfeat_480x640.onnx";
+
+// Where the model is looked for, in order; the first existing file wins. `configured` may be empty.
+std::filesystem::path resolveXFeatModelPath(const std::string& configured);
+
+class XFeatExtractor final : public FeatureExtractor {
+ public:
+  // Loads and checks the model: a missing file, a file that is not ONNX, or a network whose outputs do
+  // not have XFeat's shapes for a 640x480 input throws VisionError naming the path and the fix.
+  explicit XFeatExtractor(XFeatConfig config);
+  ~XFeatExtractor() override;
+
+  ImageFeatures detectAndCompute(const cv::Mat& image) override;
+  ExtractorIdentity identity() const override;
+
+  // The two halves of detectAndCompute, for benchmarks: network forward on a fitted 640x480 grey
+  // input, and post-processing of its outputs.
+  struct NetworkOutputs {
+    cv::Mat feats, keypoints, heatmap;
+  };
+  NetworkOutputs forward(const cv::Mat& input_grey);
+  XFeatKeypoints decode(const NetworkOutputs& outputs, const cv::Rect& valid_region) const;
+
+  static constexpr int kInputWidth = 640;
+  static constexpr int kInputHeight = 480;
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ffi::vision

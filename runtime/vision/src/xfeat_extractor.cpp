@@ -1,0 +1,165 @@
+#include "ffi/vision/xfeat_extractor.hpp"
+
+#include <opencv2/dnn.hpp>
+#include <opencv2/imgproc.hpp>
+
+#include <cstdlib>
+#include <fstream>
+#include <numeric>
+
+#include "ffi/vision/sha256.hpp"
+#include "ffi/vision/vision_error.hpp"
+
+#ifndef FFI_DEFAULT_SHARED_DIR
+#define FFI_DEFAULT_SHARED_DIR ""
+#endif
+
+namespace ffi::vision {
+
+namespace {
+
+const char* const kFix =
+    "give the model with --model PATH (or xfeat.model_path in the configuration), set FFI_XFEAT_MODEL, or "
+    "set FFI_SHARED_DIR to the folder holding models/xfeat_480x640.onnx (see the README: the file is shipped "
+    "in shared/models); --features orb needs no model";
+
+// Where keypoints may lie in the input: inside the image content, away from the edge between image and
+// padding (keypoints there sit at the same place in every image and would pull the flow to zero).
+cv::Rect validRegion(const ImageFit& fit, int margin) {
+  const cv::Rect input(cv::Point(), fit.input_size);
+  const bool pad_left = fit.content.x > 0, pad_top = fit.content.y > 0;
+  const bool pad_right = fit.content.br().x < input.width, pad_bottom = fit.content.br().y < input.height;
+  const int x0 = fit.content.x + (pad_left ? margin : 0), y0 = fit.content.y + (pad_top ? margin : 0);
+  const int x1 = fit.content.br().x - (pad_right ? margin : 0), y1 = fit.content.br().y - (pad_bottom ? margin : 0);
+  return cv::Rect(x0, y0, std::max(0, x1 - x0), std::max(0, y1 - y0)) & input;
+}
+
+}  // namespace
+
+std::filesystem::path resolveXFeatModelPath(const std::string& configured) {
+  if (!configured.empty()) return configured;
+  if (const char* env = std::getenv("FFI_XFEAT_MODEL"); env && *env) return env;
+  std::vector<std::filesystem::path> candidates;
+  if (const char* shared = std::getenv("FFI_SHARED_DIR"); shared && *shared) {
+    candidates.push_back(std::filesystem::path(shared) / "models" / kXFeatModelFileName);
+  }
+  if (*FFI_DEFAULT_SHARED_DIR) {
+    candidates.push_back(std::filesystem::path(FFI_DEFAULT_SHARED_DIR) / "models" / kXFeatModelFileName);
+  }
+  for (const auto& candidate : candidates) {
+    std::error_code ec;
+    if (std::filesystem::is_regular_file(candidate, ec)) return candidate;
+  }
+  return candidates.empty() ? std::filesystem::path(kXFeatModelFileName) : candidates.front();
+}
+
+struct XFeatExtractor::Impl {
+  XFeatConfig config;
+  std::filesystem::path model_path;
+  std::string model_sha256;
+  cv::dnn::Net net;
+  std::vector<cv::String> output_names{"output_feats", "output_keypoints", "output_heatmap"};
+};
+
+XFeatExtractor::XFeatExtractor(XFeatConfig config) : impl_(std::make_unique<Impl>()) {
+  impl_->config = std::move(config);
+  const XFeatConfig& c = impl_->config;
+  if (c.top_k < 1 || c.nms_size < 1 || c.nms_size % 2 == 0 || c.threads < 1 || c.detection_threshold < 0.f) {
+    throw VisionError("xfeat configuration: top_k, threads must be >= 1, nms_size odd >= 1, detection_threshold >= 0");
+  }
+  const auto path = resolveXFeatModelPath(c.model_path);
+  impl_->model_path = path;
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) {
+    throw VisionError("XFeat model not found: " + path.string() + " (" + kFix + ")");
+  }
+  try {
+    impl_->net = cv::dnn::readNetFromONNX(path.string());
+  } catch (const cv::Exception& e) {
+    throw VisionError("XFeat model " + path.string() + " is not a loadable ONNX network (" + e.msg.substr(0, 200) +
+                      "); " + kFix);
+  }
+  if (impl_->net.empty()) throw VisionError("XFeat model " + path.string() + " holds no network; " + kFix);
+  impl_->net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
+  impl_->net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+  cv::setNumThreads(c.threads);
+  // Probe once with a 640x480 input: the outputs must have XFeat's names and shapes.
+  try {
+    cv::Mat probe(kInputHeight, kInputWidth, CV_8UC1);
+    cv::randu(probe, 0, 255);
+    const NetworkOutputs out = forward(probe);
+    decode(out, {});
+  } catch (const std::exception& e) {
+    throw VisionError("XFeat model " + path.string() + " does not behave like xfeat_480x640.onnx (input [1, 1, 480, 640], "
+                      "outputs output_feats/output_keypoints/output_heatmap): " + std::string(e.what()).substr(0, 300) +
+                      "; " + kFix);
+  }
+  impl_->model_sha256 = sha256File(path);
+}
+
+XFeatExtractor::~XFeatExtractor() = default;
+
+XFeatExtractor::NetworkOutputs XFeatExtractor::forward(const cv::Mat& input_grey) {
+  cv::Mat blob;
+  input_grey.convertTo(blob, CV_32F, 1.0 / 255.0);
+  const int shape[] = {1, 1, input_grey.rows, input_grey.cols};
+  impl_->net.setInput(blob.reshape(1, 4, shape), "input");
+  std::vector<cv::Mat> outs;
+  impl_->net.forward(outs, impl_->output_names);
+  if (outs.size() != 3) throw std::runtime_error("expected 3 outputs, got " + std::to_string(outs.size()));
+  return {outs[0], outs[1], outs[2]};
+}
+
+XFeatKeypoints XFeatExtractor::decode(const NetworkOutputs& outputs, const cv::Rect& valid_region) const {
+  XFeatDecodeConfig d;
+  d.top_k = impl_->config.top_k;
+  d.detection_threshold = impl_->config.detection_threshold;
+  d.nms_size = impl_->config.nms_size;
+  d.valid_region = valid_region;
+  return decodeXFeat(outputs.feats, outputs.keypoints, outputs.heatmap, {kInputWidth, kInputHeight}, d);
+}
+
+ImageFeatures XFeatExtractor::detectAndCompute(const cv::Mat& image) {
+  ImageFeatures features;
+  features.kind = DescriptorKind::Float;
+  features.image_size = image.size();
+  features.descriptors.create(0, 64, CV_32F);
+  if (isFeaturelessImage(image)) return features;
+  const cv::Mat grey = toGrey8(image);
+  const cv::Size input_size(kInputWidth, kInputHeight);
+  const std::vector<ImageFit> fits = impl_->config.fit == FitMode::Tiles
+                                         ? computeTiles(grey.size(), input_size)
+                                         : std::vector<ImageFit>{computeFit(grey.size(), input_size, impl_->config.fit)};
+  // Candidates of every tile, in image coordinates, then the best top_k of all of them.
+  std::vector<cv::Point2f> points;
+  std::vector<float> scores;
+  std::vector<cv::Mat> rows;
+  for (const ImageFit& fit : fits) {
+    const NetworkOutputs out = forward(applyFit(grey, fit));
+    XFeatKeypoints kp = decode(out, validRegion(fit, impl_->config.padding_margin_px));
+    for (std::size_t i = 0; i < kp.points.size(); ++i) {
+      const cv::Point2f p = fit.toImage(kp.points[i]);
+      if (p.x < fit.own_x_min || p.x >= fit.own_x_max) continue;
+      points.push_back(p);
+      scores.push_back(kp.scores[i]);
+      rows.push_back(kp.descriptors.row(static_cast<int>(i)));
+    }
+  }
+  std::vector<std::size_t> order(points.size());
+  std::iota(order.begin(), order.end(), std::size_t{0});
+  std::stable_sort(order.begin(), order.end(), [&](std::size_t a, std::size_t b) { return scores[a] > scores[b]; });
+  order.resize(std::min(order.size(), static_cast<std::size_t>(impl_->config.top_k)));
+  features.descriptors.create(static_cast<int>(order.size()), 64, CV_32F);
+  for (std::size_t k = 0; k < order.size(); ++k) {
+    features.keypoints.push_back(points[order[k]]);
+    features.scores.push_back(scores[order[k]]);
+    rows[order[k]].copyTo(features.descriptors.row(static_cast<int>(k)));
+  }
+  return features;
+}
+
+ExtractorIdentity XFeatExtractor::identity() const {
+  return {"xfeat", impl_->model_sha256, {kInputWidth, kInputHeight}, impl_->config.top_k};
+}
+
+}  // namespace ffi::vision
