@@ -52,6 +52,7 @@ install(FILES ${CMAKE_BINARY_DIR}/generated/include/ffi/version.hpp DESTINATION 
 add_subdirectory(mapformat)
 add_subdirectory(runtime)
 add_subdirectory(toolkit)
+add_subdirectory(samples)
 
 if(FFI_BUILD_TESTS)
   enable_testing()

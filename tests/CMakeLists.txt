@@ -25,4 +25,16 @@ add_subdirectory(install)
 
 ffi_add_gtest(vision_tests
   SOURCES vision/michigan_flow_test.cpp
+          vision/feature_flow_test.cpp
+          vision/extractor_errors_test.cpp
+          vision/matcher_test.cpp
+          vision/vision_config_test.cpp
   LIBS ffi::vision opencv_imgcodecs)
+
+if(FFI_BUILD_BENCHMARKS)
+  find_package(benchmark REQUIRED)
+  add_executable(vision_benchmark benchmarks/vision_benchmark.cpp)
+  target_link_libraries(vision_benchmark PRIVATE ffi::vision benchmark::benchmark ffi_warnings)
+  target_include_directories(vision_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(vision_benchmark PRIVATE FFI_SHARED_DIR_DEFAULT="${FFI_SHARED_DIR}")
+endif()

@@ -1,9 +1,26 @@
-# ffi-map: the offline map toolkit. Each subcommand lives in its own file under src/.
+# toolkit: the offline map tools. The library holds the algorithms and the map builder; the ffi-map
+# executable holds one file per subcommand.
+add_library(ffi_toolkit
+  src/build/keyframe_selector.cpp
+  src/build/map_build_config.cpp
+  src/build/map_builder.cpp)
+add_library(ffi::toolkit ALIAS ffi_toolkit)
+set_target_properties(ffi_toolkit PROPERTIES EXPORT_NAME toolkit)
+target_include_directories(ffi_toolkit PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
+                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
+target_link_libraries(ffi_toolkit PUBLIC ffi::vision ffi::mapformat
+                      PRIVATE opencv_imgcodecs nlohmann_json::nlohmann_json ffi_warnings)
+install(TARGETS ffi_toolkit EXPORT ffi_vtrTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
+install(DIRECTORY include/ffi DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+
 add_executable(ffi-map
   src/main.cpp
   src/command_support.cpp
+  src/build_command.cpp
+  src/inspect_command.cpp
+  src/check_command.cpp
   src/match_command.cpp
   src/match_drawing.cpp)
-target_link_libraries(ffi-map PRIVATE ffi::vision ffi::mapformat opencv_imgcodecs CLI11::CLI11
+target_link_libraries(ffi-map PRIVATE ffi::toolkit ffi::vision ffi::mapformat opencv_imgcodecs CLI11::CLI11
                       nlohmann_json::nlohmann_json ffi_warnings)
 install(TARGETS ffi-map RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

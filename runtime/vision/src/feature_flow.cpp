@@ -64,17 +64,20 @@ FeatureFlow computeFeatureFlow(const std::vector<cv::Point2f>& query_points, con
   std::vector<double> dx;
   std::vector<cv::Point2f> q, r;
   dx.reserve(inliers.size());
+  double displacement = 0.0;
   for (int k : inliers) {
     const FeatureMatch& m = matches[static_cast<std::size_t>(k)];
     const cv::Point2f& uq = query_points[static_cast<std::size_t>(m.query)];
     const cv::Point2f& ur = reference_points[static_cast<std::size_t>(m.reference)];
     dx.push_back(static_cast<double>(ur.x) - uq.x);
+    displacement += std::hypot(static_cast<double>(ur.x) - uq.x, static_cast<double>(ur.y) - uq.y);
     q.push_back(uq);
     r.push_back(ur);
   }
   flow.valid = true;
   flow.mean = std::accumulate(dx.begin(), dx.end(), 0.0) / static_cast<double>(dx.size());
   flow.median = medianOf(dx);
+  flow.mean_displacement = displacement / static_cast<double>(dx.size());
   flow.mode = histogramMode(dx, config.histogram_bin_px, config.mode_window_px);
   const double sr = spread(r);
   flow.scale_ratio = sr > 1e-9 ? spread(q) / sr : 1.0;

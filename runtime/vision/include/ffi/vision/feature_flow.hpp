@@ -27,6 +27,7 @@ struct FeatureFlow {
   int matches = 0;          // mutual matches before verification
   int inliers = 0;          // verified matches
   double scale_ratio = 1.0; // spread(q) / spread(r)
+  double mean_displacement = 0.0;  // px, mean |u_r - u_q| (2D), how far the view moved
 };
 
 FeatureFlow computeFeatureFlow(const std::vector<cv::Point2f>& query_points, const std::vector<cv::Point2f>& reference_points,

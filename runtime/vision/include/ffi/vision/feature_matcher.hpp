@@ -9,7 +9,9 @@
 namespace ffi::vision {
 
 struct MatcherConfig {
-  float min_cosine = 0.82f;  // float descriptors: keep mutual nearest neighbours above this similarity
+  // Float descriptors: keep mutual nearest neighbours above this cosine similarity. XFeat's reference uses
+  // 0.82; 0.75 keeps more true matches across seasons (Michigan: 87.9 % vs 83.9 % within 15 px).
+  float min_cosine = 0.75f;
   int max_hamming = 64;      // binary descriptors: keep mutual nearest neighbours at or below this distance (bits)
 };
 

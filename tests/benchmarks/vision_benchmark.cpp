@@ -1,0 +1,159 @@
+// Per-stage timings of the vision pipeline at 640x480 (docs/benchmarks.md records the results).
+//   vision_benchmark [--benchmark_filter=...]   XFeat stages need the model ($FFI_SHARED_DIR or the
+//   shared folder configured in CMake); they are skipped without it.
+
+#include <benchmark/benchmark.h>
+
+#include <opencv2/core.hpp>
+
+#include <memory>
+
+#include "ffi/vision/feature_flow.hpp"
+#include "ffi/vision/feature_matcher.hpp"
+#include "ffi/vision/geometric_verifier.hpp"
+#include "ffi/vision/orb_extractor.hpp"
+#include "ffi/vision/xfeat_extractor.hpp"
+#include "shared_data.hpp"
+#include "synthetic_images.hpp"
+
+using namespace ffi::vision;
+
+namespace {
+
+const cv::Mat& sceneImage() {
+  static const cv::Mat image = ffi::test::window(ffi::test::texturedScene({900, 520}, 42), 100);
+  return image;
+}
+
+const cv::Mat& shiftedImage() {
+  static const cv::Mat image = ffi::test::window(ffi::test::texturedScene({900, 520}, 42), 120);
+  return image;
+}
+
+XFeatExtractor* xfeat(benchmark::State& state) {
+  static std::unique_ptr<XFeatExtractor> extractor = [] {
+    if (!ffi::test::haveXFeatModel()) return std::unique_ptr<XFeatExtractor>();
+    XFeatConfig config;
+    config.model_path = ffi::test::xfeatModelPath().string();
+    config.threads = 2;
+    return std::make_unique<XFeatExtractor>(config);
+  }();
+  if (!extractor) state.SkipWithError("XFeat model not found");
+  return extractor.get();
+}
+
+cv::Mat greyInput() {
+  cv::Mat grey;
+  cv::cvtColor(sceneImage(), grey, cv::COLOR_BGR2GRAY);
+  return grey;
+}
+
+void XFeatForward(benchmark::State& state) {
+  auto* x = xfeat(state);
+  if (!x) return;
+  const cv::Mat grey = greyInput();
+  for (auto _ : state) benchmark::DoNotOptimize(x->forward(grey));
+}
+
+void XFeatPostProcessing(benchmark::State& state) {
+  auto* x = xfeat(state);
+  if (!x) return;
+  const auto outputs = x->forward(greyInput());
+  for (auto _ : state) benchmark::DoNotOptimize(x->decode(outputs, {}));
+}
+
+void XFeatExtractWhole(benchmark::State& state) {
+  auto* x = xfeat(state);
+  if (!x) return;
+  for (auto _ : state) benchmark::DoNotOptimize(x->detectAndCompute(sceneImage()));
+}
+
+void OrbExtraction(benchmark::State& state) {
+  OrbExtractor orb;
+  for (auto _ : state) benchmark::DoNotOptimize(orb.detectAndCompute(sceneImage()));
+}
+
+ImageFeatures randomUnitDescriptors(int n, unsigned seed) {
+  ImageFeatures f;
+  f.descriptors.create(n, 64, CV_32F);
+  cv::RNG rng(seed);
+  rng.fill(f.descriptors, cv::RNG::NORMAL, 0, 1);
+  for (int i = 0; i < n; ++i) cv::normalize(f.descriptors.row(i), f.descriptors.row(i));
+  f.keypoints.assign(static_cast<std::size_t>(n), cv::Point2f(0, 0));
+  f.scores.assign(static_cast<std::size_t>(n), 1.f);
+  return f;
+}
+
+void Matching1000x1000(benchmark::State& state) {
+  const ImageFeatures a = randomUnitDescriptors(1000, 1), b = randomUnitDescriptors(1000, 2);
+  const FeatureMatcher matcher;
+  for (auto _ : state) benchmark::DoNotOptimize(matcher.match(a, b));
+}
+
+void MatchingOrb1000x1000(benchmark::State& state) {
+  ImageFeatures a, b;
+  a.kind = b.kind = DescriptorKind::Binary;
+  a.descriptors.create(1000, 32, CV_8U);
+  b.descriptors.create(1000, 32, CV_8U);
+  cv::randu(a.descriptors, 0, 256);
+  cv::randu(b.descriptors, 0, 256);
+  a.keypoints.resize(1000);
+  b.keypoints.resize(1000);
+  const FeatureMatcher matcher;
+  for (auto _ : state) benchmark::DoNotOptimize(matcher.match(a, b));
+}
+
+// Real matches between two views, for the RANSAC and flow stages.
+struct RealMatches {
+  ImageFeatures q, r;
+  std::vector<FeatureMatch> matches;
+  std::vector<int> inliers;
+};
+
+const RealMatches& realMatches() {
+  static const RealMatches m = [] {
+    RealMatches out;
+    OrbExtractor orb;
+    out.q = orb.detectAndCompute(shiftedImage());
+    out.r = orb.detectAndCompute(sceneImage());
+    out.matches = FeatureMatcher().match(out.q, out.r);
+    out.inliers = verifyMatches(out.q.keypoints, out.r.keypoints, out.matches, VerifierConfig{});
+    return out;
+  }();
+  return m;
+}
+
+void RansacFundamental(benchmark::State& state) {
+  const auto& m = realMatches();
+  VerifierConfig config;
+  for (auto _ : state) benchmark::DoNotOptimize(verifyMatches(m.q.keypoints, m.r.keypoints, m.matches, config));
+  state.counters["matches"] = static_cast<double>(m.matches.size());
+}
+
+void RansacHomography(benchmark::State& state) {
+  const auto& m = realMatches();
+  VerifierConfig config;
+  config.model = GeometricModel::Homography;
+  for (auto _ : state) benchmark::DoNotOptimize(verifyMatches(m.q.keypoints, m.r.keypoints, m.matches, config));
+}
+
+void FlowStatistics(benchmark::State& state) {
+  const auto& m = realMatches();
+  for (auto _ : state) {
+    benchmark::DoNotOptimize(computeFeatureFlow(m.q.keypoints, m.r.keypoints, m.matches, m.inliers, FlowConfig{}));
+  }
+  state.counters["inliers"] = static_cast<double>(m.inliers.size());
+}
+
+}  // namespace
+
+BENCHMARK(XFeatForward)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(XFeatPostProcessing)->Unit(benchmark::kMillisecond)->MinTime(1.0);
+BENCHMARK(XFeatExtractWhole)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(OrbExtraction)->Unit(benchmark::kMillisecond);
+BENCHMARK(Matching1000x1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(MatchingOrb1000x1000)->Unit(benchmark::kMillisecond);
+BENCHMARK(RansacFundamental)->Unit(benchmark::kMillisecond);
+BENCHMARK(RansacHomography)->Unit(benchmark::kMillisecond);
+BENCHMARK(FlowStatistics)->Unit(benchmark::kMicrosecond);
+BENCHMARK_MAIN();

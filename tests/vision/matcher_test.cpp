@@ -1,0 +1,116 @@
+// The matcher keeps exactly the mutual nearest neighbours above the threshold, for both descriptor kinds.
+
+#include <gtest/gtest.h>
+
+#include <random>
+
+#include "ffi/vision/feature_matcher.hpp"
+#include "ffi/vision/feature_set_codec.hpp"
+#include "ffi/vision/vision_error.hpp"
+
+using namespace ffi::vision;
+
+namespace {
+
+ImageFeatures randomFloat(int n, unsigned seed) {
+  ImageFeatures f;
+  f.kind = DescriptorKind::Float;
+  f.descriptors.create(n, 64, CV_32F);
+  cv::RNG rng(seed);
+  rng.fill(f.descriptors, cv::RNG::NORMAL, 0, 1);
+  for (int i = 0; i < n; ++i) {
+    cv::normalize(f.descriptors.row(i), f.descriptors.row(i));
+    f.keypoints.emplace_back(static_cast<float>(i), 0.f);
+    f.scores.push_back(1.f);
+  }
+  return f;
+}
+
+// Nested-loop reference implementation.
+std::vector<std::pair<int, int>> bruteForceMutual(const ImageFeatures& q, const ImageFeatures& r, float min_cosine) {
+  std::vector<std::pair<int, int>> out;
+  for (int i = 0; i < q.descriptors.rows; ++i) {
+    int best = -1;
+    double best_s = -2;
+    for (int j = 0; j < r.descriptors.rows; ++j) {
+      const double s = q.descriptors.row(i).dot(r.descriptors.row(j));
+      if (s > best_s) best_s = s, best = j;
+    }
+    int back = -1;
+    double back_s = -2;
+    for (int k = 0; k < q.descriptors.rows; ++k) {
+      const double s = q.descriptors.row(k).dot(r.descriptors.row(best));
+      if (s > back_s) back_s = s, back = k;
+    }
+    if (back == i && best_s > min_cosine) out.emplace_back(i, best);
+  }
+  return out;
+}
+
+}  // namespace
+
+TEST(FeatureMatcher, FloatMatchesEqualTheBruteForceMutualNearestNeighbours) {
+  ImageFeatures q = randomFloat(300, 1);
+  ImageFeatures r = randomFloat(250, 2);
+  // Plant 100 true correspondences: r row j = noisy copy of q row j + 50.
+  cv::RNG rng(3);
+  for (int j = 0; j < 100; ++j) {
+    cv::Mat noise(1, 64, CV_32F);
+    rng.fill(noise, cv::RNG::NORMAL, 0, 0.05);
+    cv::Mat row = q.descriptors.row(j + 50) + noise;
+    cv::normalize(row, row);
+    row.copyTo(r.descriptors.row(j));
+  }
+  const FeatureMatcher matcher;
+  const auto matches = matcher.match(q, r);
+  const auto expected = bruteForceMutual(q, r, matcher.config().min_cosine);
+  ASSERT_EQ(matches.size(), expected.size());
+  for (std::size_t k = 0; k < matches.size(); ++k) {
+    EXPECT_EQ(matches[k].query, expected[k].first);
+    EXPECT_EQ(matches[k].reference, expected[k].second);
+  }
+  EXPECT_GE(matches.size(), 95u);  // the planted pairs are found
+  EXPECT_LE(matches.size(), 100u); // random 64-d unit vectors stay far below the threshold
+}
+
+TEST(FeatureMatcher, BinaryUsesHammingWithCrossCheckAndThreshold) {
+  ImageFeatures q, r;
+  q.kind = r.kind = DescriptorKind::Binary;
+  q.descriptors = cv::Mat(3, 32, CV_8U, cv::Scalar(0));
+  r.descriptors = cv::Mat(3, 32, CV_8U, cv::Scalar(0));
+  q.descriptors.row(1).setTo(255);
+  r.descriptors.row(2).setTo(255);
+  r.descriptors.at<uchar>(2, 0) = 0;                    // 8 bits from q row 1
+  r.descriptors.row(0).colRange(0, 16).setTo(255);       // 128 bits from q rows 0 and 2
+  for (int i = 0; i < 3; ++i) {
+    q.keypoints.emplace_back(0.f, 0.f);
+    r.keypoints.emplace_back(0.f, 0.f);
+  }
+  const auto matches = FeatureMatcher().match(q, r);
+  // q1 <-> r2 (distance 8); q0 and q2 tie for r1 (distance 0): q0 wins the tie, q2 has no mutual partner.
+  ASSERT_EQ(matches.size(), 2u);
+  EXPECT_EQ(matches[0].query, 0);
+  EXPECT_EQ(matches[0].reference, 1);
+  EXPECT_EQ(matches[1].query, 1);
+  EXPECT_EQ(matches[1].reference, 2);
+  EXPECT_FLOAT_EQ(matches[1].score, 8.f);
+}
+
+TEST(FeatureMatcher, RefusesToMatchDifferentDescriptorKinds) {
+  ImageFeatures q = randomFloat(5, 1), r;
+  r.kind = DescriptorKind::Binary;
+  r.descriptors = cv::Mat(5, 32, CV_8U, cv::Scalar(1));
+  r.keypoints.resize(5);
+  EXPECT_THROW(FeatureMatcher().match(q, r), VisionError);
+  EXPECT_TRUE(FeatureMatcher().match(q, ImageFeatures{}).empty());
+}
+
+TEST(FeatureSetCodec, Float16RoundTripKeepsMatchingQuality) {
+  const ImageFeatures f = randomFloat(200, 9);
+  const auto stored = toFeatureSet(f);
+  EXPECT_EQ(stored.encoding, ffi::mapformat::DescriptorEncoding::Float16);
+  EXPECT_EQ(stored.descriptors.size(), 200u * 64u * 2u);
+  const ImageFeatures back = fromFeatureSet(stored, {640, 480});
+  EXPECT_LT(cv::norm(f.descriptors, back.descriptors, cv::NORM_INF), 1e-3);
+  EXPECT_EQ(FeatureMatcher().match(back, f).size(), 200u);  // every descriptor still finds itself
+}
