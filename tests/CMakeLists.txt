@@ -38,3 +38,12 @@ if(FFI_BUILD_BENCHMARKS)
   target_include_directories(vision_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(vision_benchmark PRIVATE FFI_SHARED_DIR_DEFAULT="${FFI_SHARED_DIR}")
 endif()
+
+ffi_add_gtest(toolkit_tests
+  SOURCES toolkit/map_builder_test.cpp
+          toolkit/ffi_map_cli_test.cpp
+          toolkit/keyframe_selector_test.cpp
+  LIBS ffi::toolkit ffi::mapformat opencv_imgcodecs nlohmann_json::nlohmann_json)
+target_compile_definitions(toolkit_tests PRIVATE
+  FFI_MAP_EXE="$<TARGET_FILE:ffi-map>" FFI_SAMPLE_SESSION_EXE="$<TARGET_FILE:ffi-sample-session>")
+add_dependencies(toolkit_tests ffi-map ffi-sample-session)

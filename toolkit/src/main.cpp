@@ -1,5 +1,6 @@
 // ffi-map: the offline map toolkit.
 #include <CLI/CLI.hpp>
+#include <opencv2/core/utils/logger.hpp>
 
 #include <iostream>
 
@@ -12,6 +13,8 @@
 #include "match_command.hpp"
 
 int main(int argc, char** argv) {
+  // Our own messages say what went wrong; OpenCV's warnings on stderr would only repeat it.
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
   CLI::App app{"ffi-map: build, inspect and compare ffi-vtr keyframe-graph maps (.ffimap)"};
   app.set_version_flag("--version", std::string(ffi::kSoftwareName) + " " + ffi::kSoftwareVersion);
   app.require_subcommand(1);

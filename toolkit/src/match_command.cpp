@@ -2,6 +2,7 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <filesystem>
 #include <fstream>
 #include <iostream>
 #include <memory>
@@ -23,6 +24,8 @@ struct MatchOptions {
 };
 
 cv::Mat readImage(const std::string& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) throw std::runtime_error(path + ": cannot read the image (no such file)");
   cv::Mat image;
   try {
     image = cv::imread(path, cv::IMREAD_UNCHANGED);
@@ -69,13 +72,13 @@ int runPairs(const MatchOptions& o, vision::FeatureExtractor& extractor, const v
   std::string line;
   int line_no = 0, failures = 0;
   // Consecutive lines often share an image: keep the last few extractions.
-  std::vector<std::pair<std::string, vision::ImageFeatures>> cache;
-  const auto featuresOf = [&](const std::string& path) -> const vision::ImageFeatures& {
-    for (auto& [p, f] : cache) {
+  std::vector<std::pair<std::string, std::shared_ptr<const vision::ImageFeatures>>> cache;
+  const auto featuresOf = [&](const std::string& path) {
+    for (const auto& [p, f] : cache) {
       if (p == path) return f;
     }
     if (cache.size() >= 16) cache.erase(cache.begin());
-    cache.emplace_back(path, extractor.detectAndCompute(readImage(path)));
+    cache.emplace_back(path, std::make_shared<const vision::ImageFeatures>(extractor.detectAndCompute(readImage(path))));
     return cache.back().second;
   };
   while (std::getline(in, line)) {
@@ -87,10 +90,10 @@ int runPairs(const MatchOptions& o, vision::FeatureExtractor& extractor, const v
     nlohmann::json j;
     try {
       if (!(fields >> query)) throw std::runtime_error(o.pairs_file + ":" + std::to_string(line_no) + ": expected two image paths");
-      const auto& fr = featuresOf(ref);
-      const auto& fq = featuresOf(query);
-      const auto result = estimator.estimate(fq, fr);
-      j = toJson(ref, query, result, fr.size(), fq.size());
+      const auto fr = featuresOf(ref);
+      const auto fq = featuresOf(query);
+      const auto result = estimator.estimate(*fq, *fr);
+      j = toJson(ref, query, result, fr->size(), fq->size());
     } catch (const std::exception& e) {
       ++failures;
       j = {{"ref", ref}, {"query", query}, {"flow", nullptr}, {"inliers", 0}, {"error", e.what()}};

@@ -1,0 +1,147 @@
+// ffi-map as users run it: help, exit codes and messages for good and bad input.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+#include <opencv2/imgcodecs.hpp>
+
+#include "run_command.hpp"
+#include "synthetic_images.hpp"
+#include "temp_dir.hpp"
+
+using ffi::test::runCommand;
+using ffi::test::TempDir;
+
+namespace {
+
+const std::string kFfiMap = FFI_MAP_EXE;
+const std::string kSample = FFI_SAMPLE_SESSION_EXE;
+
+class FfiMapCli : public ::testing::Test {
+ protected:
+  ffi::test::CommandResult run(const std::string& args) { return runCommand(kFfiMap + " " + args, dir_.path()); }
+  std::string path(const std::string& name) { return (dir_ / name).string(); }
+  std::string makeSession(const std::string& name, int frames = 30) {
+    const auto r = runCommand(kSample + " --frames " + std::to_string(frames) + " -o " + path(name), dir_.path());
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return path(name);
+  }
+  std::string makeMap(const std::string& name) {
+    const auto session = makeSession(name + ".ffisession");
+    const auto r = run("build " + session + " -o " + path(name) + " --features orb");
+    EXPECT_EQ(r.exit_code, 0) << r.err;
+    return path(name);
+  }
+  TempDir dir_;
+};
+
+}  // namespace
+
+TEST_F(FfiMapCli, EveryCommandHasHelp) {
+  for (const char* command : {"", "build", "inspect", "check", "match"}) {
+    const auto r = run(std::string(command) + " --help");
+    EXPECT_EQ(r.exit_code, 0) << command;
+    EXPECT_NE(r.out.find("Usage"), std::string::npos) << command;
+  }
+  EXPECT_EQ(run("").exit_code, 2);          // a subcommand is required
+  EXPECT_EQ(run("frobnicate").exit_code, 2);
+}
+
+TEST_F(FfiMapCli, BuildInspectCheckRoundTrip) {
+  const auto session = makeSession("teach.ffisession", 40);
+  auto r = run("build " + session + " -o " + path("route.ffimap") + " --features orb");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_NE(r.out.find("keyframes in 1 segment"), std::string::npos) << r.out;
+
+  r = run("inspect " + path("route.ffimap") + " --json --keyframes");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["kind"], "map");
+  EXPECT_EQ(j["features"]["backend"], "orb");
+  ASSERT_EQ(j["segments"].size(), 1u);
+  EXPECT_EQ(j["segments"][0]["name"], "teach");
+  EXPECT_EQ(j["segments"][0]["keyframe_table"].size(), j["keyframes"].get<std::size_t>());
+
+  r = run("inspect " + session);  // a session is described, with the hint to build it
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("40 frames"), std::string::npos) << r.out;
+
+  r = run("check " + path("route.ffimap"));
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  EXPECT_NE(r.out.find(": ok (map"), std::string::npos);
+}
+
+TEST_F(FfiMapCli, BadInputGivesExitCodesAndMessages) {
+  const auto map = makeMap("m.ffimap");
+  // A map given where a session is expected.
+  auto r = run("build " + map + " -o " + path("x.ffimap"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is an ffi-vtr map, not a session"), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(path("x.ffimap")));
+  // Missing files.
+  r = run("inspect " + path("nope.ffimap"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("no such file"), std::string::npos) << r.err;
+  EXPECT_EQ(run("check " + path("nope.ffimap")).exit_code, 2);
+  // A truncated map: check says so with exit 1, inspect refuses with exit 2.
+  std::filesystem::copy_file(map, path("cut.ffimap"));
+  std::filesystem::resize_file(path("cut.ffimap"), std::filesystem::file_size(map) / 2);
+  r = run("check " + path("cut.ffimap"));
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find("truncated"), std::string::npos) << r.out;
+  r = run("check --json " + path("cut.ffimap"));
+  EXPECT_FALSE(nlohmann::json::parse(r.out)["ok"].get<bool>());
+  r = run("inspect " + path("cut.ffimap"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("truncated"), std::string::npos) << r.err;
+  // Overwriting needs --force.
+  const auto session = makeSession("s.ffisession", 10);
+  r = run("build " + session + " -o " + map + " --features orb");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("refusing to overwrite"), std::string::npos) << r.err;
+  // A configuration with a typo.
+  std::ofstream(path("bad.yaml")) << "build:\n  keyframes:\n    min_inlier: 3\n";
+  r = run("build " + session + " -o " + path("y.ffimap") + " --config " + path("bad.yaml"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("unknown key(s): min_inlier"), std::string::npos) << r.err;
+  // XFeat asked for explicitly with a model that does not exist.
+  r = run("build " + session + " -o " + path("z.ffimap") + " --features xfeat --model " + path("none.onnx"));
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("XFeat model not found"), std::string::npos) << r.err;
+}
+
+TEST_F(FfiMapCli, MatchPrintsFlowAndDrawsAndReadsPairs) {
+  const cv::Mat scene = ffi::test::texturedScene({900, 520}, 3);
+  cv::imwrite(path("a.png"), ffi::test::window(scene, 100));
+  cv::imwrite(path("b.png"), ffi::test::window(scene, 120));
+  cv::imwrite(path("black.png"), cv::Mat::zeros(480, 640, CV_8UC1));
+  auto r = run("match " + path("a.png") + " " + path("b.png") + " --features orb --json --draw " + path("m.png"));
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(j["flow"].get<double>(), 20.0, 1.0);
+  EXPECT_GT(j["inliers"].get<int>(), 50);
+  EXPECT_FALSE(cv::imread(path("m.png")).empty());
+
+  std::ofstream(path("pairs.txt")) << path("a.png") << " " << path("b.png") << "\n"
+                                   << "# a comment\n\n"
+                                   << path("a.png") << " " << path("black.png") << "\n"
+                                   << path("a.png") << " " << path("missing.png") << "\n";
+  r = run("match --pairs " + path("pairs.txt") + " --json --features orb");
+  EXPECT_EQ(r.exit_code, 1);  // one pair failed
+  std::istringstream lines(r.out);
+  std::vector<nlohmann::json> rows;
+  for (std::string line; std::getline(lines, line);) rows.push_back(nlohmann::json::parse(line));
+  ASSERT_EQ(rows.size(), 3u);
+  EXPECT_NEAR(rows[0]["flow"].get<double>(), 20.0, 1.0);
+  EXPECT_TRUE(rows[1]["flow"].is_null());  // black image: no features, no flow, no error
+  EXPECT_EQ(rows[1]["inliers"], 0);
+  EXPECT_FALSE(rows[1].contains("error"));
+  EXPECT_TRUE(rows[2]["flow"].is_null());
+  EXPECT_NE(rows[2]["error"].get<std::string>().find("missing.png"), std::string::npos);
+
+  r = run("match " + path("a.png") + " " + path("missing.png") + " --features orb");
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("cannot read the image"), std::string::npos) << r.err;
+}
