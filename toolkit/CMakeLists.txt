@@ -19,6 +19,7 @@ add_executable(ffi-map
   src/build_command.cpp
   src/inspect_command.cpp
   src/check_command.cpp
+  src/config_command.cpp
   src/match_command.cpp
   src/match_drawing.cpp)
 target_link_libraries(ffi-map PRIVATE ffi::toolkit ffi::vision ffi::mapformat opencv_imgcodecs CLI11::CLI11

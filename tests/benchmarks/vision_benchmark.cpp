@@ -130,6 +130,21 @@ void RansacFundamental(benchmark::State& state) {
   state.counters["matches"] = static_cast<double>(m.matches.size());
 }
 
+// The same matches with 60 % of them replaced by random pairs: the inlier ratio of seasonal change.
+void RansacFundamental40PercentInliers(benchmark::State& state) {
+  const auto& m = realMatches();
+  std::vector<FeatureMatch> noisy = m.matches;
+  cv::RNG rng(7);
+  for (std::size_t i = 0; i < noisy.size(); ++i) {
+    if (i % 5 >= 2) noisy[i].reference = rng.uniform(0, static_cast<int>(m.r.size()));
+  }
+  VerifierConfig config;
+  std::size_t inliers = 0;
+  for (auto _ : state) inliers = verifyMatches(m.q.keypoints, m.r.keypoints, noisy, config).size();
+  state.counters["matches"] = static_cast<double>(noisy.size());
+  state.counters["inliers"] = static_cast<double>(inliers);
+}
+
 void RansacHomography(benchmark::State& state) {
   const auto& m = realMatches();
   VerifierConfig config;
@@ -154,6 +169,7 @@ BENCHMARK(OrbExtraction)->Unit(benchmark::kMillisecond);
 BENCHMARK(Matching1000x1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(MatchingOrb1000x1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(RansacFundamental)->Unit(benchmark::kMillisecond);
+BENCHMARK(RansacFundamental40PercentInliers)->Unit(benchmark::kMillisecond);
 BENCHMARK(RansacHomography)->Unit(benchmark::kMillisecond);
 BENCHMARK(FlowStatistics)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

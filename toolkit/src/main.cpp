@@ -9,6 +9,7 @@
 #include "ffi/version.hpp"
 #include "build_command.hpp"
 #include "check_command.hpp"
+#include "config_command.hpp"
 #include "inspect_command.hpp"
 #include "match_command.hpp"
 
@@ -22,6 +23,7 @@ int main(int argc, char** argv) {
   ffi::toolkit::addInspectCommand(app);
   ffi::toolkit::addCheckCommand(app);
   ffi::toolkit::addMatchCommand(app);
+  ffi::toolkit::addConfigCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -1,5 +1,7 @@
 #include "ffi/config/yaml_section.hpp"
 
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 
 namespace ffi::config {
@@ -24,6 +26,12 @@ void YamlSection::finish() const {
     if (!seen_.count(key)) unknown += (unknown.empty() ? "" : ", ") + key;
   }
   if (!unknown.empty()) throw ConfigError(where_ + ": unknown key(s): " + unknown + " (check the spelling in docs/configuration.md)");
+}
+
+std::string shortDecimal(double value) {
+  char text[32];
+  std::snprintf(text, sizeof text, "%.7g", value);
+  return text;
 }
 
 YAML::Node loadYamlFile(const std::string& path) {

@@ -25,6 +25,9 @@ std::vector<int> verifyMatches(const std::vector<cv::Point2f>& query_points, con
   }
   std::vector<uchar> mask;
   cv::Mat model;
+  // OpenCV's RANSAC draws from the thread's global RNG; reseeding makes the same input give the same
+  // inliers whatever ran before on this thread.
+  cv::theRNG() = cv::RNG(0x5eed5eedULL);
   try {
     if (config.model == GeometricModel::Fundamental) {
       model = cv::findFundamentalMat(r, q, cv::FM_RANSAC, config.ransac_threshold_px, config.confidence,

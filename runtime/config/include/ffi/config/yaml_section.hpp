@@ -68,6 +68,9 @@ class YamlSection {
 // Loads a YAML file; throws ConfigError naming the file on a missing file or a syntax error.
 YAML::Node loadYamlFile(const std::string& path);
 
+// A number as the short decimal people write (0.05, not 0.0500000007), for writing YAML.
+std::string shortDecimal(double value);
+
 // Reverse lookup for writing enums.
 template <class E>
 std::string enumName(E value, const std::map<std::string, E>& names) {
