@@ -51,6 +51,7 @@ install(FILES ${CMAKE_BINARY_DIR}/generated/include/ffi/version.hpp DESTINATION 
 
 add_subdirectory(mapformat)
 add_subdirectory(runtime)
+add_subdirectory(drivers)
 add_subdirectory(toolkit)
 add_subdirectory(samples)
 

@@ -48,3 +48,9 @@ ffi_add_gtest(toolkit_tests
 target_compile_definitions(toolkit_tests PRIVATE
   FFI_MAP_EXE="$<TARGET_FILE:ffi-map>" FFI_SAMPLE_SESSION_EXE="$<TARGET_FILE:ffi-sample-session>")
 add_dependencies(toolkit_tests ffi-map ffi-sample-session)
+
+ffi_add_gtest(drivers_tests
+  SOURCES drivers/carmen_log_test.cpp
+          drivers/camera_test.cpp
+          drivers/session_replay_test.cpp
+  LIBS ffi::drivers opencv_videoio opencv_imgproc)
