@@ -14,3 +14,4 @@ target_link_libraries(ffi_drivers PUBLIC ffi::mapformat opencv_core opencv_imgco
                       PRIVATE ffi_warnings)
 install(TARGETS ffi_drivers EXPORT ffi_vtrTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ffi DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+add_subdirectory(sim)

@@ -1,0 +1,31 @@
+#pragma once
+// Where a dynamic agent is at a given time: walking its waypoints at its speed, pausing at each
+// waypoint, looping or stopping at the last one, optionally starting only when the robot comes near.
+
+#include <optional>
+
+#include "ffi/sim/world.hpp"
+
+namespace ffi::sim {
+
+class AgentMotion {
+ public:
+  explicit AgentMotion(AgentSpec spec);
+  // Advances the agent to time t (s); `robot` is the robot's true position (for the start trigger).
+  void update(double t, Vec2 robot);
+  Vec2 position() const { return position_; }
+  double heading() const { return heading_; }
+  bool started() const { return start_time_.has_value(); }
+  const AgentSpec& spec() const { return spec_; }
+
+  // The pure function behind update(): position after walking for `elapsed` seconds since the start.
+  Vec2 positionAfter(double elapsed, double* heading = nullptr) const;
+
+ private:
+  AgentSpec spec_;
+  std::optional<double> start_time_;
+  Vec2 position_;
+  double heading_ = 0.0;
+};
+
+}  // namespace ffi::sim

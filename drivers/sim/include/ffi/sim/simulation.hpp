@@ -1,0 +1,60 @@
+#pragma once
+// The simulator as a driver: one world, one robot, simulated time. camera(), lidar(), base() and clock()
+// implement the same interfaces as real hardware; time advances when the runtime waits for a sensor or
+// sleeps, so a closed loop runs as fast as the computer allows and gives the same result every time
+// for the same seed.
+
+#include <memory>
+#include <optional>
+#include <random>
+
+#include "ffi/drivers/sensor_interfaces.hpp"
+#include "ffi/sim/agent_motion.hpp"
+#include "ffi/sim/base_simulator.hpp"
+#include "ffi/sim/camera_renderer.hpp"
+#include "ffi/sim/lidar_simulator.hpp"
+
+namespace ffi::sim {
+
+struct SimulationConfig {
+  unsigned seed = 1;              // noise, slip, dropouts
+  double physics_dt = 0.005;      // s
+  std::optional<Pose> start;      // overrides the world's start pose (e.g. a start offset)
+  std::optional<double> camera_stops_at_s;  // fault injection: the camera delivers nothing after this
+  std::optional<double> lidar_stops_at_s;
+};
+
+class Simulation {
+ public:
+  explicit Simulation(World world, SimulationConfig config = {});
+  ~Simulation();
+
+  drivers::Camera& camera();
+  drivers::Lidar& lidar();
+  drivers::Base& base();
+  drivers::Clock& clock();
+
+  void advanceTo(double t);  // seconds of simulated time
+  double time() const;
+  Pose truePose() const;
+  mapformat::GroundTruthPose groundTruth() const;
+  int collisions() const;
+  double distanceTravelled() const;
+  // Distance from the robot's footprint edge to the nearest surface (negative: overlapping).
+  double clearance() const;
+
+  const World& world() const;
+  const Scene& scene() const;
+  // Sensors at an arbitrary pose (for ffi-sim render and tests); agents where they are now.
+  cv::Mat renderAt(const Pose& robot_pose, bool effects = true) const;
+  mapformat::LaserScan scanAt(const Pose& robot_pose) const;
+  std::vector<AgentState> agentStates() const;
+
+  static Pose defaultStart(const World& world);
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace ffi::sim

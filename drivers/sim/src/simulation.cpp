@@ -1,0 +1,198 @@
+#include "ffi/sim/simulation.hpp"
+
+#include <cmath>
+
+#include "ffi/sim/geometry.hpp"
+
+namespace ffi::sim {
+
+using drivers::ReadStatus;
+
+namespace {
+mapformat::Nanoseconds toNs(double s) { return static_cast<mapformat::Nanoseconds>(std::llround(s * 1e9)); }
+}  // namespace
+
+struct Simulation::Impl {
+  Impl(World w, SimulationConfig c)
+      : world(std::move(w)), config(c), textures(world), scene(world, textures), renderer(world, textures),
+        lidar_sim(world.lidar), base_sim(world.robot, world.base, c.start.value_or(defaultStart(world)), c.seed),
+        rng(c.seed * 2654435761u + 1u), camera(*this), lidar(*this), base(*this), clock(*this) {
+    for (const AgentSpec& a : world.agents) agents.emplace_back(a);
+    updateAgents();
+  }
+
+  std::vector<AgentState> agentStates() const {
+    std::vector<AgentState> out;
+    for (const AgentMotion& a : agents) {
+      out.push_back({a.position(), a.heading(), a.spec().shape == "box", a.spec().radius, a.spec().height,
+                     textures.index(a.spec().texture)});
+    }
+    return out;
+  }
+
+  void updateAgents() {
+    if (agents.empty()) return;
+    const Pose p = base_sim.truePose();
+    for (AgentMotion& a : agents) a.update(base_sim.time(), {p.x, p.y});
+    scene.setAgents(agentStates());
+  }
+
+  double clearanceAt(const Pose& p) const {
+    double best = 1e9;
+    const Vec2 c{p.x, p.y};
+    for (const Surface& s : scene.surfaces()) {
+      const double d = s.circle ? norm(c - s.a) - s.radius : distanceToSegment(c, s.a, s.b);
+      best = std::min(best, d);
+    }
+    return best - world.robot.radius;
+  }
+
+  void advanceTo(double t) {
+    const double lidar_period = 1.0 / world.lidar.rate_hz;
+    while (base_sim.time() < t - 1e-12) {
+      const double dt = std::min(config.physics_dt, t - base_sim.time());
+      base_sim.step(dt, [this](const Pose& next) { return clearanceAt(next) < 0.0 && clearanceAt(next) < clearanceAt(base_sim.truePose()); });
+      updateAgents();
+      if (base_sim.time() + 1e-12 >= next_scan_t) {
+        if (!config.lidar_stops_at_s || base_sim.time() < *config.lidar_stops_at_s) {
+          pending_scan = scanAt(base_sim.truePose());
+          pending_scan->stamp_ns = toNs(base_sim.time());
+          pending_scan->id = ++scan_count;
+        }
+        next_scan_t += lidar_period;
+      }
+    }
+  }
+
+  CameraPose cameraPose(const Pose& p) const {
+    const CameraSpec& c = world.camera;
+    return {p.x + std::cos(p.theta) * c.mount_x - std::sin(p.theta) * c.mount_y,
+            p.y + std::sin(p.theta) * c.mount_x + std::cos(p.theta) * c.mount_y, c.mount_z, p.theta + c.mount_yaw};
+  }
+
+  cv::Mat renderAt(const Pose& p, bool effects, double omega, unsigned frame) const {
+    RenderEffects e;
+    if (effects) {
+      e.lighting = world.lighting;
+      e.noise_sigma = world.camera.noise_sigma;
+      e.noise_seed = config.seed * 7919u + frame;
+      if (world.camera.motion_blur) e.blur_px = std::abs(omega) * world.camera.exposure_s * world.camera.fx;
+    }
+    return renderer.render(scene, cameraPose(p), e);
+  }
+
+  mapformat::LaserScan scanAt(const Pose& p) const {
+    const LidarSpec& l = world.lidar;
+    const LidarPose pose{p.x + std::cos(p.theta) * l.mount_x - std::sin(p.theta) * l.mount_y,
+                         p.y + std::sin(p.theta) * l.mount_x + std::cos(p.theta) * l.mount_y, l.mount_z, p.theta};
+    return lidar_sim.scan(scene, pose, rng);
+  }
+
+  // ----------------------------------------------------------------------------------- driver adapters
+  struct SimCamera final : drivers::Camera {
+    explicit SimCamera(Impl& i) : impl(i) {}
+    ReadStatus read(drivers::TimedImage& frame, std::chrono::milliseconds timeout) override {
+      const double now = impl.base_sim.time();
+      const double limit = now + timeout.count() / 1000.0;
+      const double due = next_t;
+      const bool stopped = impl.config.camera_stops_at_s && due >= *impl.config.camera_stops_at_s;
+      if (stopped || due > limit) {
+        impl.advanceTo(limit);
+        return ReadStatus::Timeout;
+      }
+      impl.advanceTo(due);
+      next_t = due + 1.0 / impl.world.camera.rate_hz;
+      frame.stamp_ns = toNs(impl.base_sim.time());
+      frame.image = impl.renderAt(impl.base_sim.truePose(), true, impl.base_sim.trueTurnRate(), frames++);
+      return ReadStatus::Ok;
+    }
+    std::optional<mapformat::CameraIntrinsics> intrinsics() const override {
+      const CameraSpec& c = impl.world.camera;
+      return mapformat::CameraIntrinsics{c.width, c.height, c.fx, c.fy, c.cx, c.cy, {}};
+    }
+    std::string describe() const override { return "simulated camera in world '" + impl.world.name + "'"; }
+    Impl& impl;
+    double next_t = 0.0;
+    unsigned frames = 0;
+  };
+
+  struct SimLidar final : drivers::Lidar {
+    explicit SimLidar(Impl& i) : impl(i) {}
+    ReadStatus read(mapformat::LaserScan& scan, std::chrono::milliseconds timeout) override {
+      if (!impl.pending_scan) {
+        const double limit = impl.base_sim.time() + timeout.count() / 1000.0;
+        const double due = impl.next_scan_t;
+        impl.advanceTo(std::min(limit, due));
+        if (!impl.pending_scan) return ReadStatus::Timeout;
+      }
+      scan = std::move(*impl.pending_scan);
+      impl.pending_scan.reset();
+      return ReadStatus::Ok;
+    }
+    std::string describe() const override { return "simulated 2D LiDAR in world '" + impl.world.name + "'"; }
+    Impl& impl;
+  };
+
+  struct SimBase final : drivers::Base {
+    explicit SimBase(Impl& i) : impl(i) {}
+    void command(double v, double omega) override { impl.base_sim.command(impl.base_sim.time(), v, omega); }
+    std::optional<mapformat::OdometrySample> odometry() override { return impl.base_sim.odometry(); }
+    std::string describe() const override { return "simulated differential-drive base"; }
+    Impl& impl;
+  };
+
+  struct SimClock final : drivers::Clock {
+    explicit SimClock(Impl& i) : impl(i) {}
+    mapformat::Nanoseconds now() const override { return toNs(impl.base_sim.time()); }
+    void sleepUntil(mapformat::Nanoseconds t) override { impl.advanceTo(static_cast<double>(t) / 1e9); }
+    Impl& impl;
+  };
+
+  World world;
+  SimulationConfig config;
+  TextureBank textures;
+  Scene scene;
+  CameraRenderer renderer;
+  LidarSimulator lidar_sim;
+  BaseSimulator base_sim;
+  mutable std::mt19937 rng;
+  std::vector<AgentMotion> agents;
+  std::optional<mapformat::LaserScan> pending_scan;
+  double next_scan_t = 0.0;
+  std::int64_t scan_count = 0;
+  SimCamera camera;
+  SimLidar lidar;
+  SimBase base;
+  SimClock clock;
+};
+
+Simulation::Simulation(World world, SimulationConfig config) : impl_(std::make_unique<Impl>(std::move(world), config)) {}
+Simulation::~Simulation() = default;
+
+drivers::Camera& Simulation::camera() { return impl_->camera; }
+drivers::Lidar& Simulation::lidar() { return impl_->lidar; }
+drivers::Base& Simulation::base() { return impl_->base; }
+drivers::Clock& Simulation::clock() { return impl_->clock; }
+void Simulation::advanceTo(double t) { impl_->advanceTo(t); }
+double Simulation::time() const { return impl_->base_sim.time(); }
+Pose Simulation::truePose() const { return impl_->base_sim.truePose(); }
+mapformat::GroundTruthPose Simulation::groundTruth() const {
+  const Pose p = truePose();
+  return {0, toNs(time()), p.x, p.y, p.theta};
+}
+int Simulation::collisions() const { return impl_->base_sim.collisions(); }
+double Simulation::distanceTravelled() const { return impl_->base_sim.distanceTravelled(); }
+double Simulation::clearance() const { return impl_->clearanceAt(truePose()); }
+const World& Simulation::world() const { return impl_->world; }
+const Scene& Simulation::scene() const { return impl_->scene; }
+cv::Mat Simulation::renderAt(const Pose& p, bool effects) const { return impl_->renderAt(p, effects, 0.0, 0); }
+mapformat::LaserScan Simulation::scanAt(const Pose& p) const { return impl_->scanAt(p); }
+std::vector<AgentState> Simulation::agentStates() const { return impl_->agentStates(); }
+
+Pose Simulation::defaultStart(const World& world) {
+  if (world.robot.start) return {(*world.robot.start)[0], (*world.robot.start)[1], (*world.robot.start)[2]};
+  const Vec2 a = world.teach_path[0], b = world.teach_path[1];
+  return {a.x, a.y, std::atan2(b.y - a.y, b.x - a.x)};
+}
+
+}  // namespace ffi::sim
