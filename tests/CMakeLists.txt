@@ -54,3 +54,11 @@ ffi_add_gtest(drivers_tests
           drivers/camera_test.cpp
           drivers/session_replay_test.cpp
   LIBS ffi::drivers opencv_videoio opencv_imgproc)
+
+ffi_add_gtest(sim_tests
+  SOURCES sim/sim_geometry_test.cpp
+          sim/sim_dynamics_test.cpp
+          sim/world_loader_test.cpp
+  LIBS ffi::sim opencv_imgcodecs)
+target_compile_definitions(sim_tests PRIVATE FFI_SIM_EXE="$<TARGET_FILE:ffi-sim>")
+add_dependencies(sim_tests ffi-sim)

@@ -96,9 +96,13 @@ cv::Mat generateTexture(const TextureSpec& spec, int size) {
   else if (spec.kind == "stones") stones(t, rng, spec.colour);
   else t.setTo(cv::Scalar(spec.colour[0], spec.colour[1], spec.colour[2]));
   // Fine grain everywhere, so that no surface is perfectly flat.
-  cv::Mat grain(t.size(), CV_8UC3);
-  cv::randn(grain, cv::Scalar::all(0), cv::Scalar::all(spec.kind == "plain" ? 4 : 6));
-  t += grain;
+  // Seeded locally: the global RNG would make the texture depend on what ran before.
+  cv::Mat grain(t.size(), CV_16SC3), wide;
+  cv::RNG grain_rng(spec.seed * 104729u + 3u);
+  grain_rng.fill(grain, cv::RNG::NORMAL, 0, spec.kind == "plain" ? 4 : 6);
+  t.convertTo(wide, CV_16SC3);
+  wide += grain;
+  wide.convertTo(t, CV_8UC3);
   cv::GaussianBlur(t, t, cv::Size(3, 3), 0.6);
   return t;
 }

@@ -11,6 +11,12 @@ namespace ffi::sim {
 
 namespace {
 
+// root[key] when present, else an empty node (yaml-cpp throws on queries of a missing key's node).
+YAML::Node section(const YAML::Node& root, const std::string& key) {
+  if (root.IsMap() && root[key]) return root[key];
+  return YAML::Node();
+}
+
 class Reader {
  public:
   explicit Reader(std::string source) : source_(std::move(source)) {}
@@ -81,7 +87,7 @@ class Reader {
 };
 
 void readTextures(const Reader& r, const YAML::Node& node, World& w) {
-  if (!node) return;
+  if (!node || node.IsNull()) return;
   if (!node.IsMap()) r.fail("textures", "expected a map of texture names");
   static const std::set<std::string> kinds{"bricks", "posters", "foliage", "tiles", "stones", "plain", "file"};
   for (const auto& entry : node) {
@@ -169,7 +175,7 @@ void readGeometry(const Reader& r, const YAML::Node& root, World& w) {
 }
 
 void readAgents(const Reader& r, const YAML::Node& node, World& w) {
-  if (!node) return;
+  if (!node || node.IsNull()) return;
   for (std::size_t i = 0; i < node.size(); ++i) {
     const std::string field = "agents[" + std::to_string(i) + "]";
     const YAML::Node& n = node[i];
@@ -192,19 +198,19 @@ void readAgents(const Reader& r, const YAML::Node& node, World& w) {
 }
 
 void readRobotAndSensors(const Reader& r, const YAML::Node& root, World& w) {
-  const YAML::Node robot = root["robot"];
+  const YAML::Node robot = section(root, "robot");
   w.robot.radius = r.positive(robot, "radius", w.robot.radius, "robot");
   w.robot.max_speed = r.positive(robot, "max_speed", w.robot.max_speed, "robot");
   w.robot.max_turn_rate = r.positive(robot, "max_turn_rate", w.robot.max_turn_rate, "robot");
   w.robot.max_accel = r.positive(robot, "max_accel", w.robot.max_accel, "robot");
   w.robot.max_turn_accel = r.positive(robot, "max_turn_accel", w.robot.max_turn_accel, "robot");
-  if (robot && robot["start"]) {
+  if (robot.IsMap() && robot["start"]) {
     const YAML::Node s = robot["start"];
     if (!s.IsSequence() || s.size() != 3) r.fail("robot.start", "expected [x, y, theta_deg]");
     w.robot.start = cv::Vec3d(r.number(s[0], "robot.start[0]"), r.number(s[1], "robot.start[1]"),
                               r.number(s[2], "robot.start[2]") * M_PI / 180.0);
   }
-  const YAML::Node cam = root["camera"];
+  const YAML::Node cam = section(root, "camera");
   CameraSpec& c = w.camera;
   c.width = static_cast<int>(r.positive(cam, "width", c.width, "camera"));
   c.height = static_cast<int>(r.positive(cam, "height", c.height, "camera"));
@@ -215,14 +221,14 @@ void readRobotAndSensors(const Reader& r, const YAML::Node& root, World& w) {
   c.rate_hz = r.positive(cam, "rate_hz", c.rate_hz, "camera");
   c.noise_sigma = r.positive(cam, "noise_sigma", c.noise_sigma, "camera", true);
   c.exposure_s = r.positive(cam, "exposure_s", c.exposure_s, "camera", true);
-  if (cam && cam["motion_blur"]) c.motion_blur = cam["motion_blur"].as<bool>();
-  if (const YAML::Node m = cam ? cam["mount"] : YAML::Node()) {
+  if (cam.IsMap() && cam["motion_blur"]) c.motion_blur = cam["motion_blur"].as<bool>();
+  if (const YAML::Node m = section(cam, "mount")) {
     c.mount_x = r.number(m, "x", c.mount_x, "camera.mount");
     c.mount_y = r.number(m, "y", c.mount_y, "camera.mount");
     c.mount_z = r.positive(m, "z", c.mount_z, "camera.mount");
     c.mount_yaw = r.number(m, "yaw_deg", 0.0, "camera.mount") * M_PI / 180.0;
   }
-  const YAML::Node lid = root["lidar"];
+  const YAML::Node lid = section(root, "lidar");
   LidarSpec& l = w.lidar;
   l.beams = static_cast<int>(r.positive(lid, "beams", l.beams, "lidar"));
   l.fov = r.positive(lid, "fov_deg", l.fov * 180.0 / M_PI, "lidar") * M_PI / 180.0;
@@ -233,12 +239,12 @@ void readRobotAndSensors(const Reader& r, const YAML::Node& root, World& w) {
   l.noise_sigma = r.positive(lid, "noise_sigma", l.noise_sigma, "lidar", true);
   l.dropout = r.positive(lid, "dropout", l.dropout, "lidar", true);
   if (l.dropout > 1.0) r.fail("lidar.dropout", "is a probability, 0..1");
-  if (const YAML::Node m = lid ? lid["mount"] : YAML::Node()) {
+  if (const YAML::Node m = section(lid, "mount")) {
     l.mount_x = r.number(m, "x", l.mount_x, "lidar.mount");
     l.mount_y = r.number(m, "y", l.mount_y, "lidar.mount");
     l.mount_z = r.positive(m, "z", l.mount_z, "lidar.mount");
   }
-  const YAML::Node base = root["base"];
+  const YAML::Node base = section(root, "base");
   BaseSpec& b = w.base;
   b.latency_s = r.positive(base, "latency_s", b.latency_s, "base", true);
   b.command_timeout_s = r.positive(base, "command_timeout_s", b.command_timeout_s, "base");
@@ -249,7 +255,7 @@ void readRobotAndSensors(const Reader& r, const YAML::Node& root, World& w) {
 }
 
 void readLighting(const Reader& r, const YAML::Node& node, Lighting& l, const std::string& field) {
-  if (!node) return;
+  if (!node || node.IsNull()) return;
   l.gain = r.positive(node, "gain", l.gain, field);
   l.gamma = r.positive(node, "gamma", l.gamma, field);
 }
@@ -291,16 +297,16 @@ World parse(const YAML::Node& root, const std::string& source, const std::string
   w.file = file;
   w.name = r.text(root, "name", std::filesystem::path(source).stem().string());
   w.seed = static_cast<unsigned>(r.number(root, "seed", 1.0, "(top level)"));
-  readTextures(r, root["textures"], w);
+  readTextures(r, section(root, "textures"), w);
   if (const YAML::Node floor = root["floor"]) w.floor_texture = r.require(floor, "texture", "floor").as<std::string>();
   if (const YAML::Node ceiling = root["ceiling"]) {
     w.ceiling_texture = r.require(ceiling, "texture", "ceiling").as<std::string>();
     w.ceiling_height = r.positive(ceiling, "height", 2.8, "ceiling");
   }
   if (const YAML::Node sky = root["sky"]) w.sky_colour = r.colour(r.require(sky, "colour", "sky"), "sky.colour");
-  readLighting(r, root["lighting"], w.lighting, "lighting");
+  readLighting(r, section(root, "lighting"), w.lighting, "lighting");
   readGeometry(r, root, w);
-  readAgents(r, root["agents"], w);
+  readAgents(r, section(root, "agents"), w);
   w.teach_path = r.points(r.require(root, "teach_path", "(top level)"), "teach_path");
   readRobotAndSensors(r, root, w);
   if (!scenario.empty()) {
@@ -308,7 +314,7 @@ World parse(const YAML::Node& root, const std::string& source, const std::string
     if (!scenarios || !scenarios[scenario]) r.fail("scenarios", "no scenario named '" + scenario + "'");
     const YAML::Node s = scenarios[scenario];
     const std::string field = "scenarios." + scenario;
-    readLighting(r, s["lighting"], w.lighting, field + ".lighting");
+    readLighting(r, section(s, "lighting"), w.lighting, field + ".lighting");
     if (s["agents"] && !s["agents"].as<bool>()) w.agents.clear();
     if (s["camera_noise_sigma"]) w.camera.noise_sigma = r.positive(s, "camera_noise_sigma", 0.0, field, true);
     w.scenario = scenario;

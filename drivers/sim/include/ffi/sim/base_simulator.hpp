@@ -47,7 +47,7 @@ class BaseSimulator {
   double t_ = 0.0, v_ = 0.0, omega_ = 0.0, travelled_ = 0.0;
   Pose pose_, odom_;
   int collisions_ = 0;
-  bool in_collision_ = false;
+  double last_blocked_t_ = -1e9;
 };
 
 template <class Blocked>
@@ -55,12 +55,12 @@ void BaseSimulator::step(double dt, Blocked&& blocked) {
   Pose next = pose_;
   integrate(dt, next);
   if (blocked(next)) {
-    if (!in_collision_) ++collisions_;
-    in_collision_ = true;
+    // Pushing against an obstacle is one collision until the robot has been free of it for a second.
+    if (t_ - last_blocked_t_ > 1.0) ++collisions_;
+    last_blocked_t_ = t_;
     v_ = 0.0;
     omega_ = 0.0;
   } else {
-    in_collision_ = false;
     pose_ = next;
   }
   t_ += dt;

@@ -1,0 +1,144 @@
+// Malformed world files give a clear error naming the field; every sample world loads and renders.
+
+#include <gtest/gtest.h>
+
+#include <opencv2/imgcodecs.hpp>
+
+#include "ffi/sim/scripted_operator.hpp"
+#include "ffi/sim/simulation.hpp"
+#include "ffi/sim/world_loader.hpp"
+#include "run_command.hpp"
+#include "temp_dir.hpp"
+
+using namespace ffi::sim;
+
+namespace {
+
+const std::string kTextures = "textures: {grey: {kind: plain}}\n";
+const std::string kWall = "walls: [{from: [0, 2], to: [10, 2], height: 2, texture: grey}]\n";
+const std::string kPath = "teach_path: [[0, 0], [5, 0]]\n";
+
+void expectWorldError(const std::string& yaml, const std::string& words) {
+  try {
+    loadWorldFromString(yaml, "bad.yaml");
+    ADD_FAILURE() << "accepted:\n" << yaml;
+  } catch (const WorldError& e) {
+    EXPECT_NE(std::string(e.what()).find("bad.yaml: "), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find(words), std::string::npos) << e.what();
+  }
+}
+
+std::vector<std::string> sampleWorlds() {
+  std::vector<std::string> names;
+  for (const auto& entry : std::filesystem::directory_iterator(std::string(FFI_SOURCE_DIR) + "/samples/worlds")) {
+    if (entry.path().extension() == ".yaml") names.push_back(entry.path().string());
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+}  // namespace
+
+TEST(WorldLoader, MalformedFilesNameTheField) {
+  expectWorldError(kTextures + kWall, "teach_path: missing");
+  expectWorldError(kTextures + "walls: [{from: [0, 2], height: 2, texture: grey}]\n" + kPath, "walls[0].to: missing");
+  expectWorldError(kTextures + "walls: [{from: [0, 2], to: [1, 2], texture: marble}]\n" + kPath,
+                   "walls[0].texture: unknown texture 'marble' (defined: grey)");
+  expectWorldError(kTextures + kPath, "walls: the plan is empty");
+  expectWorldError(kTextures + "walls: [{from: [2, -1], to: [2, 1], texture: grey}]\n" + kPath,
+                   "teach_path[0]: the path from this waypoint to the next crosses walls[0]");
+  expectWorldError(kTextures + kWall + "pillars: [{centre: [3, 0], radius: 0.5, texture: grey}]\n" + kPath,
+                   "runs through pillars[0]");
+  expectWorldError(kTextures + "walls: [{from: [0, 2], to: [1, 2], height: -2, texture: grey}]\n" + kPath,
+                   "walls[0].height: must be > 0");
+  expectWorldError(kTextures + kWall + "boxes: [{centre: [1, 5], size: [1, -1], texture: grey}]\n" + kPath,
+                   "boxes[0].size: must be > 0");
+  expectWorldError(kTextures + kWall + kPath + "lidar: {range_min: 5, range_max: 2}\n", "lidar.range_max");
+  expectWorldError(kTextures + kWall + kPath + "camera: {fx: abc}\n", "camera.fx: expected a number");
+  expectWorldError("textures: {grey: {kind: velvet}}\n" + kWall + kPath, "textures.grey.kind: unknown texture kind 'velvet'");
+  expectWorldError(kTextures + kWall + kPath + "agents: [{texture: grey}]\n", "agents[0].waypoints: missing");
+  expectWorldError("- just\n- a list\n", "expected a map");
+  EXPECT_THROW(loadWorld("/nonexistent/world.yaml"), WorldError);
+  EXPECT_THROW(loadWorldFromString(kTextures + kWall + kPath, "w.yaml", "no-such-scenario"), WorldError);
+}
+
+TEST(WorldLoader, TextureFileThatCannotBeReadIsAnError) {
+  ffi::test::TempDir dir;
+  const auto file = dir / "w.yaml";
+  std::ofstream(file) << "textures: {photo: {file: missing.png}}\nwalls: [{from: [0, 2], to: [9, 2], texture: photo}]\n" << kPath;
+  try {
+    Simulation sim(loadWorld(file));
+    ADD_FAILURE() << "loaded a missing texture file";
+  } catch (const WorldError& e) {
+    EXPECT_NE(std::string(e.what()).find("missing.png"), std::string::npos) << e.what();
+  }
+  cv::imwrite((dir / "present.png").string(), cv::Mat(64, 64, CV_8UC3, cv::Scalar(10, 200, 30)));
+  std::ofstream(file) << "textures: {photo: {file: present.png}}\nwalls: [{from: [0, 2], to: [9, 2], texture: photo}]\n" << kPath;
+  EXPECT_NO_THROW(Simulation(loadWorld(file)));
+}
+
+TEST(SampleWorlds, EveryWorldAndScenarioLoadsAndRenders) {
+  const auto worlds = sampleWorlds();
+  ASSERT_GE(worlds.size(), 3u);
+  ffi::test::TempDir dir;
+  for (const auto& file : worlds) {
+    std::vector<std::string> scenarios = worldScenarios(file);
+    scenarios.insert(scenarios.begin(), "");
+    for (const auto& scenario : scenarios) {
+      const auto out = dir / (std::filesystem::path(file).stem().string() + "-" + scenario);
+      const auto r = ffi::test::runCommand(std::string(FFI_SIM_EXE) + " render " + file + " -o " + out.string() +
+                                               (scenario.empty() ? "" : " --scenario " + scenario), dir.path());
+      EXPECT_EQ(r.exit_code, 0) << file << " " << scenario << ": " << r.err;
+      for (const char* picture : {"topdown.png", "camera.png", "lidar.png"}) {
+        const cv::Mat image = cv::imread((out / picture).string());
+        EXPECT_FALSE(image.empty()) << file << " " << scenario << " " << picture;
+      }
+    }
+  }
+}
+
+TEST(SampleWorlds, RoutesHaveTheLengthsOfThePaper) {
+  const auto length = [](const World& w) {
+    double l = 0.0;
+    for (std::size_t i = 1; i < w.teach_path.size(); ++i) {
+      l += std::hypot(w.teach_path[i].x - w.teach_path[i - 1].x, w.teach_path[i].y - w.teach_path[i - 1].y);
+    }
+    return l;
+  };
+  const std::string dir = std::string(FFI_SOURCE_DIR) + "/samples/worlds/";
+  const double office = length(loadWorld(dir + "office.yaml"));
+  EXPECT_GT(office, 25.0);
+  EXPECT_LT(office, 35.0);
+  for (const char* outdoor : {"campus_path1.yaml", "campus_path2.yaml"}) {
+    const World w = loadWorld(dir + outdoor, "dynamic");
+    EXPECT_GE(length(w), 80.0) << outdoor;
+    EXPECT_LE(length(w), 150.0) << outdoor;
+    EXPECT_FALSE(w.agents.empty()) << outdoor;
+    EXPECT_TRUE(loadWorld(dir + outdoor, "static").agents.empty()) << outdoor;
+  }
+}
+
+TEST(ScriptedOperator, DrivesTheOfficeTeachPathWithoutCollision) {
+  const World world = loadWorld(std::string(FFI_SOURCE_DIR) + "/samples/worlds/office.yaml", "static");
+  Simulation sim(world);
+  ScriptedOperator op(world.teach_path);
+  double max_deviation = 0.0;
+  bool done = false;
+  for (int step = 0; step < 20 * 200 && !done; ++step) {  // 200 s at 20 Hz
+    const auto cmd = op.next(sim.truePose());
+    done = cmd.done;
+    sim.base().command(cmd.v, cmd.omega);
+    sim.advanceTo(sim.time() + 0.05);
+    double d = 1e9;
+    for (std::size_t i = 0; i + 1 < world.teach_path.size(); ++i) {
+      d = std::min(d, distanceToSegment({sim.truePose().x, sim.truePose().y}, world.teach_path[i], world.teach_path[i + 1]));
+    }
+    max_deviation = std::max(max_deviation, d);
+  }
+  EXPECT_TRUE(done);
+  EXPECT_EQ(sim.collisions(), 0);
+  const Vec2 end = world.teach_path.back();
+  EXPECT_LT(std::hypot(sim.truePose().x - end.x, sim.truePose().y - end.y), 0.2);
+  EXPECT_LT(max_deviation, 0.4);
+  std::printf("[ info ] office teach drive: %.1f s simulated, max deviation %.2f m\n", sim.time(), max_deviation);
+}
