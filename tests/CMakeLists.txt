@@ -62,3 +62,9 @@ ffi_add_gtest(sim_tests
   LIBS ffi::sim opencv_imgcodecs)
 target_compile_definitions(sim_tests PRIVATE FFI_SIM_EXE="$<TARGET_FILE:ffi-sim>")
 add_dependencies(sim_tests ffi-sim)
+
+if(FFI_BUILD_BENCHMARKS)
+  add_executable(sim_benchmark benchmarks/sim_benchmark.cpp)
+  target_link_libraries(sim_benchmark PRIVATE ffi::sim benchmark::benchmark ffi_warnings)
+  target_compile_definitions(sim_benchmark PRIVATE FFI_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
+endif()

@@ -125,13 +125,19 @@ cv::Mat CameraRenderer::render(const Scene& scene, const CameraPose& pose, const
     cv::LUT(image, lut, image);
   }
   if (effects.noise_sigma > 0.0) {
-    cv::Mat noise(image.size(), CV_16SC3);
-    cv::RNG rng(effects.noise_seed);
-    rng.fill(noise, cv::RNG::NORMAL, 0, effects.noise_sigma);
-    cv::Mat wide;
-    image.convertTo(wide, CV_16SC3);
-    wide += noise;
-    wide.convertTo(image, CV_8UC3);
+    // Drawing 900 000 Gaussian numbers per frame would cost more than rendering: frames take a window of
+    // a larger noise field drawn once, at an offset that depends on the frame's seed.
+    if (noise_field_.empty() || noise_sigma_ != effects.noise_sigma) {
+      noise_field_.create(image.rows + kNoiseMargin, image.cols + kNoiseMargin, CV_16SC3);
+      cv::RNG rng(0x6e6f697365ULL);
+      rng.fill(noise_field_, cv::RNG::NORMAL, 0, effects.noise_sigma);
+      noise_sigma_ = effects.noise_sigma;
+    }
+    const unsigned h = effects.noise_seed * 2654435761u;
+    const cv::Rect window(static_cast<int>(h % kNoiseMargin), static_cast<int>((h >> 16) % kNoiseMargin), image.cols, image.rows);
+    cv::Mat noisy;
+    cv::add(image, noise_field_(window), noisy, cv::noArray(), CV_8U);
+    image = noisy;
   }
   return image;
 }

@@ -76,6 +76,11 @@ struct Simulation::Impl {
       e.lighting = world.lighting;
       e.noise_sigma = world.camera.noise_sigma;
       e.noise_seed = config.seed * 7919u + frame;
+      if (world.camera.exposure_jitter > 0.0) {
+        // Deterministic per frame: a hash of the seed and the frame number in [-1, 1).
+        const double u = static_cast<double>((e.noise_seed * 2246822519u) >> 8) / static_cast<double>(1u << 24) * 2.0 - 1.0;
+        e.lighting.gain *= 1.0 + world.camera.exposure_jitter * u;
+      }
       if (world.camera.motion_blur) e.blur_px = std::abs(omega) * world.camera.exposure_s * world.camera.fx;
     }
     return renderer.render(scene, cameraPose(p), e);

@@ -221,6 +221,7 @@ void readRobotAndSensors(const Reader& r, const YAML::Node& root, World& w) {
   c.rate_hz = r.positive(cam, "rate_hz", c.rate_hz, "camera");
   c.noise_sigma = r.positive(cam, "noise_sigma", c.noise_sigma, "camera", true);
   c.exposure_s = r.positive(cam, "exposure_s", c.exposure_s, "camera", true);
+  c.exposure_jitter = r.positive(cam, "exposure_jitter", c.exposure_jitter, "camera", true);
   if (cam.IsMap() && cam["motion_blur"]) c.motion_blur = cam["motion_blur"].as<bool>();
   if (const YAML::Node m = section(cam, "mount")) {
     c.mount_x = r.number(m, "x", c.mount_x, "camera.mount");

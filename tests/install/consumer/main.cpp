@@ -2,6 +2,7 @@
 #include <cstdio>
 
 #include "ffi/mapformat/map_store.hpp"
+#include "ffi/sim/world_loader.hpp"
 #include "ffi/toolkit/keyframe_selector.hpp"
 #include "ffi/version.hpp"
 #include "ffi/vision/orb_extractor.hpp"
@@ -19,7 +20,9 @@ int main(int argc, char** argv) {
   cv::randu(image, 0, 255);
   const auto features = ffi::vision::OrbExtractor().detectAndCompute(image);
   const ffi::toolkit::KeyframeSelector selector;
+  const auto world = ffi::sim::loadWorldFromString(
+      "textures: {g: {kind: plain}}\nwalls: [{from: [0, 2], to: [5, 2], texture: g}]\nteach_path: [[0, 0], [3, 0]]\n");
   std::printf("consumer linked ffi-vtr %s: map has %zu segment(s); ORB found %zu features; min_inliers %d\n",
               ffi::kSoftwareVersion, map.segments().size(), features.size(), selector.config().min_inliers);
-  return map.segments().size() == 1 && !features.empty() ? 0 : 1;
+  return map.segments().size() == 1 && !features.empty() && world.walls.size() == 1 ? 0 : 1;
 }

@@ -35,6 +35,9 @@ class CameraRenderer {
   const TextureBank& textures_;
   int floor_texture_ = -1, ceiling_texture_ = -1;
   std::vector<double> column_offset_;  // ray angle offset of each column (rad, left positive)
+  static constexpr unsigned kNoiseMargin = 97;
+  mutable cv::Mat noise_field_;        // CV_16SC3 Gaussian noise, (H + margin) x (W + margin)
+  mutable double noise_sigma_ = 0.0;
 };
 
 }  // namespace ffi::sim

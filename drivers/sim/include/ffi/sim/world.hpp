@@ -69,6 +69,7 @@ struct CameraSpec {
   double rate_hz = 15.0;
   double noise_sigma = 2.0;       // grey levels of Gaussian pixel noise
   double exposure_s = 0.02;       // motion blur: how long the shutter is open
+  double exposure_jitter = 0.0;   // auto-exposure flicker: each frame's gain varies by up to +- this fraction
   bool motion_blur = true;
 };
 
