@@ -3,7 +3,9 @@
 add_library(ffi_toolkit
   src/build/keyframe_selector.cpp
   src/build/map_build_config.cpp
-  src/build/map_builder.cpp)
+  src/build/map_builder.cpp
+  src/edit/map_editor.cpp
+  src/diff/map_diff.cpp)
 add_library(ffi::toolkit ALIAS ffi_toolkit)
 set_target_properties(ffi_toolkit PROPERTIES EXPORT_NAME toolkit)
 target_include_directories(ffi_toolkit PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
@@ -20,6 +22,8 @@ add_executable(ffi-map
   src/inspect_command.cpp
   src/check_command.cpp
   src/config_command.cpp
+  src/edit_command.cpp
+  src/diff_command.cpp
   src/match_command.cpp
   src/match_drawing.cpp)
 target_link_libraries(ffi-map PRIVATE ffi::toolkit ffi::vision ffi::mapformat opencv_imgcodecs CLI11::CLI11

@@ -10,6 +10,8 @@
 #include "build_command.hpp"
 #include "check_command.hpp"
 #include "config_command.hpp"
+#include "diff_command.hpp"
+#include "edit_command.hpp"
 #include "inspect_command.hpp"
 #include "match_command.hpp"
 
@@ -22,6 +24,9 @@ int main(int argc, char** argv) {
   ffi::toolkit::addBuildCommand(app);
   ffi::toolkit::addInspectCommand(app);
   ffi::toolkit::addCheckCommand(app);
+  ffi::toolkit::addEditCommand(app);
+  ffi::toolkit::addStitchCommand(app);
+  ffi::toolkit::addDiffCommand(app);
   ffi::toolkit::addMatchCommand(app);
   ffi::toolkit::addConfigCommand(app);
   try {
