@@ -16,6 +16,7 @@ packages=(
   libyaml-cpp-dev        # configuration files
   nlohmann-json3-dev     # --json output, telemetry
   libspdlog-dev libfmt-dev
+  chromium               # headless browser: the test that renders ffi-map's HTML report
 )
 
 missing=()

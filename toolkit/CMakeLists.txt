@@ -5,13 +5,15 @@ add_library(ffi_toolkit
   src/build/map_build_config.cpp
   src/build/map_builder.cpp
   src/edit/map_editor.cpp
-  src/diff/map_diff.cpp)
+  src/diff/map_diff.cpp
+  src/plot/line_chart.cpp
+  src/review/map_review.cpp)
 add_library(ffi::toolkit ALIAS ffi_toolkit)
 set_target_properties(ffi_toolkit PROPERTIES EXPORT_NAME toolkit)
 target_include_directories(ffi_toolkit PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
                                               $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ffi_toolkit PUBLIC ffi::vision ffi::mapformat
-                      PRIVATE opencv_imgcodecs nlohmann_json::nlohmann_json ffi_warnings)
+                      PRIVATE opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json ffi_warnings)
 install(TARGETS ffi_toolkit EXPORT ffi_vtrTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
 install(DIRECTORY include/ffi DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
 
@@ -24,6 +26,8 @@ add_executable(ffi-map
   src/config_command.cpp
   src/edit_command.cpp
   src/diff_command.cpp
+  src/report_command.cpp
+  src/html_report.cpp
   src/match_command.cpp
   src/match_drawing.cpp)
 target_link_libraries(ffi-map PRIVATE ffi::toolkit ffi::vision ffi::mapformat opencv_imgcodecs CLI11::CLI11

@@ -9,13 +9,16 @@
 #include "ffi/mapformat/file_kind.hpp"
 #include "ffi/mapformat/map_store.hpp"
 #include "ffi/mapformat/session_store.hpp"
+#include "ffi/toolkit/map_review.hpp"
+
+#include <opencv2/imgcodecs.hpp>
 
 namespace ffi::toolkit {
 
 namespace {
 
 struct InspectOptions {
-  std::string file;
+  std::string file, plot;
   bool keyframes = false, json = false;
 };
 
@@ -145,7 +148,11 @@ int runInspect(const InspectOptions& o) {
   const auto probe = mapformat::probeFile(o.file);
   nlohmann::json j;
   if (probe.kind == mapformat::FileKind::Map) {
-    j = describeMap(mapformat::MapStore::open(o.file), o.keyframes);
+    const auto map = mapformat::MapStore::open(o.file);
+    j = describeMap(map, o.keyframes);
+    if (!o.plot.empty()) {
+      if (!cv::imwrite(o.plot, drawMapOverview(map))) throw CommandFailure(kExitError, o.plot + ": cannot write the plot");
+    }
   } else {
     j = describeSession(mapformat::SessionReader(o.file));
   }
@@ -170,6 +177,7 @@ void addInspectCommand(CLI::App& app) {
   cmd->add_option("file", o->file, "map (.ffimap) or session (.ffisession)")->required();
   cmd->add_flag("--keyframes", o->keyframes, "list every keyframe with its pose and the flow to the next one");
   cmd->add_flag("--json", o->json, "print JSON (with --keyframes: the per-keyframe tables too)");
+  cmd->add_option("--plot", o->plot, "write a PNG: flow and inliers per keyframe of each segment, keyframe positions from above");
   cmd->callback([o] { runInspect(*o); });
 }
 

@@ -14,6 +14,7 @@
 #include "edit_command.hpp"
 #include "inspect_command.hpp"
 #include "match_command.hpp"
+#include "report_command.hpp"
 
 int main(int argc, char** argv) {
   // Our own messages say what went wrong; OpenCV's warnings on stderr would only repeat it.
@@ -23,6 +24,7 @@ int main(int argc, char** argv) {
   app.require_subcommand(1);
   ffi::toolkit::addBuildCommand(app);
   ffi::toolkit::addInspectCommand(app);
+  ffi::toolkit::addReportCommand(app);
   ffi::toolkit::addCheckCommand(app);
   ffi::toolkit::addEditCommand(app);
   ffi::toolkit::addStitchCommand(app);

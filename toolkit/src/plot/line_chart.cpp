@@ -1,0 +1,101 @@
+#include "line_chart.hpp"
+
+#include <opencv2/imgproc.hpp>
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace ffi::toolkit {
+
+namespace {
+
+struct Range {
+  double lo = 0.0, hi = 1.0;
+  void include(double v) {
+    if (!std::isfinite(v)) return;
+    lo = std::min(lo, v);
+    hi = std::max(hi, v);
+  }
+};
+
+// Rounds the range outwards to a "nice" step and returns the step.
+double niceTicks(Range& r) {
+  if (r.hi - r.lo < 1e-9) r.hi = r.lo + 1.0;
+  const double raw = (r.hi - r.lo) / 5.0;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  const double step = raw / mag < 1.5 ? mag : raw / mag < 3.5 ? 2 * mag : raw / mag < 7.5 ? 5 * mag : 10 * mag;
+  r.lo = std::floor(r.lo / step) * step;
+  r.hi = std::ceil(r.hi / step) * step;
+  return step;
+}
+
+std::string label(double v) {
+  char text[32];
+  std::snprintf(text, sizeof text, std::abs(v) >= 100 || v == std::round(v) ? "%.0f" : "%.1f", v);
+  return text;
+}
+
+}  // namespace
+
+cv::Mat drawLineChart(const ChartSpec& spec, cv::Size size) {
+  cv::Mat img(size, CV_8UC3, cv::Scalar(255, 255, 255));
+  const cv::Rect plot(70, 60, size.width - 140, size.height - 110);
+  Range xr{1e18, -1e18}, yl{1e18, -1e18}, yr{1e18, -1e18};
+  bool has_right = false;
+  for (const auto& s : spec.series) {
+    for (double x : s.x) xr.include(x);
+    for (double y : s.y) (s.right_axis ? yr : yl).include(y);
+    has_right = has_right || s.right_axis;
+  }
+  for (double h : spec.horizontal_lines) yl.include(h);
+  if (xr.lo > xr.hi) xr = {0, 1};
+  if (yl.lo > yl.hi) yl = {0, 1};
+  if (yr.lo > yr.hi) yr = {0, 1};
+  const double xs = niceTicks(xr), ys = niceTicks(yl), ys2 = has_right ? niceTicks(yr) : 1.0;
+  const auto px = [&](double x) { return plot.x + static_cast<int>((x - xr.lo) / (xr.hi - xr.lo) * plot.width); };
+  const auto py = [&](double y, const Range& r) { return plot.y + plot.height - static_cast<int>((y - r.lo) / (r.hi - r.lo) * plot.height); };
+  const cv::Scalar grid(235, 235, 235), ink(60, 60, 60);
+  for (double x = xr.lo; x <= xr.hi + 1e-9; x += xs) {
+    cv::line(img, {px(x), plot.y}, {px(x), plot.y + plot.height}, grid);
+    cv::putText(img, label(x), {px(x) - 10, plot.y + plot.height + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
+  }
+  for (double y = yl.lo; y <= yl.hi + 1e-9; y += ys) {
+    cv::line(img, {plot.x, py(y, yl)}, {plot.x + plot.width, py(y, yl)}, grid);
+    cv::putText(img, label(y), {8, py(y, yl) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
+  }
+  if (has_right) {
+    for (double y = yr.lo; y <= yr.hi + 1e-9; y += ys2) {
+      cv::putText(img, label(y), {plot.x + plot.width + 8, py(y, yr) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
+    }
+  }
+  for (double h : spec.horizontal_lines) cv::line(img, {plot.x, py(h, yl)}, {plot.x + plot.width, py(h, yl)}, cv::Scalar(150, 150, 150), 1);
+  cv::rectangle(img, plot, ink, 1);
+  for (const auto& s : spec.series) {
+    const Range& r = s.right_axis ? yr : yl;
+    for (std::size_t i = 0; i < s.x.size() && i < s.y.size(); ++i) {
+      if (!std::isfinite(s.y[i])) continue;
+      const cv::Point p(px(s.x[i]), py(s.y[i], r));
+      if (s.points) {
+        cv::circle(img, p, 3, s.colour, cv::FILLED, cv::LINE_AA);
+      } else if (i > 0 && std::isfinite(s.y[i - 1])) {
+        cv::line(img, {px(s.x[i - 1]), py(s.y[i - 1], r)}, p, s.colour, 2, cv::LINE_AA);
+      }
+    }
+  }
+  cv::putText(img, spec.title, {plot.x, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.6, ink, 1, cv::LINE_AA);
+  cv::putText(img, spec.x_label, {plot.x + plot.width / 2 - 40, size.height - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1, cv::LINE_AA);
+  cv::putText(img, spec.y_label, {8, plot.y - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1, cv::LINE_AA);
+  if (has_right) cv::putText(img, spec.y2_label, {plot.x + plot.width - 60, plot.y - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1, cv::LINE_AA);
+  int lx = plot.x + plot.width - 10;
+  for (auto it = spec.series.rbegin(); it != spec.series.rend(); ++it) {
+    int baseline = 0;
+    const cv::Size t = cv::getTextSize(it->label, cv::FONT_HERSHEY_SIMPLEX, 0.45, 1, &baseline);
+    lx -= t.width + 30;
+    cv::line(img, {lx, 38}, {lx + 18, 38}, it->colour, 3);
+    cv::putText(img, it->label, {lx + 22, 43}, cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1, cv::LINE_AA);
+  }
+  return img;
+}
+
+}  // namespace ffi::toolkit
