@@ -8,7 +8,8 @@ function(ffi_add_gtest target)
   target_link_libraries(${target} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main ffi_warnings)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${target} PRIVATE
-    FFI_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FFI_SHARED_DIR_DEFAULT="${FFI_SHARED_DIR}")
+    FFI_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FFI_SHARED_DIR_DEFAULT="${FFI_SHARED_DIR}"
+    FFI_TEST_FIXTURE_DIR="${CMAKE_BINARY_DIR}/test-fixtures")
   gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
 endfunction()
 
@@ -70,3 +71,7 @@ if(FFI_BUILD_BENCHMARKS)
   target_link_libraries(sim_benchmark PRIVATE ffi::sim benchmark::benchmark ffi_warnings)
   target_compile_definitions(sim_benchmark PRIVATE FFI_SOURCE_DIR="${CMAKE_SOURCE_DIR}")
 endif()
+
+ffi_add_gtest(repeat_tests
+  SOURCES repeat/repeat_components_test.cpp
+  LIBS ffi::repeat ffi::vision)

@@ -7,6 +7,7 @@ add_library(ffi_toolkit
   src/edit/map_editor.cpp
   src/diff/map_diff.cpp
   src/plot/line_chart.cpp
+  src/plot/telemetry_plot.cpp
   src/review/map_review.cpp)
 add_library(ffi::toolkit ALIAS ffi_toolkit)
 set_target_properties(ffi_toolkit PROPERTIES EXPORT_NAME toolkit)

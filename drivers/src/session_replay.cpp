@@ -87,6 +87,13 @@ struct SessionReplay::Impl {
     Impl& impl;
   };
 
+  struct ReplayTime final : Clock {
+    explicit ReplayTime(Impl& i) : impl(i) {}
+    Nanoseconds now() const override { return impl.replay_time; }
+    void sleepUntil(Nanoseconds) override {}
+    Impl& impl;
+  };
+
   mapformat::SessionReader reader;
   ReplayConfig config;
   std::shared_ptr<Clock> clock;
@@ -101,6 +108,7 @@ struct SessionReplay::Impl {
   ReplayCamera camera;
   ReplayLidar lidar;
   ReplayBase base;
+  ReplayTime replay_clock{*this};
 };
 
 SessionReplay::SessionReplay(const std::filesystem::path& session, ReplayConfig config, std::shared_ptr<Clock> clock)
@@ -109,6 +117,7 @@ SessionReplay::~SessionReplay() = default;
 Camera& SessionReplay::camera() { return impl_->camera; }
 Lidar& SessionReplay::lidar() { return impl_->lidar; }
 Base& SessionReplay::base() { return impl_->base; }
+Clock& SessionReplay::clock() { return impl_->replay_clock; }
 std::optional<mapformat::CameraIntrinsics> SessionReplay::intrinsics() const { return impl_->reader.info().camera; }
 Nanoseconds SessionReplay::replayTime() const { return impl_->replay_time; }
 std::int64_t SessionReplay::commandsIgnored() const { return impl_->ignored; }

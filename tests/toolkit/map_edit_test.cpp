@@ -14,6 +14,7 @@
 #include "ffi/toolkit/map_diff.hpp"
 #include "ffi/toolkit/map_editor.hpp"
 #include "run_command.hpp"
+#include "shared_fixture.hpp"
 #include "sim_session.hpp"
 #include "temp_dir.hpp"
 
@@ -27,14 +28,15 @@ namespace {
 class MapEditing : public ::testing::Test {
  protected:
   static void SetUpTestSuite() {
-    dir_ = new ffi::test::TempDir();
-    const std::string world = std::string(FFI_SOURCE_DIR) + "/samples/worlds/office.yaml";
-    // The teach path split in the middle of a straight, where a real operator would stop and go on.
-    ffi::test::recordSimSession({world, "static", {{1.5, 1.5}, {15.5, 1.5}, {15.5, 5.0}}}, *dir_ / "a.ffisession");
-    ffi::test::recordSimSession({world, "static", {{15.5, 5.0}, {15.5, 7.5}, {8.0, 7.5}, {8.0, 10.5}}}, *dir_ / "b.ffisession");
-    MapBuildConfig config;
-    config.vision.backend = ffi::vision::Backend::Orb;
-    MapBuilder(config).build({*dir_ / "a.ffisession", *dir_ / "b.ffisession"}, *dir_ / "office.ffimap", false);
+    dir_ = new std::filesystem::path(ffi::test::sharedFixture("office-two-segments", [](const std::filesystem::path& d) {
+      const std::string world = std::string(FFI_SOURCE_DIR) + "/samples/worlds/office.yaml";
+      // The teach path split in the middle of a straight, where a real operator would stop and go on.
+      ffi::test::recordSimSession({world, "static", {{1.5, 1.5}, {15.5, 1.5}, {15.5, 5.0}}}, d / "a.ffisession");
+      ffi::test::recordSimSession({world, "static", {{15.5, 5.0}, {15.5, 7.5}, {8.0, 7.5}, {8.0, 10.5}}}, d / "b.ffisession");
+      MapBuildConfig config;
+      config.vision.backend = ffi::vision::Backend::Orb;
+      MapBuilder(config).build({d / "a.ffisession", d / "b.ffisession"}, d / "office.ffimap", false);
+    }));
   }
   static void TearDownTestSuite() {
     delete dir_;
@@ -48,10 +50,10 @@ class MapEditing : public ::testing::Test {
   }
   ffi::test::CommandResult ffiMap(const std::string& args) { return ffi::test::runCommand(std::string(FFI_MAP_EXE) + " " + args, scratch_.path()); }
 
-  static ffi::test::TempDir* dir_;
+  static std::filesystem::path* dir_;  // the shared fixture folder (read only)
   ffi::test::TempDir scratch_;
 };
-ffi::test::TempDir* MapEditing::dir_ = nullptr;
+std::filesystem::path* MapEditing::dir_ = nullptr;
 
 std::vector<KeyframeHeader> headersOf(const MapStore& map, const std::string& segment) {
   return map.keyframeHeaders(map.segment(segment)->id);

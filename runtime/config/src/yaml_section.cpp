@@ -6,16 +6,18 @@
 
 namespace ffi::config {
 
-YamlSection::YamlSection(YAML::Node node, std::string where) : node_(std::move(node)), where_(std::move(where)) {
-  if (node_.IsDefined() && !node_.IsNull() && !node_.IsMap()) {
+YamlSection::YamlSection(YAML::Node node, std::string where) : where_(std::move(where)) {
+  // A missing key's node (yaml-cpp's "zombie") throws on every query: treat it as an empty section.
+  node_ = node.IsDefined() ? node : YAML::Node();
+  if (!node_.IsNull() && !node_.IsMap()) {
     throw ConfigError(where_ + ": expected a mapping of keys to values");
   }
 }
 
 YamlSection YamlSection::child(const std::string& key) {
   seen_.insert(key);
-  const YAML::Node sub = node_[key];
-  return YamlSection(sub.IsDefined() ? sub : YAML::Node(), where_ + "." + key);
+  if (!node_.IsMap() || !node_[key]) return YamlSection(YAML::Node(), where_ + "." + key);
+  return YamlSection(node_[key], where_ + "." + key);
 }
 
 void YamlSection::finish() const {

@@ -1,4 +1,4 @@
-#include "line_chart.hpp"
+#include "ffi/toolkit/line_chart.hpp"
 
 #include <opencv2/imgproc.hpp>
 

@@ -8,7 +8,7 @@
 #include <map>
 #include <set>
 
-#include "../plot/line_chart.hpp"
+#include "ffi/toolkit/line_chart.hpp"
 
 namespace ffi::toolkit {
 

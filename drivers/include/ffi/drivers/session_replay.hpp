@@ -24,6 +24,8 @@ class SessionReplay {
   Camera& camera();
   Lidar& lidar();
   Base& base();
+  // The replay's time: the newest stamp delivered (what timeouts are measured against in shadow mode).
+  Clock& clock();
   std::optional<mapformat::CameraIntrinsics> intrinsics() const;
   // The newest stamp delivered by the camera or the LiDAR so far.
   Nanoseconds replayTime() const;

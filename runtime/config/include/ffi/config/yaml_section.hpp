@@ -26,8 +26,9 @@ class YamlSection {
   template <class T>
   YamlSection& read(const std::string& key, T& value) {
     seen_.insert(key);
+    if (!node_.IsMap() || !node_[key]) return *this;
     const YAML::Node child = node_[key];
-    if (!child.IsDefined() || child.IsNull()) return *this;
+    if (child.IsNull()) return *this;
     try {
       value = child.as<T>();
     } catch (const YAML::Exception&) {
@@ -40,7 +41,7 @@ class YamlSection {
   template <class E>
   YamlSection& readEnum(const std::string& key, E& value, const std::map<std::string, E>& names) {
     std::string text;
-    const bool present = node_[key].IsDefined() && !node_[key].IsNull();
+    const bool present = node_.IsMap() && node_[key] && !node_[key].IsNull();
     read(key, text);
     if (!present) return *this;
     const auto it = names.find(text);

@@ -1,0 +1,58 @@
+#pragma once
+// Keyframe tracking (DESIGN.md section 8, step 2): the along-route position s (in keyframes) is the
+// state of a one-dimensional Kalman filter, predicted from odometry travel and corrected by matching the
+// live image with K_l and K_{l+1}; the one with more inliers becomes the tracked keyframe. When the
+// inliers fall below a threshold, local loop detection matches a window of keyframes around l (never the
+// whole map); when that keeps failing the tracker is lost (the robot must stop) and keeps searching with
+// a widening window until it finds the route again.
+
+#include <optional>
+#include <vector>
+
+#include "ffi/repeat/route_keyframes.hpp"
+#include "ffi/vision/flow_estimator.hpp"
+
+namespace ffi::repeat {
+
+struct TrackingConfig {
+  int min_inliers = 30;            // fewer verified matches with K_l and K_{l+1}: local loop detection
+  int search_window = 4;           // local loop detection: keyframes on each side of l
+  int lost_after_frames = 10;      // consecutive failed frames before the tracker is lost
+  double process_noise = 0.3;      // Kalman: keyframes^2 per keyframe of odometry travel
+  double measurement_noise = 0.25; // Kalman: keyframes^2 of a match with 100 inliers (scales 100 / inliers)
+};
+
+enum class TrackingState { Tracking, Searching, Lost };
+const char* toString(TrackingState state);
+
+struct TrackingResult {
+  TrackingState state = TrackingState::Tracking;
+  std::size_t tracked = 0;                    // index of the tracked keyframe
+  double position = 0.0;                      // filtered along-route position (keyframes)
+  double variance = 0.0;
+  std::vector<std::optional<double>> flows;   // f(I_t | K_{l+n}), n = 0, 1 (l before the update)
+  std::vector<int> inliers;                   // per matched keyframe
+  std::vector<std::size_t> matched;           // which keyframes were matched this frame
+  std::optional<vision::PairFlow> tracked_flow;  // the match with the tracked keyframe
+  bool relocalised = false;
+};
+
+class KeyframeTracker {
+ public:
+  KeyframeTracker(RouteKeyframes& route, vision::FlowEstimatorConfig estimator, TrackingConfig config = {},
+                  double start_position = 0.0);
+  // `travelled_m`: odometry distance since the previous frame.
+  TrackingResult update(const vision::ImageFeatures& live, double travelled_m);
+  double position() const { return s_; }
+
+ private:
+  vision::PairFlow matchKeyframe(const vision::ImageFeatures& live, std::size_t index);
+
+  RouteKeyframes& route_;
+  vision::FlowEstimator estimator_;
+  TrackingConfig config_;
+  double s_, p_ = 1.0;
+  int failures_ = 0;
+};
+
+}  // namespace ffi::repeat

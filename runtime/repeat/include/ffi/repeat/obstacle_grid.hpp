@@ -1,0 +1,37 @@
+#pragma once
+// The LiDAR scan as a local occupancy grid in the robot frame (DESIGN.md section 8, step 5): the scan
+// becomes a PCL point cloud, PCL filters it (crop box, removal of hits on the robot itself, voxel grid,
+// statistical outlier removal), the points are rasterised and inflated by the robot radius plus a margin.
+
+#include <opencv2/core.hpp>
+
+#include "ffi/mapformat/session_records.hpp"
+
+namespace ffi::repeat {
+
+struct ObstacleGridConfig {
+  double size_m = 8.0;            // grid side, centred on the robot
+  double cell_m = 0.05;           // cell size
+  double max_range_m = 6.0;       // crop: points further away are ignored
+  double self_radius_m = 0.35;    // hits closer than this are the robot itself
+  double voxel_m = 0.05;          // voxel-grid leaf size
+  int outlier_neighbours = 6;     // statistical outlier removal: neighbours considered
+  double outlier_stddev = 2.0;    // ... and the allowed spread (standard deviations)
+  double robot_radius_m = 0.3;    // inflation = robot radius + margin
+  double safety_margin_m = 0.1;
+  double lidar_x_m = 0.0, lidar_y_m = 0.0;  // sensor position in the robot frame
+};
+
+struct ObstacleGrid {
+  cv::Mat occupied;  // CV_8U, 255 = a filtered LiDAR point in the cell
+  cv::Mat inflated;  // CV_8U, 255 = within robot radius + margin of an occupied cell
+  double cell_m = 0.05;
+  int points_in = 0, points_kept = 0;  // before and after filtering
+  // Robot-frame metres -> cell (x forward is up in the image, y left is left).
+  cv::Point toCell(double x, double y) const;
+  bool blocked(double x, double y) const;  // inflated; outside the grid counts as free
+};
+
+ObstacleGrid buildObstacleGrid(const mapformat::LaserScan& scan, const ObstacleGridConfig& config);
+
+}  // namespace ffi::repeat

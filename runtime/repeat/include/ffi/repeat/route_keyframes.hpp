@@ -1,0 +1,38 @@
+#pragma once
+// The keyframes of one route in driving order (across segments and junctions), with their features read
+// from the map on demand and kept in a small cache around the tracked position: a long map is never in
+// memory whole.
+
+#include <list>
+#include <string>
+#include <vector>
+
+#include "ffi/mapformat/map_store.hpp"
+#include "ffi/vision/image_features.hpp"
+
+namespace ffi::repeat {
+
+class RouteKeyframes {
+ public:
+  // `route`: a route name; empty: the map's only route, or its only segment. Throws std::runtime_error
+  // with the choices when that is ambiguous or the route is unknown.
+  RouteKeyframes(const mapformat::MapStore& map, const std::string& route, std::size_t cache_size = 24);
+
+  std::size_t size() const { return headers_.size(); }
+  const mapformat::KeyframeHeader& header(std::size_t i) const { return headers_[i]; }
+  const vision::ImageFeatures& features(std::size_t i);  // loads on demand
+  // Odometry distance from keyframe i to i + 1 (m), at least min_spacing.
+  double spacing(std::size_t i) const;
+  const std::string& name() const { return name_; }
+  std::int64_t featureLoads() const { return loads_; }
+
+ private:
+  const mapformat::MapStore& map_;
+  std::string name_;
+  std::vector<mapformat::KeyframeHeader> headers_;
+  std::size_t cache_size_;
+  std::list<std::pair<std::size_t, vision::ImageFeatures>> cache_;  // most recent first
+  std::int64_t loads_ = 0;
+};
+
+}  // namespace ffi::repeat

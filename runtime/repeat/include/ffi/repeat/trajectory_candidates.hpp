@@ -1,0 +1,45 @@
+#pragma once
+// Trajectory candidates (DESIGN.md section 8, step 6): fixed (v, omega) commands sampled once from the
+// kinematic model, each with the points it sweeps over a short horizon in the robot frame. Candidates
+// whose points fall on inflated obstacle cells are removed; the rest are scored against the goal
+// direction with the paper's S = 1 - sqrt(sqrt(0.005 * theta_a)), theta_a = |theta_g - theta_p| in
+// degrees (theta_p: direction of the candidate's end point). No free candidate: stop.
+
+#include <optional>
+#include <vector>
+
+#include "ffi/repeat/obstacle_grid.hpp"
+
+namespace ffi::repeat {
+
+struct CandidateConfig {
+  double speed = 0.4;            // m/s of the fast set
+  double slow_speed = 0.1;       // m/s of the slow set; sets in between are spread evenly
+  int speed_levels = 3;          // number of speed sets from speed down to slow_speed
+  double max_turn_rate = 0.8;    // rad/s
+  int turn_samples = 21;         // omega values from -max to +max
+  double horizon_s = 2.0;        // how far ahead a candidate is checked
+  double step_s = 0.1;           // sampling of the swept points
+  double min_turn_radius_m = 0.0;  // candidates turning tighter are not generated (0: any)
+};
+
+struct Candidate {
+  double v = 0.0, omega = 0.0;
+  std::vector<std::array<double, 2>> points;  // swept positions (robot frame)
+  double end_direction_deg = 0.0;              // theta_p
+};
+
+struct CandidateChoice {
+  std::optional<Candidate> best;  // empty: no free candidate
+  double score = 0.0;
+  int free = 0, total = 0;
+};
+
+std::vector<Candidate> sampleCandidates(const CandidateConfig& config);
+double candidateScore(double goal_direction_deg, double end_direction_deg);  // the paper's S
+// The best free candidate at `speed` (m/s), falling back to slower sets when every candidate at that speed
+// is blocked.
+CandidateChoice chooseCandidate(const std::vector<Candidate>& candidates, const ObstacleGrid& grid, double goal_direction_deg,
+                                double speed);
+
+}  // namespace ffi::repeat

@@ -1,0 +1,88 @@
+#include "ffi/repeat/obstacle_grid.hpp"
+
+#include <opencv2/imgproc.hpp>
+#include <pcl/filters/crop_box.h>
+#include <pcl/filters/statistical_outlier_removal.h>
+#include <pcl/filters/voxel_grid.h>
+#include <pcl/point_cloud.h>
+#include <pcl/point_types.h>
+
+#include <cmath>
+
+namespace ffi::repeat {
+
+cv::Point ObstacleGrid::toCell(double x, double y) const {
+  const int half = occupied.rows / 2;
+  return {half - static_cast<int>(std::floor(y / cell_m)), half - static_cast<int>(std::floor(x / cell_m))};
+}
+
+bool ObstacleGrid::blocked(double x, double y) const {
+  const cv::Point c = toCell(x, y);
+  if (c.x < 0 || c.y < 0 || c.x >= inflated.cols || c.y >= inflated.rows) return false;
+  return inflated.at<uchar>(c) != 0;
+}
+
+ObstacleGrid buildObstacleGrid(const mapformat::LaserScan& scan, const ObstacleGridConfig& config) {
+  ObstacleGrid grid;
+  grid.cell_m = config.cell_m;
+  const int cells = static_cast<int>(std::lround(config.size_m / config.cell_m)) | 1;
+  grid.occupied = cv::Mat::zeros(cells, cells, CV_8U);
+
+  auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    const float r = scan.ranges[i];
+    if (!std::isfinite(r) || r < scan.range_min || r > scan.range_max) continue;  // NaN, inf, out of range
+    const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(config.lidar_x_m + r * std::cos(a)),
+                                   static_cast<float>(config.lidar_y_m + r * std::sin(a)), 0.f));
+  }
+  grid.points_in = static_cast<int>(cloud->size());
+  if (cloud->empty()) {
+    grid.inflated = grid.occupied.clone();
+    return grid;
+  }
+  // Crop to the working range.
+  pcl::CropBox<pcl::PointXYZ> crop;
+  const auto range = static_cast<float>(std::min(config.max_range_m, config.size_m / 2.0));
+  crop.setMin(Eigen::Vector4f(-range, -range, -1.f, 1.f));
+  crop.setMax(Eigen::Vector4f(range, range, 1.f, 1.f));
+  crop.setInputCloud(cloud);
+  auto cropped = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  crop.filter(*cropped);
+  // Hits on the robot itself (bumpers, mast, cables) are within the footprint.
+  crop.setInputCloud(cropped);
+  const auto self = static_cast<float>(config.self_radius_m);
+  crop.setMin(Eigen::Vector4f(-self, -self, -1.f, 1.f));
+  crop.setMax(Eigen::Vector4f(self, self, 1.f, 1.f));
+  crop.setNegative(true);
+  auto outside = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  crop.filter(*outside);
+  // Thin out, then drop isolated returns (dust, rain, a stray beam).
+  auto thinned = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  if (!outside->empty()) {
+    pcl::VoxelGrid<pcl::PointXYZ> voxel;
+    voxel.setInputCloud(outside);
+    voxel.setLeafSize(static_cast<float>(config.voxel_m), static_cast<float>(config.voxel_m), 1.f);
+    voxel.filter(*thinned);
+  }
+  pcl::PointCloud<pcl::PointXYZ> kept;
+  if (static_cast<int>(thinned->size()) > config.outlier_neighbours) {
+    pcl::StatisticalOutlierRemoval<pcl::PointXYZ> sor;
+    sor.setInputCloud(thinned);
+    sor.setMeanK(config.outlier_neighbours);
+    sor.setStddevMulThresh(config.outlier_stddev);
+    sor.filter(kept);
+  } else {
+    kept = *thinned;
+  }
+  grid.points_kept = static_cast<int>(kept.size());
+  for (const auto& p : kept) {
+    const cv::Point c = grid.toCell(p.x, p.y);
+    if (c.x >= 0 && c.y >= 0 && c.x < cells && c.y < cells) grid.occupied.at<uchar>(c) = 255;
+  }
+  const int r = static_cast<int>(std::ceil((config.robot_radius_m + config.safety_margin_m) / config.cell_m));
+  cv::dilate(grid.occupied, grid.inflated, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
+  return grid;
+}
+
+}  // namespace ffi::repeat

@@ -1,0 +1,67 @@
+#include "ffi/repeat/route_keyframes.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "ffi/vision/feature_set_codec.hpp"
+
+namespace ffi::repeat {
+
+RouteKeyframes::RouteKeyframes(const mapformat::MapStore& map, const std::string& route, std::size_t cache_size)
+    : map_(map), cache_size_(std::max<std::size_t>(cache_size, 4)) {
+  const auto routes = map.routes();
+  const auto segments = map.segments();
+  std::optional<mapformat::Route> chosen;
+  if (!route.empty()) {
+    chosen = map.route(route);
+    if (!chosen) {
+      std::string names;
+      for (const auto& r : routes) names += (names.empty() ? "" : ", ") + r.name;
+      throw std::runtime_error(map.path().string() + ": no route named '" + route + "' (routes: " + (names.empty() ? "none" : names) + ")");
+    }
+  } else if (routes.size() == 1) {
+    chosen = routes.front();
+  } else if (routes.empty() && segments.size() == 1) {
+    chosen = mapformat::Route{0, segments.front().name, {{segments.front().id, std::nullopt, std::nullopt}}};
+  } else {
+    throw std::runtime_error(map.path().string() + ": the map has " + std::to_string(routes.size()) + " routes and " +
+                             std::to_string(segments.size()) + " segments; choose one with --route (stitch segments with ffi-map stitch)");
+  }
+  name_ = chosen->name;
+  for (const auto& span : chosen->spans) {
+    for (const auto& h : map.keyframeHeaders(span.segment_id)) {
+      if (span.first_seq && h.seq < *span.first_seq) continue;
+      if (span.last_seq && h.seq > *span.last_seq) continue;
+      headers_.push_back(h);
+    }
+  }
+  if (headers_.empty()) throw std::runtime_error(map.path().string() + ": route '" + name_ + "' has no keyframes");
+}
+
+const vision::ImageFeatures& RouteKeyframes::features(std::size_t i) {
+  for (auto it = cache_.begin(); it != cache_.end(); ++it) {
+    if (it->first == i) {
+      cache_.splice(cache_.begin(), cache_, it);
+      return cache_.front().second;
+    }
+  }
+  const auto& h = headers_.at(i);
+  cache_.emplace_front(i, vision::fromFeatureSet(map_.loadFeatures(h.id), {h.image_width, h.image_height}));
+  ++loads_;
+  if (cache_.size() > cache_size_) cache_.pop_back();
+  return cache_.front().second;
+}
+
+double RouteKeyframes::spacing(std::size_t i) const {
+  if (i + 1 >= headers_.size()) return 0.3;
+  const auto& a = headers_[i].odom;
+  const auto& b = headers_[i + 1].odom;
+  // Across a junction the two segments' odometry frames differ: fall back to a typical spacing.
+  // A radian of turn counts as 0.5 m, as in the repeat loop's travel (turn-on-the-spot keyframes).
+  const double d = headers_[i].segment_id == headers_[i + 1].segment_id
+                       ? std::hypot(b.x - a.x, b.y - a.y) + 0.5 * std::abs(std::remainder(b.theta - a.theta, 2.0 * M_PI))
+                       : 0.3;
+  return std::max(d, 0.05);
+}
+
+}  // namespace ffi::repeat

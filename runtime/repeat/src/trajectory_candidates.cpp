@@ -1,0 +1,79 @@
+#include "ffi/repeat/trajectory_candidates.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <functional>
+
+namespace ffi::repeat {
+
+std::vector<Candidate> sampleCandidates(const CandidateConfig& c) {
+  std::vector<Candidate> out;
+  std::vector<double> speeds;
+  for (int k = 0; k < std::max(1, c.speed_levels); ++k) {
+    speeds.push_back(c.speed_levels > 1 ? c.speed - (c.speed - c.slow_speed) * k / (c.speed_levels - 1) : c.speed);
+  }
+  for (double v : speeds) {
+    for (int i = 0; i < c.turn_samples; ++i) {
+      const double omega = c.turn_samples > 1 ? -c.max_turn_rate + 2.0 * c.max_turn_rate * i / (c.turn_samples - 1) : 0.0;
+      if (c.min_turn_radius_m > 0.0 && std::abs(omega) > 1e-9 && v / std::abs(omega) < c.min_turn_radius_m) continue;
+      Candidate cand;
+      cand.v = v;
+      cand.omega = omega;
+      double x = 0.0, y = 0.0, th = 0.0;
+      for (double t = c.step_s; t <= c.horizon_s + 1e-9; t += c.step_s) {
+        x += v * c.step_s * std::cos(th + 0.5 * omega * c.step_s);
+        y += v * c.step_s * std::sin(th + 0.5 * omega * c.step_s);
+        th += omega * c.step_s;
+        cand.points.push_back({x, y});
+      }
+      cand.end_direction_deg = std::atan2(y, x) * 180.0 / M_PI;
+      out.push_back(std::move(cand));
+    }
+  }
+  return out;
+}
+
+double candidateScore(double goal_direction_deg, double end_direction_deg) {
+  const double theta_a = std::abs(goal_direction_deg - end_direction_deg);
+  return 1.0 - std::sqrt(std::sqrt(0.005 * theta_a));
+}
+
+CandidateChoice chooseCandidate(const std::vector<Candidate>& candidates, const ObstacleGrid& grid, double goal_direction_deg,
+                                double speed) {
+  CandidateChoice choice;
+  choice.total = static_cast<int>(candidates.size());
+  // Best free candidate per speed set.
+  std::vector<double> speeds;
+  for (const Candidate& c : candidates) {
+    if (std::find(speeds.begin(), speeds.end(), c.v) == speeds.end()) speeds.push_back(c.v);
+  }
+  std::sort(speeds.begin(), speeds.end(), std::greater<>());
+  std::vector<std::optional<std::pair<double, const Candidate*>>> best(speeds.size());
+  for (const Candidate& c : candidates) {
+    bool free = true;
+    for (const auto& p : c.points) {
+      if (grid.blocked(p[0], p[1])) {
+        free = false;
+        break;
+      }
+    }
+    if (!free) continue;
+    ++choice.free;
+    const auto level = static_cast<std::size_t>(std::find(speeds.begin(), speeds.end(), c.v) - speeds.begin());
+    const double s = candidateScore(goal_direction_deg, c.end_direction_deg);
+    if (!best[level] || s > best[level]->first) best[level] = std::pair{s, &c};
+  }
+  // The fastest set not faster than `speed`, then slower ones.
+  std::size_t start = 0;
+  while (start + 1 < speeds.size() && speeds[start] > speed + 1e-9) ++start;
+  for (std::size_t level = start; level < speeds.size(); ++level) {
+    if (best[level]) {
+      choice.best = *best[level]->second;
+      choice.score = best[level]->first;
+      break;
+    }
+  }
+  return choice;
+}
+
+}  // namespace ffi::repeat

@@ -1,0 +1,100 @@
+// ffi-teach: record a teach session from a driver.
+//   ffi-teach --world WORLD [--scenario S] -o teach.ffisession     the simulator; its scripted operator drives
+//   ffi-teach --camera SOURCE -o teach.ffisession                  a camera (device, video, image folder)
+#include <CLI/CLI.hpp>
+#include <opencv2/core/utils/logger.hpp>
+
+#include <csignal>
+#include <iostream>
+#include <memory>
+
+#include "ffi/drivers/opencv_camera.hpp"
+#include "ffi/mapformat/errors.hpp"
+#include "ffi/sim/scripted_operator.hpp"
+#include "ffi/sim/simulation.hpp"
+#include "ffi/sim/world_loader.hpp"
+#include "ffi/teach/teach_recorder.hpp"
+#include "ffi/vision/orb_extractor.hpp"
+
+namespace {
+std::atomic<bool> g_stop{false};
+void onSignal(int) { g_stop = true; }
+}  // namespace
+
+int main(int argc, char** argv) {
+  cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+  CLI::App app{"ffi-teach: record a teach session (camera, LiDAR, odometry, commands) into a .ffisession file"};
+  std::string world_file, scenario, camera_source, output = "teach.ffisession";
+  unsigned seed = 1;
+  double rate = 0.0;
+  bool force = false;
+  ffi::teach::TeachConfig config;
+  app.add_option("--world", world_file, "simulator world (YAML): the scripted operator drives its teach path")->check(CLI::ExistingFile);
+  app.add_option("--scenario", scenario, "scenario of the world");
+  app.add_option("--seed", seed, "simulator seed")->capture_default_str();
+  app.add_option("--camera", camera_source, "camera: device index, /dev/videoN, video file or image folder");
+  app.add_option("--camera-rate", rate, "override the simulated camera rate (Hz)");
+  app.add_option("-o,--output", output, "session file to write")->capture_default_str();
+  app.add_option("--encoding", config.encoding, "frame encoding: png or jpeg")->check(CLI::IsMember({"png", "jpeg"}))->capture_default_str();
+  app.add_option("--max-duration", config.max_duration_s, "stop after this many seconds")->capture_default_str();
+  app.add_flag("--force", force, "replace an existing session file");
+  CLI11_PARSE(app, argc, argv);
+  if (world_file.empty() == camera_source.empty()) {
+    std::cerr << "ffi-teach: give either --world (simulator) or --camera SOURCE\n";
+    return 2;
+  }
+  std::signal(SIGINT, onSignal);
+  std::signal(SIGTERM, onSignal);
+  try {
+    ffi::mapformat::SessionInfo info;
+    ffi::mapformat::SessionWriterOptions options;
+    options.overwrite = force;
+    ffi::vision::OrbExtractor checker;  // only counts features for the warnings
+    ffi::teach::TeachStatus status;
+    const auto print = [](const ffi::teach::TeachStatus& s) {
+      std::cerr << "\rteach: " << s.frames << " frames, " << s.scans << " scans, " << static_cast<int>(s.distance_m * 10) / 10.0
+                << " m, " << s.last_features << " features/frame, " << s.warnings << " warnings "
+                << (s.last_warning.empty() ? "" : "(" + s.last_warning + ")") << "          " << std::flush;
+    };
+    if (!world_file.empty()) {
+      auto world = ffi::sim::loadWorld(world_file, scenario);
+      if (rate > 0) world.camera.rate_hz = rate;
+      ffi::sim::SimulationConfig sim_config;
+      sim_config.seed = seed;
+      ffi::sim::Simulation sim(world, sim_config);
+      info.driver = "sim";
+      info.robot = "simulated robot in " + world.name + (scenario.empty() ? "" : " / " + scenario);
+      info.camera = sim.camera().intrinsics();
+      info.robot_footprint_json = "{\"radius\": " + std::to_string(world.robot.radius) + "}";
+      info.config_yaml = "world: " + world_file + "\nscenario: " + scenario + "\nseed: " + std::to_string(seed) + "\n";
+      ffi::mapformat::SessionWriter writer(output, info, options);
+      ffi::sim::ScriptedOperator op(world.teach_path);
+      ffi::teach::TeachRecorder recorder(writer, sim.camera(), &sim.lidar(), &sim.base(), sim.clock(), &checker, config);
+      status = recorder.run(
+          [&]() -> std::optional<ffi::teach::OperatorInput> {
+            const auto cmd = op.next(sim.truePose());
+            if (cmd.done) return std::nullopt;
+            return ffi::teach::OperatorInput{cmd.v, cmd.omega, "scripted"};
+          },
+          [&] { return std::optional(sim.groundTruth()); }, &g_stop, print);
+    } else {
+      ffi::drivers::OpenCvCameraConfig camera_config;
+      camera_config.source = camera_source;
+      auto camera = ffi::drivers::openCamera(camera_config, std::make_shared<ffi::drivers::WallClock>());
+      ffi::drivers::WallClock clock;
+      info.driver = "opencv";
+      info.robot = camera->describe();
+      ffi::mapformat::SessionWriter writer(output, info, options);
+      ffi::teach::TeachRecorder recorder(writer, *camera, nullptr, nullptr, clock, &checker, config);
+      status = recorder.run({}, {}, &g_stop, print);
+    }
+    std::cerr << "\n";
+    std::cout << "recorded " << output << ": " << status.frames << " frames, " << status.scans << " scans, " << status.odometry
+              << " odometry samples, " << status.distance_m << " m, " << status.duration_s << " s, " << status.warnings
+              << " warning(s)" << (g_stop ? " (interrupted, everything up to now is saved)" : "") << "\n";
+  } catch (const std::exception& e) {
+    std::cerr << "\nffi-teach: " << e.what() << "\n";
+    return 2;
+  }
+  return 0;
+}

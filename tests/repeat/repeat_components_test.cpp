@@ -1,0 +1,177 @@
+// The repeat runtime's pure parts on hand-made input: movement probability, obstacle grid (PCL),
+// trajectory candidates and the paper's score, keyframe tracking on a synthetic route.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "ffi/repeat/keyframe_tracker.hpp"
+#include "ffi/repeat/motion_probability.hpp"
+#include "ffi/repeat/obstacle_grid.hpp"
+#include "ffi/repeat/repeat_config.hpp"
+#include "ffi/repeat/trajectory_candidates.hpp"
+#include "ffi/vision/feature_set_codec.hpp"
+#include "ffi/vision/orb_extractor.hpp"
+#include "fixtures.hpp"
+#include "synthetic_images.hpp"
+#include "temp_dir.hpp"
+
+using namespace ffi::repeat;
+
+TEST(MotionProbability, PaperFormulaWithSigma20AndWindowWeights) {
+  // One flow of 0: certainly straight.
+  auto d = motionProbability({0.0, 0.0}, 640);
+  EXPECT_NEAR(d.probability[0], 1.0, 1e-12);
+  EXPECT_EQ(d.event, MotionEvent::Straight);
+  // f0 = 20 px (one sigma), f1 = 40 px: hand computation of the normalised sums.
+  d = motionProbability({20.0, 40.0}, 640);
+  const double w1 = std::exp(-1.0 / 8.0), g0 = std::exp(-0.5), g1 = std::exp(-2.0);
+  const double p0 = g0 + w1 * g1, p1 = (1 - g0) + w1 * (1 - g1);
+  EXPECT_NEAR(d.probability[0], p0 / (p0 + p1), 1e-12);
+  EXPECT_NEAR(d.probability[1], p1 / (p0 + p1), 1e-12);
+  EXPECT_EQ(d.probability[2], 0.0);
+  EXPECT_EQ(d.event, MotionEvent::Left);  // f > 0: the keyframe's view lies to the left
+  EXPECT_EQ(motionProbability({-60.0, -50.0}, 640).event, MotionEvent::Right);
+  // Sigma scales with the image width: 40 px on a 1280 px image is one (scaled) sigma.
+  EXPECT_NEAR(motionProbability({40.0}, 1280).probability[0], motionProbability({20.0}, 640).probability[0], 1e-12);
+  // No valid flow: no decision.
+  EXPECT_FALSE(motionProbability({std::nullopt, std::nullopt}, 640).valid);
+  EXPECT_EQ(localGoal(MotionEvent::Left)[1], 1.0);
+  MotionProbabilityConfig paper;
+  paper.expected_direction = false;
+  EXPECT_DOUBLE_EQ(goalDirectionDeg(motionProbability({80.0, 80.0}, 640), paper), 45.0);
+  EXPECT_LT(std::abs(goalDirectionDeg(motionProbability({5.0, 5.0}, 640), {})), 2.0);
+}
+
+TEST(TrajectoryCandidates, PaperScoreAndObstacleRemoval) {
+  EXPECT_DOUBLE_EQ(candidateScore(10.0, 10.0), 1.0);
+  EXPECT_NEAR(candidateScore(45.0, 25.0), 1.0 - std::sqrt(std::sqrt(0.1)), 1e-12);
+  const auto candidates = sampleCandidates({});
+  EXPECT_EQ(candidates.size(), 3u * 21u);
+  // Empty grid: the straight fast candidate for a straight goal.
+  ObstacleGridConfig gc;
+  const ObstacleGrid empty = buildObstacleGrid({}, gc);
+  auto choice = chooseCandidate(candidates, empty, 0.0, 0.4);
+  ASSERT_TRUE(choice.best);
+  EXPECT_DOUBLE_EQ(choice.best->omega, 0.0);
+  EXPECT_DOUBLE_EQ(choice.best->v, 0.4);
+  choice = chooseCandidate(candidates, empty, 45.0, 0.1);
+  EXPECT_GT(choice.best->omega, 0.7);
+  EXPECT_DOUBLE_EQ(choice.best->v, 0.1);
+  // A wall 0.45 m ahead across the whole front: inflated by 0.4 m it leaves nothing free ahead.
+  ffi::mapformat::LaserScan wall;
+  wall.angle_min = -M_PI / 2;
+  wall.angle_increment = M_PI / 180;
+  wall.range_min = 0.05;
+  wall.range_max = 10;
+  for (int i = 0; i <= 180; ++i) {
+    const double a = wall.angle_min + i * wall.angle_increment;
+    wall.ranges.push_back(std::abs(std::cos(a)) > 0.2 ? static_cast<float>(0.45 / std::cos(a)) : std::nanf(""));
+  }
+  const ObstacleGrid blocked = buildObstacleGrid(wall, gc);
+  EXPECT_GT(blocked.points_kept, 20);
+  EXPECT_TRUE(blocked.blocked(0.45, 0.0));
+  EXPECT_TRUE(blocked.blocked(0.1, 0.0));   // inflated by radius + margin
+  EXPECT_FALSE(blocked.blocked(-0.5, 0.0)); // behind: free
+  EXPECT_FALSE(chooseCandidate(candidates, blocked, 0.0, 0.4).best.has_value());
+}
+
+TEST(ObstacleGrid, FiltersNaNSelfHitsAndIsolatedReturns) {
+  ffi::mapformat::LaserScan scan;
+  scan.angle_min = 0.0;
+  scan.angle_increment = 2 * M_PI / 360;
+  scan.range_min = 0.05;
+  scan.range_max = 20;
+  scan.ranges.assign(360, std::numeric_limits<float>::quiet_NaN());  // nothing but NaN: no crash, all free
+  ObstacleGridConfig config;
+  EXPECT_EQ(buildObstacleGrid(scan, config).points_in, 0);
+  for (int i = 0; i < 360; ++i) scan.ranges[static_cast<std::size_t>(i)] = 0.2f;  // hits on the robot itself
+  scan.ranges[90] = std::numeric_limits<float>::infinity();
+  scan.ranges[91] = -1.f;
+  const ObstacleGrid self = buildObstacleGrid(scan, config);
+  EXPECT_EQ(self.points_in, 358);
+  EXPECT_EQ(cv::countNonZero(self.occupied), 0) << "hits on the robot itself were kept";
+  // A wall segment 2 m ahead (beams -10..10 degrees) and one stray return 3 m to the left.
+  for (int i = 0; i < 360; ++i) {
+    const double a = i * scan.angle_increment;
+    const double off = std::remainder(a, 2 * M_PI);
+    scan.ranges[static_cast<std::size_t>(i)] = std::abs(off) < 10 * M_PI / 180 ? static_cast<float>(2.0 / std::cos(off)) : std::nanf("");
+  }
+  scan.ranges[90] = 3.0f;
+  const ObstacleGrid g = buildObstacleGrid(scan, config);
+  EXPECT_TRUE(g.blocked(2.0, 0.0));
+  EXPECT_EQ(g.occupied.at<uchar>(g.toCell(0.0, 3.0)), 0) << "the stray return survived outlier removal";
+}
+
+namespace {
+
+// A one-segment map whose keyframes are the given images, 0.2 m apart.
+void writeRouteMap(const std::filesystem::path& file, const std::vector<cv::Mat>& images, ffi::vision::FeatureExtractor& extractor) {
+  auto map = ffi::mapformat::MapStore::create(file, ffi::test::sampleMapInfo());
+  const auto seg = map.addSegment({0, "s", "", ""});
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    ffi::mapformat::Keyframe kf;
+    kf.header.segment_id = seg;
+    kf.header.seq = static_cast<int>(i);
+    kf.header.image_width = 640;
+    kf.header.image_height = 480;
+    kf.header.odom = {0.2 * static_cast<double>(i), 0.0, 0.0};
+    kf.features = ffi::vision::toFeatureSet(extractor.detectAndCompute(images[i]));
+    map.addKeyframe(kf);
+  }
+}
+
+}  // namespace
+
+TEST(KeyframeTracker, FollowsASyntheticRouteAndRelocalisesInAWindow) {
+  // A route of 12 keyframes: windows of one scene 30 px apart; the "live" images walk along it.
+  ffi::test::TempDir dir;
+  const cv::Mat scene = ffi::test::texturedScene({640 + 12 * 30 + 40, 500}, 21);
+  ffi::vision::OrbExtractor orb;
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < 12; ++i) images.push_back(ffi::test::window(scene, 30 * i));
+  writeRouteMap(dir / "r.ffimap", images, orb);
+  const auto map = ffi::mapformat::MapStore::open(dir / "r.ffimap");
+  RouteKeyframes route(map, "");
+  ffi::vision::FlowEstimatorConfig estimator;
+  KeyframeTracker tracker(route, estimator);
+  for (int step = 0; step <= 22; ++step) {  // half a keyframe per step, odometry agrees
+    const auto r = tracker.update(orb.detectAndCompute(ffi::test::window(scene, 15 * step)), step ? 0.1 : 0.0);
+    EXPECT_EQ(r.state, TrackingState::Tracking) << step;
+    EXPECT_NEAR(static_cast<double>(r.tracked), step / 2.0, 0.6) << step;
+    ASSERT_EQ(r.flows.size(), r.tracked + 1 < route.size() ? 2u : r.flows.size());
+  }
+  EXPECT_LT(route.featureLoads(), 30);  // features were loaded on demand, each about once
+  // A route through two places (keyframes 0-5 in one, 6-11 in another). Tracking in the second place, the
+  // view jumps back to the first while odometry says nothing moved: K_l and K_l+1 do not match, local
+  // loop detection finds the keyframe in its window.
+  const cv::Mat place_a = ffi::test::texturedScene({640 + 6 * 30 + 40, 500}, 31);
+  const cv::Mat place_b = ffi::test::texturedScene({640 + 6 * 30 + 40, 500}, 32);
+  std::vector<cv::Mat> two;
+  for (int i = 0; i < 6; ++i) two.push_back(ffi::test::window(place_a, 30 * i));
+  for (int i = 0; i < 6; ++i) two.push_back(ffi::test::window(place_b, 30 * i));
+  writeRouteMap(dir / "two.ffimap", two, orb);
+  const auto two_map = ffi::mapformat::MapStore::open(dir / "two.ffimap");
+  RouteKeyframes two_route(two_map, "");
+  KeyframeTracker jumpy(two_route, estimator, {}, 7.0);
+  EXPECT_EQ(jumpy.update(orb.detectAndCompute(two[7]), 0.0).tracked, 7u);
+  const auto r = jumpy.update(orb.detectAndCompute(two[4]), 0.0);
+  EXPECT_TRUE(r.relocalised);
+  EXPECT_EQ(r.tracked, 4u);
+  // Images that match nothing: searching, then lost.
+  TrackingResult last;
+  const cv::Mat other = ffi::test::texturedScene({640, 480}, 999);
+  for (int i = 0; i < 12; ++i) last = jumpy.update(orb.detectAndCompute(other), 0.0);
+  EXPECT_EQ(last.state, TrackingState::Lost);
+}
+
+TEST(RepeatConfig, RoundTripsAndRefusesUnknownKeys) {
+  RepeatConfig c;
+  c.tracking.min_inliers = 77;
+  c.probability.expected_direction = false;
+  const auto back = repeatConfigFromYaml(YAML::Load(YAML::Dump(toYaml(c))), "t");
+  EXPECT_EQ(back.tracking.min_inliers, 77);
+  EXPECT_FALSE(back.probability.expected_direction);
+  EXPECT_THROW(repeatConfigFromYaml(YAML::Load("repeat: {tracking: {min_inlier: 3}}"), "t"), ffi::config::ConfigError);
+}
