@@ -47,7 +47,7 @@ ffi_add_gtest(toolkit_tests
           toolkit/configuration_doc_test.cpp
           toolkit/map_edit_test.cpp
           toolkit/map_report_test.cpp
-  LIBS ffi::toolkit ffi::mapformat ffi::sim opencv_imgcodecs nlohmann_json::nlohmann_json)
+  LIBS ffi::toolkit ffi::mapformat ffi::sim ffi::repeat opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_compile_definitions(toolkit_tests PRIVATE
   FFI_MAP_EXE="$<TARGET_FILE:ffi-map>" FFI_SAMPLE_SESSION_EXE="$<TARGET_FILE:ffi-sample-session>")
 add_dependencies(toolkit_tests ffi-map ffi-sample-session)

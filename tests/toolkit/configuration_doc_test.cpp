@@ -5,6 +5,7 @@
 #include <fstream>
 #include <set>
 
+#include "ffi/repeat/repeat_config.hpp"
 #include "ffi/toolkit/map_build_config.hpp"
 
 namespace {
@@ -25,6 +26,7 @@ void collectKeys(const YAML::Node& node, const std::string& prefix, std::set<std
 TEST(ConfigurationDocs, EveryKeyIsDocumentedAndEveryDocumentedKeyExists) {
   std::set<std::string> code;
   collectKeys(ffi::toolkit::toYaml(ffi::toolkit::MapBuildConfig{}), "", code);
+  collectKeys(ffi::repeat::toYaml(ffi::repeat::RepeatConfig{}), "", code);
   std::ifstream in(std::string(FFI_SOURCE_DIR) + "/docs/configuration.md");
   std::set<std::string> documented;
   for (std::string line; std::getline(in, line);) {
