@@ -19,6 +19,7 @@ set(FFI_SHARED_DIR "${CMAKE_SOURCE_DIR}/../shared" CACHE PATH
 
 include(GNUInstallDirs)
 include(CMakePackageConfigHelpers)
+include(cmake/FfiLibrary.cmake)
 
 # Dependencies: Debian packages only (scripts/install-deps.sh installs them).
 find_package(SQLite3 REQUIRED)

@@ -1,6 +1,6 @@
 # toolkit: the offline map tools. The library holds the algorithms and the map builder; the ffi-map
 # executable holds one file per subcommand.
-add_library(ffi_toolkit
+ffi_library(toolkit SOURCES
   src/build/keyframe_selector.cpp
   src/build/map_build_config.cpp
   src/build/map_builder.cpp
@@ -9,14 +9,8 @@ add_library(ffi_toolkit
   src/plot/line_chart.cpp
   src/plot/telemetry_plot.cpp
   src/review/map_review.cpp)
-add_library(ffi::toolkit ALIAS ffi_toolkit)
-set_target_properties(ffi_toolkit PROPERTIES EXPORT_NAME toolkit)
-target_include_directories(ffi_toolkit PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                              $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ffi_toolkit PUBLIC ffi::vision ffi::mapformat
-                      PRIVATE opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json ffi_warnings)
-install(TARGETS ffi_toolkit EXPORT ffi_vtrTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/ffi DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+                      PRIVATE opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
 
 add_executable(ffi-map
   src/main.cpp

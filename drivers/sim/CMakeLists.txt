@@ -1,5 +1,5 @@
 # sim: the simulator, a driver like any other (drivers/sim), and the ffi-sim tool.
-add_library(ffi_sim
+ffi_library(sim SOURCES
   src/world_loader.cpp
   src/geometry.cpp
   src/texture_bank.cpp
@@ -11,13 +11,7 @@ add_library(ffi_sim
   src/scripted_operator.cpp
   src/simulation.cpp
   src/world_drawing.cpp)
-add_library(ffi::sim ALIAS ffi_sim)
-set_target_properties(ffi_sim PROPERTIES EXPORT_NAME sim)
-target_include_directories(ffi_sim PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                          $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
-target_link_libraries(ffi_sim PUBLIC ffi::drivers opencv_core opencv_imgproc PRIVATE yaml-cpp opencv_imgcodecs ffi_warnings)
-install(TARGETS ffi_sim EXPORT ffi_vtrTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/ffi DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+target_link_libraries(ffi_sim PUBLIC ffi::drivers opencv_core opencv_imgproc PRIVATE yaml-cpp opencv_imgcodecs)
 
 add_executable(ffi-sim app/ffi_sim_main.cpp)
 target_link_libraries(ffi-sim PRIVATE ffi::sim opencv_imgcodecs CLI11::CLI11 nlohmann_json::nlohmann_json ffi_warnings)

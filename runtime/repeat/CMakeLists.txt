@@ -1,7 +1,7 @@
 # repeat: the on-robot repeat runtime (tracking, movement probability, LiDAR grid with PCL, trajectory
 # candidates, safety, end of route, telemetry) and the ffi-repeat executable.
 find_package(PCL 1.10 REQUIRED COMPONENTS common filters)
-add_library(ffi_repeat
+ffi_library(repeat SOURCES
   src/motion_probability.cpp
   src/obstacle_grid.cpp
   src/trajectory_candidates.cpp
@@ -9,15 +9,9 @@ add_library(ffi_repeat
   src/keyframe_tracker.cpp
   src/repeat_config.cpp
   src/repeat_loop.cpp)
-add_library(ffi::repeat ALIAS ffi_repeat)
-set_target_properties(ffi_repeat PROPERTIES EXPORT_NAME repeat)
-target_include_directories(ffi_repeat PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_include_directories(ffi_repeat SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(ffi_repeat PUBLIC ffi::vision ffi::drivers ffi::mapformat nlohmann_json::nlohmann_json
-                      PRIVATE ${PCL_LIBRARIES} ffi_warnings)
-install(TARGETS ffi_repeat EXPORT ffi_vtrTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/ffi DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
+                      PRIVATE ${PCL_LIBRARIES})
 
 add_executable(ffi-repeat app/ffi_repeat_main.cpp)
 target_link_libraries(ffi-repeat PRIVATE ffi::repeat ffi::sim ffi::toolkit ffi::config opencv_imgcodecs CLI11::CLI11 ffi_warnings)

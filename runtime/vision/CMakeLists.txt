@@ -1,6 +1,6 @@
 # vision: feature extraction (XFeat, ORB), matching, RANSAC verification, feature flow. No file, clock or
 # device access beyond loading the model file.
-add_library(ffi_vision
+ffi_library(vision SOURCES
   src/feature_extractor.cpp
   src/image_fit.cpp
   src/xfeat_decoder.cpp
@@ -13,13 +13,7 @@ add_library(ffi_vision
   src/vision_config.cpp
   src/feature_set_codec.cpp
   src/sha256.cpp)
-add_library(ffi::vision ALIAS ffi_vision)
-set_target_properties(ffi_vision PROPERTIES EXPORT_NAME vision)
-target_include_directories(ffi_vision PUBLIC $<BUILD_INTERFACE:${CMAKE_CURRENT_SOURCE_DIR}/include>
-                                             $<INSTALL_INTERFACE:${CMAKE_INSTALL_INCLUDEDIR}>)
 target_link_libraries(ffi_vision
   PUBLIC ffi::mapformat ffi::config opencv_core opencv_imgproc opencv_features2d opencv_calib3d opencv_dnn
   PRIVATE Eigen3::Eigen ffi_warnings)
 target_compile_definitions(ffi_vision PRIVATE FFI_DEFAULT_SHARED_DIR="${FFI_SHARED_DIR}")
-install(TARGETS ffi_vision EXPORT ffi_vtrTargets ARCHIVE DESTINATION ${CMAKE_INSTALL_LIBDIR})
-install(DIRECTORY include/ffi DESTINATION ${CMAKE_INSTALL_INCLUDEDIR})
