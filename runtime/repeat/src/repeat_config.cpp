@@ -28,7 +28,8 @@ RepeatConfig repeatConfigFromYaml(const YAML::Node& root, const std::string& sou
   k.read("speed", c.candidates.speed).read("slow_speed", c.candidates.slow_speed).read("speed_levels", c.candidates.speed_levels);
   k.read("max_turn_rate", c.candidates.max_turn_rate).read("turn_samples", c.candidates.turn_samples);
   k.read("horizon_s", c.candidates.horizon_s).read("step_s", c.candidates.step_s);
-  k.read("min_turn_radius_m", c.candidates.min_turn_radius_m);
+  k.read("min_turn_radius_m", c.candidates.min_turn_radius_m).read("corner_lookahead_m", c.candidates.corner_lookahead_m);
+  k.read("corner_turn_deg", c.candidates.corner_turn_deg);
   k.finish();
   auto s = r.child("safety");
   s.read("camera_timeout_s", c.safety.camera_timeout_s).read("lidar_timeout_s", c.safety.lidar_timeout_s);
@@ -74,6 +75,8 @@ YAML::Node toYaml(const RepeatConfig& c) {
   r["candidates"]["horizon_s"] = c.candidates.horizon_s;
   r["candidates"]["step_s"] = c.candidates.step_s;
   r["candidates"]["min_turn_radius_m"] = c.candidates.min_turn_radius_m;
+  r["candidates"]["corner_lookahead_m"] = c.candidates.corner_lookahead_m;
+  r["candidates"]["corner_turn_deg"] = c.candidates.corner_turn_deg;
   r["safety"]["camera_timeout_s"] = c.safety.camera_timeout_s;
   r["safety"]["lidar_timeout_s"] = c.safety.lidar_timeout_s;
   r["safety"]["command_timeout_s"] = c.safety.command_timeout_s;

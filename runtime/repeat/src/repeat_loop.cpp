@@ -19,6 +19,20 @@ constexpr double kTurnMetresPerRadian = 0.5;
 double msSince(Clock::time_point t) { return std::chrono::duration<double, std::milli>(Clock::now() - t).count(); }
 std::chrono::milliseconds ms(double seconds) { return std::chrono::milliseconds(static_cast<long>(std::lround(seconds * 1000.0))); }
 
+// The largest heading change of the taught route within `lookahead_m` after keyframe `from` (degrees).
+double upcomingTurnDeg(const RouteKeyframes& route, std::size_t from, double lookahead_m) {
+  const auto& start = route.header(from);
+  double travelled = 0.0, largest = 0.0;
+  for (std::size_t i = from; i + 1 < route.size() && travelled < lookahead_m; ++i) {
+    const auto& a = route.header(i).odom;
+    const auto& b = route.header(i + 1).odom;
+    if (route.header(i + 1).segment_id != start.segment_id) break;  // another segment's odometry frame
+    travelled += std::hypot(b.x - a.x, b.y - a.y);
+    largest = std::max(largest, std::abs(std::remainder(b.theta - start.odom.theta, 2.0 * M_PI)) * 180.0 / M_PI);
+  }
+  return largest;
+}
+
 }  // namespace
 
 const char* toString(RepeatStatus status) {
@@ -124,9 +138,14 @@ RepeatOutcome RepeatLoop::run(const std::atomic<bool>* stop_requested) {
     // 3-4. Flow window -> movement probability -> local goal.
     const MotionDecision decision = motionProbability(track.flows, frame.image.cols, config_.probability);
     const double goal_deg = goalDirectionDeg(decision, config_.probability);
-    // Confident of going straight: full speed; turning or unsure: slower, so that the turn is tight.
-    const double wanted_speed = config_.candidates.slow_speed +
-                                (config_.candidates.speed - config_.candidates.slow_speed) * (decision.valid ? decision.probability[0] : 0.0);
+    // Confident of going straight: full speed; turning or unsure: slower, so that the turn is tight. The
+    // taught odometry also tells where the route turns: slow down before a corner, not in it.
+    double wanted_speed = config_.candidates.slow_speed +
+                          (config_.candidates.speed - config_.candidates.slow_speed) * (decision.valid ? decision.probability[0] : 0.0);
+    if (upcomingTurnDeg(route_, track.tracked, config_.candidates.corner_lookahead_m) > config_.candidates.corner_turn_deg) {
+      wanted_speed = config_.candidates.slow_speed;
+    }
+    record["wanted_speed"] = wanted_speed;
     record["probability"] = decision.probability;
     record["event"] = static_cast<int>(decision.event);
     record["goal_deg"] = goal_deg;

@@ -21,6 +21,8 @@ struct CandidateConfig {
   double horizon_s = 2.0;        // how far ahead a candidate is checked
   double step_s = 0.1;           // sampling of the swept points
   double min_turn_radius_m = 0.0;  // candidates turning tighter are not generated (0: any)
+  double corner_lookahead_m = 0.8; // the taught route turning by more than corner_turn_deg within this
+  double corner_turn_deg = 25.0;   // distance ahead: drive at slow_speed
 };
 
 struct Candidate {
