@@ -75,3 +75,10 @@ endif()
 ffi_add_gtest(repeat_tests
   SOURCES repeat/repeat_components_test.cpp
   LIBS ffi::repeat ffi::vision)
+
+ffi_add_gtest(closed_loop_tests
+  SOURCES closed_loop/closed_loop_test.cpp
+  LIBS nlohmann_json::nlohmann_json)
+target_compile_definitions(closed_loop_tests PRIVATE FFI_MAP_EXE="$<TARGET_FILE:ffi-map>"
+  FFI_TEACH_EXE="$<TARGET_FILE:ffi-teach>" FFI_REPEAT_EXE="$<TARGET_FILE:ffi-repeat>")
+add_dependencies(closed_loop_tests ffi-map ffi-teach ffi-repeat)
