@@ -71,6 +71,19 @@ TEST(ClosedLoop, OfficeRouteEndsWithin30Centimetres) {
   EXPECT_EQ(frames, summary["frames"].get<int>());
 }
 
+TEST(ClosedLoop, StartOffsetOfHalfAMetreAndTenDegreesStillCompletes) {
+  const auto map = officeMap();
+  ffi::test::TempDir out;
+  const auto r = runCommand(std::string(FFI_REPEAT_EXE) + " --map " + map.string() + " --world " + world() +
+                                " --scenario static --start-offset 0.5 10 -o " + out.path().string(), out.path());
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto summary = readJson(out / "summary.json");
+  std::printf("[ info ] %s\n", summary.dump().c_str());
+  EXPECT_EQ(summary["status"], "arrived");
+  EXPECT_EQ(summary["collisions"].get<int>(), 0);
+  EXPECT_LT(summary["end_point_distance_m"].get<double>(), 0.5);
+}
+
 TEST(ClosedLoop, CameraThatStopsStopsTheRobotWithinAControlCycle) {
   const auto map = officeMap();
   ffi::test::TempDir out;
