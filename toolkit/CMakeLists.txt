@@ -8,9 +8,10 @@ ffi_library(toolkit SOURCES
   src/diff/map_diff.cpp
   src/plot/line_chart.cpp
   src/plot/telemetry_plot.cpp
+  src/telemetry/telemetry_log.cpp
   src/review/map_review.cpp)
-target_link_libraries(ffi_toolkit PUBLIC ffi::vision ffi::mapformat
-                      PRIVATE opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
+target_link_libraries(ffi_toolkit PUBLIC ffi::vision ffi::mapformat nlohmann_json::nlohmann_json
+                      PRIVATE opencv_imgcodecs opencv_imgproc)
 
 add_executable(ffi-map
   src/main.cpp
@@ -24,7 +25,8 @@ add_executable(ffi-map
   src/report_command.cpp
   src/html_report.cpp
   src/match_command.cpp
-  src/match_drawing.cpp)
+  src/match_drawing.cpp
+  src/telemetry_command.cpp)
 target_link_libraries(ffi-map PRIVATE ffi::toolkit ffi::vision ffi::mapformat opencv_imgcodecs CLI11::CLI11
                       nlohmann_json::nlohmann_json ffi_warnings)
 install(TARGETS ffi-map RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

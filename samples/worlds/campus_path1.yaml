@@ -41,8 +41,8 @@ agents:
     texture: person
     waypoints: [[14, -5], [14, 0], [14, 4]]
     speed: 1.1
-    pause_s: 5.0
-    start_when_robot_within: 9.0
+    pause_s: 15.0                  # stands in the path while the robot comes up to it
+    start_when_robot_within: 7.0
   - name: stroller
     shape: cylinder
     radius: 0.3

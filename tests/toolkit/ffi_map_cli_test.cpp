@@ -40,7 +40,7 @@ class FfiMapCli : public ::testing::Test {
 }  // namespace
 
 TEST_F(FfiMapCli, EveryCommandHasHelp) {
-  for (const char* command : {"", "build", "inspect", "report", "edit", "stitch", "diff", "check", "match", "config"}) {
+  for (const char* command : {"", "build", "inspect", "report", "edit", "stitch", "diff", "check", "match", "config", "telemetry"}) {
     const auto r = run(std::string(command) + " --help");
     EXPECT_EQ(r.exit_code, 0) << command;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << command;

@@ -15,6 +15,7 @@
 #include "inspect_command.hpp"
 #include "match_command.hpp"
 #include "report_command.hpp"
+#include "telemetry_command.hpp"
 
 int main(int argc, char** argv) {
   // Our own messages say what went wrong; OpenCV's warnings on stderr would only repeat it.
@@ -31,6 +32,7 @@ int main(int argc, char** argv) {
   ffi::toolkit::addDiffCommand(app);
   ffi::toolkit::addMatchCommand(app);
   ffi::toolkit::addConfigCommand(app);
+  ffi::toolkit::addTelemetryCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

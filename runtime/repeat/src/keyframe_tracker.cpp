@@ -71,6 +71,8 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, double
   for (const auto& [index, m] : matches) {
     r.matched.push_back(index);
     r.inliers.push_back(m.flow.inliers);
+    r.match_ms += m.match_ms;
+    r.verify_ms += m.verify_ms;
   }
   if (good(matches[best].second)) {
     failures_ = 0;

@@ -170,8 +170,8 @@ RepeatOutcome RepeatLoop::run(const std::atomic<bool>* stop_requested) {
     const double t_candidates = msSince(t3);
     record["obstacles"] = {{"points_in", grid.points_in}, {"points_kept", grid.points_kept},
                            {"free_candidates", choice.free}, {"candidates", choice.total}};
-    record["timings_ms"] = {{"extract", t_extract}, {"track", t_track}, {"grid", t_grid}, {"candidates", t_candidates},
-                            {"total", msSince(t0)}};
+    record["timings_ms"] = {{"extract", t_extract}, {"match", track.match_ms}, {"verify", track.verify_ms}, {"track", t_track},
+                            {"grid", t_grid},       {"candidates", t_candidates}, {"total", msSince(t0)}};
 
     // 8. End of route: tracking has reached the last keyframe and the image agrees.
     const bool at_last = track.state == TrackingState::Tracking && track.tracked + 1 == route_.size() && track.tracked_flow &&

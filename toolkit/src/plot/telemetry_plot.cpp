@@ -6,7 +6,7 @@ namespace ffi::toolkit {
 
 cv::Mat drawTelemetry(const std::vector<nlohmann::json>& records) {
   ChartSeries tracked{"tracked keyframe", {}, {}, cv::Scalar(200, 120, 30), false, false};
-  ChartSeries inliers{"best inliers", {}, {}, cv::Scalar(40, 140, 40), true, false};
+  ChartSeries inliers{"best inliers (right axis)", {}, {}, cv::Scalar(170, 170, 170), true, false};
   ChartSeries left{"left", {}, {}, cv::Scalar(40, 160, 40), false, true};
   ChartSeries right{"right", {}, {}, cv::Scalar(30, 30, 220), false, true};
   ChartSeries stops{"stop", {}, {}, cv::Scalar(0, 0, 0), false, true};
@@ -33,8 +33,7 @@ cv::Mat drawTelemetry(const std::vector<nlohmann::json>& records) {
   spec.title = "repeat: tracked keyframe (dots: turning left / right, black: safety stop) and inliers over time";
   spec.x_label = "time (s)";
   spec.y_label = "keyframe";
-  spec.y2_label = "inliers";
-  spec.series = {tracked, left, right, stops, inliers};
+  spec.series = {inliers, tracked, left, right, stops};  // inliers first: underneath
   return drawLineChart(spec, {1100, 420});
 }
 

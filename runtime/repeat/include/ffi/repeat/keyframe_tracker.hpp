@@ -35,6 +35,8 @@ struct TrackingResult {
   std::vector<std::size_t> matched;           // which keyframes were matched this frame
   std::optional<vision::PairFlow> tracked_flow;  // the match with the tracked keyframe
   bool relocalised = false;
+  double match_ms = 0.0;   // descriptor matching, all matched keyframes
+  double verify_ms = 0.0;  // geometric verification (RANSAC), all matched keyframes
 };
 
 class KeyframeTracker {

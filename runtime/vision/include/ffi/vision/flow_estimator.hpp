@@ -18,6 +18,9 @@ struct PairFlow {
   std::vector<int> inliers;           // indices into matches
   // The statistic the caller configured as "the" flow (FlowEstimatorConfig::statistic).
   double value = 0.0;
+  // Wall time of the two costly steps (milliseconds), for the repeat loop's stage timings.
+  double match_ms = 0.0;
+  double verify_ms = 0.0;
 };
 
 struct FlowEstimatorConfig {
