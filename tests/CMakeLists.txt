@@ -1,17 +1,30 @@
 include(GoogleTest)
 
-# ffi_add_gtest(<target> SOURCES ... LIBS ...): one GoogleTest executable, its tests registered with CTest
-# under their GoogleTest names (Suite.Case), so `ctest -R Sigkill` selects them.
+# ffi_add_gtest(<target> SOURCES ... LIBS ... [TIMEOUT s]): one GoogleTest executable, its tests registered
+# with CTest under their GoogleTest names (Suite.Case), so `ctest -R Sigkill` selects them.
 function(ffi_add_gtest target)
-  cmake_parse_arguments(ARG "" "" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  if(NOT ARG_TIMEOUT)
+    set(ARG_TIMEOUT 300)
+  endif()
   add_executable(${target} ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main ffi_warnings)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(${target} PRIVATE
     FFI_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FFI_SHARED_DIR_DEFAULT="${FFI_SHARED_DIR}"
     FFI_TEST_FIXTURE_DIR="${CMAKE_BINARY_DIR}/test-fixtures")
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 300)
+  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
 endfunction()
+
+# The closed-loop tests come first so that CTest starts the longest ones first: the outdoor route alone
+# teaches, builds and repeats 100 m (about 10 minutes on 2 cores).
+ffi_add_gtest(closed_loop_tests
+  SOURCES closed_loop/closed_loop_test.cpp
+  LIBS nlohmann_json::nlohmann_json
+  TIMEOUT 1800)
+target_compile_definitions(closed_loop_tests PRIVATE FFI_MAP_EXE="$<TARGET_FILE:ffi-map>"
+  FFI_TEACH_EXE="$<TARGET_FILE:ffi-teach>" FFI_REPEAT_EXE="$<TARGET_FILE:ffi-repeat>")
+add_dependencies(closed_loop_tests ffi-map ffi-teach ffi-repeat)
 
 ffi_add_gtest(mapformat_tests
   SOURCES mapformat/session_store_test.cpp
@@ -84,9 +97,3 @@ if(FFI_BUILD_BENCHMARKS)
   target_compile_definitions(repeat_benchmark PRIVATE FFI_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FFI_SHARED_DIR_DEFAULT="${FFI_SHARED_DIR}")
 endif()
 
-ffi_add_gtest(closed_loop_tests
-  SOURCES closed_loop/closed_loop_test.cpp
-  LIBS nlohmann_json::nlohmann_json)
-target_compile_definitions(closed_loop_tests PRIVATE FFI_MAP_EXE="$<TARGET_FILE:ffi-map>"
-  FFI_TEACH_EXE="$<TARGET_FILE:ffi-teach>" FFI_REPEAT_EXE="$<TARGET_FILE:ffi-repeat>")
-add_dependencies(closed_loop_tests ffi-map ffi-teach ffi-repeat)

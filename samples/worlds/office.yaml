@@ -45,7 +45,8 @@ agents:
     loop: true
     pause_s: 2.0
     start_when_robot_within: 6.0
-teach_path: [[1.5, 1.5], [15.5, 1.5], [15.5, 7.5], [8.0, 7.5], [8.0, 10.5]]
+# (8, 1.5) lies on the first corridor: a route can be taught in two parts split there (--path-part 0 1, 1 5).
+teach_path: [[1.5, 1.5], [8.0, 1.5], [15.5, 1.5], [15.5, 7.5], [8.0, 7.5], [8.0, 10.5]]
 robot: {radius: 0.3, max_speed: 0.6, max_turn_rate: 1.2, max_accel: 0.8, max_turn_accel: 3.0}
 camera: {width: 640, height: 480, fx: 500, rate_hz: 15, noise_sigma: 2.0, mount: {x: 0.2, z: 1.0}}
 lidar: {beams: 360, fov_deg: 360, range_min: 0.1, range_max: 12, rate_hz: 10, noise_sigma: 0.01, dropout: 0.01, mount: {z: 0.3}}

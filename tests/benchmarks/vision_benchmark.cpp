@@ -123,15 +123,16 @@ const RealMatches& realMatches() {
   return m;
 }
 
-void RansacFundamental(benchmark::State& state) {
+void RansacFundamental(benchmark::State& state, RansacMethod method) {
   const auto& m = realMatches();
   VerifierConfig config;
+  config.method = method;
   for (auto _ : state) benchmark::DoNotOptimize(verifyMatches(m.q.keypoints, m.r.keypoints, m.matches, config));
   state.counters["matches"] = static_cast<double>(m.matches.size());
 }
 
 // The same matches with 60 % of them replaced by random pairs: the inlier ratio of seasonal change.
-void RansacFundamental40PercentInliers(benchmark::State& state) {
+void RansacFundamental40PercentInliers(benchmark::State& state, RansacMethod method) {
   const auto& m = realMatches();
   std::vector<FeatureMatch> noisy = m.matches;
   cv::RNG rng(7);
@@ -139,6 +140,7 @@ void RansacFundamental40PercentInliers(benchmark::State& state) {
     if (i % 5 >= 2) noisy[i].reference = rng.uniform(0, static_cast<int>(m.r.size()));
   }
   VerifierConfig config;
+  config.method = method;
   std::size_t inliers = 0;
   for (auto _ : state) inliers = verifyMatches(m.q.keypoints, m.r.keypoints, noisy, config).size();
   state.counters["matches"] = static_cast<double>(noisy.size());
@@ -168,8 +170,10 @@ BENCHMARK(XFeatExtractWhole)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(OrbExtraction)->Unit(benchmark::kMillisecond);
 BENCHMARK(Matching1000x1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(MatchingOrb1000x1000)->Unit(benchmark::kMillisecond);
-BENCHMARK(RansacFundamental)->Unit(benchmark::kMillisecond);
-BENCHMARK(RansacFundamental40PercentInliers)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(RansacFundamental, ransac, RansacMethod::Ransac)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(RansacFundamental, usac, RansacMethod::Usac)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, ransac, RansacMethod::Ransac)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, usac, RansacMethod::Usac)->Unit(benchmark::kMillisecond);
 BENCHMARK(RansacHomography)->Unit(benchmark::kMillisecond);
 BENCHMARK(FlowStatistics)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

@@ -1,5 +1,7 @@
-// Closed loop in the simulator, through the real executables: ffi-teach records the office route,
-// ffi-map builds the map, ffi-repeat drives it. XFeat where the model is present, ORB otherwise.
+// Closed loop in the simulator, through the real executables: ffi-teach records a route, ffi-map builds
+// the map, ffi-repeat drives it. XFeat where the model is present, ORB otherwise. Indoors: the office
+// route (static, start offset, camera failure, two segments stitched); outdoors: campus path 1 with a
+// person stopping in the path.
 
 #include <gtest/gtest.h>
 
@@ -18,18 +20,25 @@ using ffi::test::runCommand;
 namespace {
 
 std::string backend() { return ffi::test::haveXFeatModel() ? "xfeat" : "orb"; }
-std::string world() { return std::string(FFI_SOURCE_DIR) + "/samples/worlds/office.yaml"; }
+std::string worldFile(const std::string& name) { return std::string(FFI_SOURCE_DIR) + "/samples/worlds/" + name + ".yaml"; }
+std::string world() { return worldFile("office"); }
+
+void teach(const std::string& world_file, const std::string& extra, const std::filesystem::path& session, const std::filesystem::path& dir) {
+  const auto r = runCommand(std::string(FFI_TEACH_EXE) + " --world " + world_file + " --scenario static --camera-rate 10 " + extra + " -o " +
+                                session.string(), dir);
+  if (r.exit_code != 0) throw std::runtime_error("ffi-teach failed: " + r.err);
+}
+
+void buildMap(const std::string& sessions, const std::filesystem::path& map, const std::filesystem::path& dir) {
+  const auto r = runCommand(std::string(FFI_MAP_EXE) + " build " + sessions + " -o " + map.string() + " --features " + backend(), dir);
+  if (r.exit_code != 0) throw std::runtime_error("ffi-map build failed: " + r.err);
+}
 
 // The taught office route and its map, made once per build folder.
 std::filesystem::path officeMap() {
   const auto dir = ffi::test::sharedFixture("office-closed-loop-" + backend(), [](const std::filesystem::path& d) {
-    auto r = runCommand(std::string(FFI_TEACH_EXE) + " --world " + world() + " --scenario static --camera-rate 10 -o " +
-                            (d / "teach.ffisession").string(), d);
-    if (r.exit_code != 0) throw std::runtime_error("ffi-teach failed: " + r.err);
-    r = runCommand(std::string(FFI_MAP_EXE) + " build " + (d / "teach.ffisession").string() + " -o " + (d / "office.ffimap").string() +
-                       " --features " + backend(),
-                   d);
-    if (r.exit_code != 0) throw std::runtime_error("ffi-map build failed: " + r.err);
+    teach(world(), "", d / "teach.ffisession", d);
+    buildMap((d / "teach.ffisession").string(), d / "office.ffimap", d);
   });
   return dir / "office.ffimap";
 }
@@ -46,21 +55,60 @@ std::vector<nlohmann::json> readTelemetry(const std::filesystem::path& file) {
   return out;
 }
 
+// Runs ffi-repeat in the simulator writing into `out`; returns its summary.json (empty when missing) and
+// checks the exit code (0 arrived, 1 not).
+nlohmann::json repeatRun(const std::filesystem::path& map, const std::string& world_file, const std::string& args,
+                         const ffi::test::TempDir& out, int expected_exit = 0) {
+  const auto r = runCommand(std::string(FFI_REPEAT_EXE) + " --map " + map.string() + " --world " + world_file + " " + args + " -o " +
+                                out.path().string(), out.path());
+  EXPECT_EQ(r.exit_code, expected_exit) << r.out << r.err;
+  if (!std::filesystem::exists(out / "summary.json")) return {};
+  auto summary = readJson(out / "summary.json");
+  std::printf("[ info ] %s\n", summary.dump().c_str());
+  return summary;
+}
+
+// Arrived at the route's last keyframe (not early), no collision, within `max_end_distance_m` of the
+// taught end.
+void expectArrived(const nlohmann::json& summary, double max_end_distance_m) {
+  ASSERT_FALSE(summary.is_null()) << "no summary.json";
+  EXPECT_EQ(summary["status"], "arrived");
+  EXPECT_EQ(summary["collisions"].get<int>(), 0);
+  EXPECT_LT(summary["end_point_distance_m"].get<double>(), max_end_distance_m);
+  EXPECT_EQ(summary["final_keyframe"].get<int>() + 1, summary["keyframes"].get<int>());
+}
+
 }  // namespace
+
+// First in the file, so that CTest starts the longest test first.
+// Campus path 1 (about 100 m outdoors), taught without people, repeated in the "dynamic" scenario: a
+// person walks into the path at (14, 0) and stands in it for 15 s as the robot comes up.
+TEST(ClosedLoop, OutdoorRouteWithAPersonStoppingInThePathCompletesWithoutCollision) {
+  const std::string campus = worldFile("campus_path1");
+  const auto dir = ffi::test::sharedFixture("campus1-closed-loop-" + backend(), [&](const std::filesystem::path& d) {
+    teach(campus, "", d / "teach.ffisession", d);
+    buildMap((d / "teach.ffisession").string(), d / "campus1.ffimap", d);
+  });
+  ffi::test::TempDir out;
+  expectArrived(repeatRun(dir / "campus1.ffimap", campus, "--scenario dynamic", out), 0.5);
+  // The person was really in the way: near x = 14 m on the first leg, the grid removed most candidates.
+  int blocked = 0;
+  for (const auto& rec : readTelemetry(out / "telemetry.jsonl")) {
+    if (!rec.contains("obstacles") || !rec.contains("ground_truth")) continue;
+    const double x = rec["ground_truth"]["x"].get<double>(), y = rec["ground_truth"]["y"].get<double>();
+    const auto& o = rec["obstacles"];
+    if (std::abs(y) < 2.0 && x > 9.0 && x < 14.5 && o["free_candidates"].get<int>() * 2 < o["candidates"].get<int>()) ++blocked;
+  }
+  std::printf("[ info ] %d frames with the person blocking most candidates\n", blocked);
+  EXPECT_GT(blocked, 5);
+}
 
 TEST(ClosedLoop, OfficeRouteEndsWithin30Centimetres) {
   std::printf("[ info ] closed loop with %s features\n", backend().c_str());
   const auto map = officeMap();
   ffi::test::TempDir out;
-  const auto r = runCommand(std::string(FFI_REPEAT_EXE) + " --map " + map.string() + " --world " + world() +
-                                " --scenario static -o " + out.path().string(), out.path());
-  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-  const auto summary = readJson(out / "summary.json");
-  std::printf("[ info ] %s\n", summary.dump().c_str());
-  EXPECT_EQ(summary["status"], "arrived");
-  EXPECT_LT(summary["end_point_distance_m"].get<double>(), 0.3);
-  EXPECT_EQ(summary["collisions"].get<int>(), 0);
-  EXPECT_EQ(summary["final_keyframe"].get<int>() + 1, summary["keyframes"].get<int>());  // the last keyframe, not early
+  const auto summary = repeatRun(map, world(), "--scenario static", out);
+  expectArrived(summary, 0.3);
   for (const char* file : {"telemetry.jsonl", "telemetry.png", "trajectory.png", "config.yaml", "repeat.log"}) {
     EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
   }
@@ -74,14 +122,7 @@ TEST(ClosedLoop, OfficeRouteEndsWithin30Centimetres) {
 TEST(ClosedLoop, StartOffsetOfHalfAMetreAndTenDegreesStillCompletes) {
   const auto map = officeMap();
   ffi::test::TempDir out;
-  const auto r = runCommand(std::string(FFI_REPEAT_EXE) + " --map " + map.string() + " --world " + world() +
-                                " --scenario static --start-offset 0.5 10 -o " + out.path().string(), out.path());
-  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
-  const auto summary = readJson(out / "summary.json");
-  std::printf("[ info ] %s\n", summary.dump().c_str());
-  EXPECT_EQ(summary["status"], "arrived");
-  EXPECT_EQ(summary["collisions"].get<int>(), 0);
-  EXPECT_LT(summary["end_point_distance_m"].get<double>(), 0.5);
+  expectArrived(repeatRun(map, world(), "--scenario static --start-offset 0.5 10", out), 0.5);
 }
 
 TEST(ClosedLoop, CameraThatStopsStopsTheRobotWithinAControlCycle) {
@@ -89,11 +130,8 @@ TEST(ClosedLoop, CameraThatStopsStopsTheRobotWithinAControlCycle) {
   ffi::test::TempDir out;
   std::ofstream(out / "short.yaml") << "repeat: {max_duration_s: 25}\n";
   const double stops_at = 15.0;
-  const auto r = runCommand(std::string(FFI_REPEAT_EXE) + " --map " + map.string() + " --world " + world() +
-                                " --scenario static --camera-stops-at " + std::to_string(stops_at) + " --config " +
-                                (out / "short.yaml").string() + " -o " + out.path().string(),
-                            out.path());
-  EXPECT_EQ(r.exit_code, 1) << r.out << r.err;  // not arrived
+  repeatRun(map, world(), "--scenario static --camera-stops-at " + std::to_string(stops_at) + " --config " + (out / "short.yaml").string(),
+            out, /*expected_exit=*/1);  // not arrived
   const auto records = readTelemetry(out / "telemetry.jsonl");
   double last_frame_t = 0.0, stop_t = -1.0;
   nlohmann::json at_stop;
@@ -117,3 +155,37 @@ TEST(ClosedLoop, CameraThatStopsStopsTheRobotWithinAControlCycle) {
   text << log.rdbuf();
   EXPECT_NE(text.str().find("camera stale"), std::string::npos) << text.str();
 }
+
+// The office route taught in two runs split in the first corridor (waypoints 0-1, then 1-5, each its own session and odometry
+// frame), one segment each, stitched into one route through a verified junction.
+TEST(ClosedLoop, TwoSegmentRouteStitchedAtAJunctionEndsWithin30Centimetres) {
+  const auto dir = ffi::test::sharedFixture("office-two-segments-" + backend(), [](const std::filesystem::path& d) {
+    teach(world(), "--path-part 0 1", d / "first.ffisession", d);
+    teach(world(), "--path-part 1 5", d / "second.ffisession", d);
+    buildMap((d / "first.ffisession").string() + " " + (d / "second.ffisession").string(), d / "two.ffimap", d);
+    const auto r = runCommand(std::string(FFI_MAP_EXE) + " stitch " + (d / "two.ffimap").string() + " --route office first second", d);
+    if (r.exit_code != 0) throw std::runtime_error("ffi-map stitch failed: " + r.err + r.out);
+  });
+  const auto inspect = runCommand(std::string(FFI_MAP_EXE) + " inspect " + (dir / "two.ffimap").string() + " --json", dir);
+  ASSERT_EQ(inspect.exit_code, 0) << inspect.err;
+  const auto info = nlohmann::json::parse(inspect.out);
+  int first_segment_keyframes = -1;
+  for (const auto& seg : info["segments"]) {
+    if (seg["name"] == "first") first_segment_keyframes = seg["keyframes"].get<int>();
+  }
+  ASSERT_GT(first_segment_keyframes, 10) << inspect.out;
+
+  ffi::test::TempDir out;
+  expectArrived(repeatRun(dir / "two.ffimap", world(), "--route office --scenario static", out), 0.3);
+  // Tracking went through the junction: keyframes on both sides of it were tracked, in order.
+  int last_before = -1, first_after = -1;
+  for (const auto& rec : readTelemetry(out / "telemetry.jsonl")) {
+    if (!rec.contains("tracked") || rec.value("state", "") != "tracking") continue;
+    const int k = rec["tracked"].get<int>();
+    if (k == first_segment_keyframes - 1) last_before = rec["frame"].get<int>();
+    if (k == first_segment_keyframes && first_after < 0) first_after = rec["frame"].get<int>();
+  }
+  EXPECT_GE(last_before, 0) << "the first segment's last keyframe was never tracked";
+  EXPECT_GE(first_after, 0) << "the second segment's first keyframe was never tracked";
+}
+

@@ -77,6 +77,38 @@ TEST(TrajectoryCandidates, PaperScoreAndObstacleRemoval) {
   EXPECT_FALSE(chooseCandidate(candidates, blocked, 0.0, 0.4).best.has_value());
 }
 
+TEST(TrajectoryCandidates, DetoursFurtherThanTheDeviationLimitAreNotTaken) {
+  const auto candidates = sampleCandidates({});
+  // A person 1.2 m straight ahead: the straight and gently turning candidates are blocked, the sharp
+  // left and right turns stay free.
+  ffi::mapformat::LaserScan person;
+  person.angle_min = -M_PI;
+  person.angle_increment = M_PI / 180;
+  person.range_min = 0.05;
+  person.range_max = 10;
+  for (int i = 0; i < 360; ++i) {
+    const double a = person.angle_min + i * person.angle_increment;
+    person.ranges.push_back(std::abs(a) < 0.12 ? 1.2f : std::nanf(""));
+  }
+  ObstacleGridConfig gc;
+  const ObstacleGrid grid = buildObstacleGrid(person, gc);
+  const auto any = chooseCandidate(candidates, grid, 0.0, 0.4, 180.0);
+  ASSERT_TRUE(any.best);  // without a limit: a sharp detour
+  const double detour_deg = std::abs(any.best->end_direction_deg);
+  EXPECT_GT(detour_deg, 5.0);
+  const auto limited = chooseCandidate(candidates, grid, 0.0, 0.4, detour_deg - 1.0);
+  EXPECT_GT(limited.free, 0);
+  EXPECT_LT(limited.usable, limited.free);
+  if (limited.best) {
+    EXPECT_LE(std::abs(limited.best->end_direction_deg), detour_deg - 1.0);
+  }
+  EXPECT_EQ(limited.usable == 0, !limited.best.has_value());
+  // A goal off to the left moves the window with it.
+  const auto left = chooseCandidate(candidates, grid, 40.0, 0.4, 10.0);
+  ASSERT_TRUE(left.best);
+  EXPECT_NEAR(left.best->end_direction_deg, 40.0, 10.0);
+}
+
 TEST(ObstacleGrid, FiltersNaNSelfHitsAndIsolatedReturns) {
   ffi::mapformat::LaserScan scan;
   scan.angle_min = 0.0;

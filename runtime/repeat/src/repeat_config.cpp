@@ -29,7 +29,7 @@ RepeatConfig repeatConfigFromYaml(const YAML::Node& root, const std::string& sou
   k.read("max_turn_rate", c.candidates.max_turn_rate).read("turn_samples", c.candidates.turn_samples);
   k.read("horizon_s", c.candidates.horizon_s).read("step_s", c.candidates.step_s);
   k.read("min_turn_radius_m", c.candidates.min_turn_radius_m).read("corner_lookahead_m", c.candidates.corner_lookahead_m);
-  k.read("corner_turn_deg", c.candidates.corner_turn_deg);
+  k.read("corner_turn_deg", c.candidates.corner_turn_deg).read("max_goal_deviation_deg", c.candidates.max_goal_deviation_deg);
   k.finish();
   auto s = r.child("safety");
   s.read("camera_timeout_s", c.safety.camera_timeout_s).read("lidar_timeout_s", c.safety.lidar_timeout_s);
@@ -77,6 +77,7 @@ YAML::Node toYaml(const RepeatConfig& c) {
   r["candidates"]["min_turn_radius_m"] = c.candidates.min_turn_radius_m;
   r["candidates"]["corner_lookahead_m"] = c.candidates.corner_lookahead_m;
   r["candidates"]["corner_turn_deg"] = c.candidates.corner_turn_deg;
+  r["candidates"]["max_goal_deviation_deg"] = c.candidates.max_goal_deviation_deg;
   r["safety"]["camera_timeout_s"] = c.safety.camera_timeout_s;
   r["safety"]["lidar_timeout_s"] = c.safety.lidar_timeout_s;
   r["safety"]["command_timeout_s"] = c.safety.command_timeout_s;

@@ -166,10 +166,10 @@ RepeatOutcome RepeatLoop::run(const std::atomic<bool>* stop_requested) {
 
     // 6. Candidates.
     const auto t3 = Clock::now();
-    const CandidateChoice choice = chooseCandidate(candidates, grid, goal_deg, wanted_speed);
+    const CandidateChoice choice = chooseCandidate(candidates, grid, goal_deg, wanted_speed, config_.candidates.max_goal_deviation_deg);
     const double t_candidates = msSince(t3);
     record["obstacles"] = {{"points_in", grid.points_in}, {"points_kept", grid.points_kept},
-                           {"free_candidates", choice.free}, {"candidates", choice.total}};
+                           {"free_candidates", choice.free}, {"usable_candidates", choice.usable}, {"candidates", choice.total}};
     record["timings_ms"] = {{"extract", t_extract}, {"match", track.match_ms}, {"verify", track.verify_ms}, {"track", t_track},
                             {"grid", t_grid},       {"candidates", t_candidates}, {"total", msSince(t0)}};
 
@@ -193,8 +193,12 @@ RepeatOutcome RepeatLoop::run(const std::atomic<bool>* stop_requested) {
       stop("LiDAR stale: no scan for " + std::to_string(static_cast<int>((clock_.now() - last_scan_t) / 1e6)) + " ms", record);
     } else if (track.state == TrackingState::Lost) {
       stop("tracking lost: no keyframe near " + std::to_string(track.tracked) + " matches; searching", record);
-    } else if (!choice.best) {
+    } else if (!choice.best && choice.free == 0) {
       stop("no free trajectory candidate (obstacle ahead)", record);
+    } else if (!choice.best) {
+      stop("no free trajectory candidate towards the route: the free ones turn more than " +
+               std::to_string(static_cast<int>(config_.candidates.max_goal_deviation_deg)) + " degrees away; waiting (obstacle ahead)",
+           record);
     } else if ((clock_.now() - last_command_t) / 1e9 > config_.safety.command_timeout_s) {
       stop("command timeout: the last command is " + std::to_string((clock_.now() - last_command_t) / 1e9) + " s old", record);
       last_command_t = clock_.now();

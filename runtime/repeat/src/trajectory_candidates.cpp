@@ -39,7 +39,7 @@ double candidateScore(double goal_direction_deg, double end_direction_deg) {
 }
 
 CandidateChoice chooseCandidate(const std::vector<Candidate>& candidates, const ObstacleGrid& grid, double goal_direction_deg,
-                                double speed) {
+                                double speed, double max_deviation_deg) {
   CandidateChoice choice;
   choice.total = static_cast<int>(candidates.size());
   // Best free candidate per speed set.
@@ -59,6 +59,8 @@ CandidateChoice chooseCandidate(const std::vector<Candidate>& candidates, const 
     }
     if (!free) continue;
     ++choice.free;
+    if (std::abs(goal_direction_deg - c.end_direction_deg) > max_deviation_deg) continue;
+    ++choice.usable;
     const auto level = static_cast<std::size_t>(std::find(speeds.begin(), speeds.end(), c.v) - speeds.begin());
     const double s = candidateScore(goal_direction_deg, c.end_direction_deg);
     if (!best[level] || s > best[level]->first) best[level] = std::pair{s, &c};

@@ -4,6 +4,9 @@
 #include <CLI/CLI.hpp>
 #include <opencv2/core/utils/logger.hpp>
 
+#include <unistd.h>
+
+#include <cmath>
 #include <csignal>
 #include <iostream>
 #include <memory>
@@ -28,6 +31,7 @@ int main(int argc, char** argv) {
   unsigned seed = 1;
   double rate = 0.0;
   bool force = false;
+  std::vector<int> path_part;
   ffi::teach::TeachConfig config;
   app.add_option("--world", world_file, "simulator world (YAML): the scripted operator drives its teach path")->check(CLI::ExistingFile);
   app.add_option("--scenario", scenario, "scenario of the world");
@@ -38,6 +42,8 @@ int main(int argc, char** argv) {
   app.add_option("--encoding", config.encoding, "frame encoding: png or jpeg")->check(CLI::IsMember({"png", "jpeg"}))->capture_default_str();
   app.add_option("--max-duration", config.max_duration_s, "stop after this many seconds")->capture_default_str();
   app.add_flag("--force", force, "replace an existing session file");
+  app.add_option("--path-part", path_part, "drive only waypoints FIRST..LAST of the world's teach path (0-based, inclusive): one segment of a multi-segment route")
+      ->expected(2);
   CLI11_PARSE(app, argc, argv);
   if (world_file.empty() == camera_source.empty()) {
     std::cerr << "ffi-teach: give either --world (simulator) or --camera SOURCE\n";
@@ -51,14 +57,33 @@ int main(int argc, char** argv) {
     options.overwrite = force;
     ffi::vision::OrbExtractor checker;  // only counts features for the warnings
     ffi::teach::TeachStatus status;
-    const auto print = [](const ffi::teach::TeachStatus& s) {
-      std::cerr << "\rteach: " << s.frames << " frames, " << s.scans << " scans, " << static_cast<int>(s.distance_m * 10) / 10.0
+    // On a terminal the status line is rewritten in place; into a log, one line every 10 s.
+    const bool tty = ::isatty(STDERR_FILENO) != 0;
+    int status_calls = 0;
+    const auto print = [&](const ffi::teach::TeachStatus& s) {
+      if (!tty && status_calls++ % 10 != 0) return;
+      std::cerr << (tty ? "\r" : "") << "teach: " << s.frames << " frames, " << s.scans << " scans, " << static_cast<int>(s.distance_m * 10) / 10.0
                 << " m, " << s.last_features << " features/frame, " << s.warnings << " warnings "
-                << (s.last_warning.empty() ? "" : "(" + s.last_warning + ")") << "          " << std::flush;
+                << (s.last_warning.empty() ? "" : "(" + s.last_warning + ")") << (tty ? "          " : "\n") << std::flush;
     };
     if (!world_file.empty()) {
       auto world = ffi::sim::loadWorld(world_file, scenario);
       if (rate > 0) world.camera.rate_hz = rate;
+      if (!path_part.empty()) {
+        const int n = static_cast<int>(world.teach_path.size());
+        if (path_part[0] < 0 || path_part[1] >= n || path_part[1] <= path_part[0]) {
+          std::cerr << "ffi-teach: --path-part " << path_part[0] << " " << path_part[1] << ": the teach path of " << world_file << " has waypoints 0.."
+                    << n - 1 << "; give FIRST < LAST in that range\n";
+          return 2;
+        }
+        // A later part starts where the one before it ended, facing the way that one drove (as an operator
+        // who carries on does): the turn onto the new leg is part of this segment.
+        const auto& full = world.teach_path;
+        const auto first = static_cast<std::size_t>(path_part[0]);
+        const ffi::sim::Vec2 from = full[first > 0 ? first - 1 : first], to = full[first > 0 ? first : first + 1];
+        world.robot.start = cv::Vec3d(full[first].x, full[first].y, std::atan2(to.y - from.y, to.x - from.x));
+        world.teach_path = std::vector<ffi::sim::Vec2>(full.begin() + path_part[0], full.begin() + path_part[1] + 1);
+      }
       ffi::sim::SimulationConfig sim_config;
       sim_config.seed = seed;
       ffi::sim::Simulation sim(world, sim_config);
@@ -66,7 +91,8 @@ int main(int argc, char** argv) {
       info.robot = "simulated robot in " + world.name + (scenario.empty() ? "" : " / " + scenario);
       info.camera = sim.camera().intrinsics();
       info.robot_footprint_json = "{\"radius\": " + std::to_string(world.robot.radius) + "}";
-      info.config_yaml = "world: " + world_file + "\nscenario: " + scenario + "\nseed: " + std::to_string(seed) + "\n";
+      info.config_yaml = "world: " + world_file + "\nscenario: " + scenario + "\nseed: " + std::to_string(seed) + "\n" +
+                         (path_part.empty() ? "" : "path_part: [" + std::to_string(path_part[0]) + ", " + std::to_string(path_part[1]) + "]\n");
       ffi::mapformat::SessionWriter writer(output, info, options);
       ffi::sim::ScriptedOperator op(world.teach_path);
       ffi::teach::TeachRecorder recorder(writer, sim.camera(), &sim.lidar(), &sim.base(), sim.clock(), &checker, config);

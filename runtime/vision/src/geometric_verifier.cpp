@@ -28,17 +28,23 @@ std::vector<int> verifyMatches(const std::vector<cv::Point2f>& query_points, con
   // OpenCV's RANSAC draws from the thread's global RNG; reseeding makes the same input give the same
   // inliers whatever ran before on this thread.
   cv::theRNG() = cv::RNG(0x5eed5eedULL);
-  try {
-    if (config.model == GeometricModel::Fundamental) {
-      model = cv::findFundamentalMat(r, q, cv::FM_RANSAC, config.ransac_threshold_px, config.confidence,
-                                     config.max_iterations, mask);
-    } else {
-      model = cv::findHomography(r, q, cv::RANSAC, config.ransac_threshold_px, mask, config.max_iterations,
-                                 config.confidence);
+  const auto fit = [&](bool usac) {
+    const int method = config.model == GeometricModel::Fundamental ? (usac ? int(cv::USAC_FAST) : int(cv::FM_RANSAC))
+                                                                   : (usac ? int(cv::USAC_FAST) : int(cv::RANSAC));
+    try {
+      if (config.model == GeometricModel::Fundamental) {
+        model = cv::findFundamentalMat(r, q, method, config.ransac_threshold_px, config.confidence, config.max_iterations, mask);
+      } else {
+        model = cv::findHomography(r, q, method, config.ransac_threshold_px, mask, config.max_iterations, config.confidence);
+      }
+    } catch (const cv::Exception&) {
+      model.release();  // degenerate configuration: no verified matches
     }
-  } catch (const cv::Exception&) {
-    return inliers;  // degenerate configuration: no verified matches
-  }
+  };
+  fit(config.method == RansacMethod::Usac);
+  // USAC refuses degenerate sets that are still real matches (an image against itself: every point
+  // pair identical); classic RANSAC accepts them.
+  if (model.empty() && config.method == RansacMethod::Usac) fit(false);
   if (model.empty() || mask.size() != matches.size()) return inliers;
   for (std::size_t i = 0; i < mask.size(); ++i) {
     if (mask[i]) inliers.push_back(static_cast<int>(i));

@@ -12,6 +12,7 @@ const std::map<std::string, Backend> kBackends{{"auto", Backend::Auto}, {"xfeat"
 const std::map<std::string, FitMode> kFits{{"letterbox", FitMode::Letterbox}, {"stretch", FitMode::Stretch}, {"tiles", FitMode::Tiles}};
 const std::map<std::string, GeometricModel> kModels{
     {"fundamental", GeometricModel::Fundamental}, {"homography", GeometricModel::Homography}, {"none", GeometricModel::None}};
+const std::map<std::string, RansacMethod> kMethods{{"ransac", RansacMethod::Ransac}, {"usac", RansacMethod::Usac}};
 const std::map<std::string, FlowStatistic> kStatistics{
     {"mean", FlowStatistic::Mean}, {"median", FlowStatistic::Median}, {"mode", FlowStatistic::Mode}};
 
@@ -42,6 +43,7 @@ VisionConfig visionConfigFromYaml(config::YamlSection s) {
   {
     auto v = s.child("verifier");
     v.readEnum("model", c.estimator.verifier.model, kModels);
+    v.readEnum("method", c.estimator.verifier.method, kMethods);
     v.read("ransac_threshold_px", c.estimator.verifier.ransac_threshold_px);
     v.read("confidence", c.estimator.verifier.confidence).read("max_iterations", c.estimator.verifier.max_iterations);
     v.finish();
@@ -74,6 +76,7 @@ YAML::Node toYaml(const VisionConfig& c) {
   n["matcher"]["min_cosine"] = config::shortDecimal(c.estimator.matcher.min_cosine);
   n["matcher"]["max_hamming"] = c.estimator.matcher.max_hamming;
   n["verifier"]["model"] = config::enumName(c.estimator.verifier.model, kModels);
+  n["verifier"]["method"] = config::enumName(c.estimator.verifier.method, kMethods);
   n["verifier"]["ransac_threshold_px"] = c.estimator.verifier.ransac_threshold_px;
   n["verifier"]["confidence"] = c.estimator.verifier.confidence;
   n["verifier"]["max_iterations"] = c.estimator.verifier.max_iterations;

@@ -23,6 +23,9 @@ struct CandidateConfig {
   double min_turn_radius_m = 0.0;  // candidates turning tighter are not generated (0: any)
   double corner_lookahead_m = 0.8; // the taught route turning by more than corner_turn_deg within this
   double corner_turn_deg = 25.0;   // distance ahead: drive at slow_speed
+  // A free candidate ending more than this far from the goal direction is not taken: a detour that
+  // turns the camera away from the route loses the keyframes, so the robot waits for the way to clear.
+  double max_goal_deviation_deg = 25.0;
 };
 
 struct Candidate {
@@ -32,16 +35,17 @@ struct Candidate {
 };
 
 struct CandidateChoice {
-  std::optional<Candidate> best;  // empty: no free candidate
+  std::optional<Candidate> best;  // empty: no usable candidate
   double score = 0.0;
   int free = 0, total = 0;
+  int usable = 0;  // free and within max_goal_deviation_deg of the goal direction
 };
 
 std::vector<Candidate> sampleCandidates(const CandidateConfig& config);
 double candidateScore(double goal_direction_deg, double end_direction_deg);  // the paper's S
-// The best free candidate at `speed` (m/s), falling back to slower sets when every candidate at that speed
-// is blocked.
+// The best free candidate at `speed` (m/s) within `max_deviation_deg` of the goal direction, falling back
+// to slower sets when every such candidate at that speed is blocked.
 CandidateChoice chooseCandidate(const std::vector<Candidate>& candidates, const ObstacleGrid& grid, double goal_direction_deg,
-                                double speed);
+                                double speed, double max_deviation_deg = 180.0);
 
 }  // namespace ffi::repeat

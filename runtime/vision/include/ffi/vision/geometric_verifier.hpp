@@ -15,8 +15,14 @@ enum class GeometricModel {
   None,         // keep every mutual match
 };
 
+enum class RansacMethod {
+  Ransac,  // OpenCV's classic RANSAC: every hypothesis scored on every match
+  Usac,    // OpenCV's USAC (USAC_FAST): SPRT drops bad hypotheses after a few matches, local optimisation
+};
+
 struct VerifierConfig {
   GeometricModel model = GeometricModel::Fundamental;
+  RansacMethod method = RansacMethod::Ransac;
   double ransac_threshold_px = 3.0;  // maximum reprojection / epipolar distance of an inlier (pixels)
   double confidence = 0.999;         // RANSAC confidence
   int max_iterations = 2000;         // RANSAC iterations
