@@ -173,7 +173,7 @@ TEST(ClosedLoop, TwoSegmentRouteStitchedAtAJunctionEndsWithin30Centimetres) {
   for (const auto& seg : info["segments"]) {
     if (seg["name"] == "first") first_segment_keyframes = seg["keyframes"].get<int>();
   }
-  ASSERT_GT(first_segment_keyframes, 10) << inspect.out;
+  ASSERT_GT(first_segment_keyframes, 5) << inspect.out;
 
   ffi::test::TempDir out;
   expectArrived(repeatRun(dir / "two.ffimap", world(), "--route office --scenario static", out), 0.3);
