@@ -20,7 +20,7 @@ endfunction()
 # teaches, builds and repeats 100 m (about 10 minutes on 2 cores).
 ffi_add_gtest(closed_loop_tests
   SOURCES closed_loop/closed_loop_test.cpp
-  LIBS nlohmann_json::nlohmann_json
+  LIBS ffi::repeat nlohmann_json::nlohmann_json yaml-cpp
   TIMEOUT 1800)
 target_compile_definitions(closed_loop_tests PRIVATE FFI_MAP_EXE="$<TARGET_FILE:ffi-map>"
   FFI_TEACH_EXE="$<TARGET_FILE:ffi-teach>" FFI_REPEAT_EXE="$<TARGET_FILE:ffi-repeat>")
@@ -70,6 +70,7 @@ ffi_add_gtest(drivers_tests
   SOURCES drivers/carmen_log_test.cpp
           drivers/camera_test.cpp
           drivers/session_replay_test.cpp
+          drivers/base_watchdog_test.cpp
   LIBS ffi::drivers opencv_videoio opencv_imgproc)
 
 ffi_add_gtest(sim_tests
@@ -88,11 +89,13 @@ endif()
 
 ffi_add_gtest(repeat_tests
   SOURCES repeat/repeat_components_test.cpp
+          repeat/repeat_safety_test.cpp
+          repeat/cycle_record_test.cpp
   LIBS ffi::repeat ffi::vision)
 
 if(FFI_BUILD_BENCHMARKS)
   add_executable(repeat_benchmark benchmarks/repeat_benchmark.cpp)
-  target_link_libraries(repeat_benchmark PRIVATE ffi::repeat ffi::toolkit ffi::sim CLI11::CLI11 ffi_warnings)
+  target_link_libraries(repeat_benchmark PRIVATE ffi::repeat ffi::robot ffi::toolkit CLI11::CLI11 ffi_warnings)
   target_include_directories(repeat_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(repeat_benchmark PRIVATE FFI_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FFI_SHARED_DIR_DEFAULT="${FFI_SHARED_DIR}")
 endif()

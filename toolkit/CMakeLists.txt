@@ -10,7 +10,7 @@ ffi_library(toolkit SOURCES
   src/plot/telemetry_plot.cpp
   src/telemetry/telemetry_log.cpp
   src/review/map_review.cpp)
-target_link_libraries(ffi_toolkit PUBLIC ffi::vision ffi::mapformat nlohmann_json::nlohmann_json
+target_link_libraries(ffi_toolkit PUBLIC ffi::vision ffi::mapformat ffi::repeat nlohmann_json::nlohmann_json
                       PRIVATE opencv_imgcodecs opencv_imgproc)
 
 add_executable(ffi-map

@@ -18,6 +18,7 @@ struct ThreadedCamera::Shared {
   std::string error;
   std::atomic<bool> stop{false};
   std::atomic<bool> finished{false};
+  std::int64_t dropped = 0;
 };
 
 ThreadedCamera::ThreadedCamera(Grabber grab, std::string description, std::shared_ptr<Clock> clock)
@@ -54,6 +55,7 @@ void ThreadedCamera::grabLoop(const std::shared_ptr<Shared>& s) {
       s->fresh.notify_all();
       return;
     }
+    if (s->latest) ++s->dropped;  // nobody read the previous one
     s->latest = TimedImage{stamp, image};
     s->fresh.notify_all();
   }
@@ -70,6 +72,11 @@ ReadStatus ThreadedCamera::read(TimedImage& frame, std::chrono::milliseconds tim
     return ReadStatus::Ok;
   }
   return shared_->error.empty() ? ReadStatus::EndOfStream : ReadStatus::Error;
+}
+
+std::int64_t ThreadedCamera::framesDropped() const {
+  std::lock_guard lock(shared_->mutex);
+  return shared_->dropped;
 }
 
 std::string ThreadedCamera::lastError() const {

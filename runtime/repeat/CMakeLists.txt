@@ -1,20 +1,29 @@
-# repeat: the on-robot repeat runtime (tracking, movement probability, LiDAR grid with PCL, trajectory
-# candidates, safety, end of route, telemetry) and the ffi-repeat executable.
+# repeat: the on-robot repeat runtime (localisation, guidance, LiDAR grid with PCL, trajectory
+# candidates, safety supervisor, end of route, typed telemetry) and the ffi-repeat executable.
 find_package(PCL 1.10 REQUIRED COMPONENTS common filters)
 ffi_library(repeat SOURCES
   src/motion_probability.cpp
   src/obstacle_grid.cpp
   src/trajectory_candidates.cpp
+  src/odometry_travel.cpp
   src/route_keyframes.cpp
   src/keyframe_tracker.cpp
+  src/localisation.cpp
+  src/guidance.cpp
+  src/arrival_detector.cpp
+  src/safety_supervisor.cpp
+  src/cycle_record.cpp
   src/repeat_config.cpp
+  src/map_vision.cpp
   src/repeat_loop.cpp)
 target_include_directories(ffi_repeat SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
-target_link_libraries(ffi_repeat PUBLIC ffi::vision ffi::drivers ffi::mapformat nlohmann_json::nlohmann_json
+target_link_libraries(ffi_repeat PUBLIC ffi::vision ffi::drivers ffi::mapformat ffi::config nlohmann_json::nlohmann_json
                       PRIVATE ${PCL_LIBRARIES})
 
+# The on-robot executable: the repeat library, the drivers through the robot factory, nothing of the
+# toolkit and no plotting (ffi-map telemetry draws the pictures).
 add_executable(ffi-repeat app/ffi_repeat_main.cpp)
-target_link_libraries(ffi-repeat PRIVATE ffi::repeat ffi::sim ffi::toolkit ffi::config opencv_imgcodecs CLI11::CLI11 ffi_warnings)
+target_link_libraries(ffi-repeat PRIVATE ffi::repeat ffi::robot ffi::config CLI11::CLI11 ffi_warnings)
 install(TARGETS ffi-repeat RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # PCL's Debian build uses the baseline x86-64 instruction set; Eigen's alignment must match it in the

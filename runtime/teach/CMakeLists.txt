@@ -4,5 +4,5 @@ ffi_library(teach SOURCES
 target_link_libraries(ffi_teach PUBLIC ffi::drivers ffi::vision ffi::mapformat PRIVATE opencv_imgcodecs opencv_imgproc)
 
 add_executable(ffi-teach app/ffi_teach_main.cpp)
-target_link_libraries(ffi-teach PRIVATE ffi::teach ffi::sim ffi::drivers CLI11::CLI11 ffi_warnings)
+target_link_libraries(ffi-teach PRIVATE ffi::teach ffi::robot CLI11::CLI11 ffi_warnings)
 install(TARGETS ffi-teach RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

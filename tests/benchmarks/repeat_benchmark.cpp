@@ -20,9 +20,10 @@
 #include <map>
 
 #include "ffi/mapformat/map_store.hpp"
+#include "ffi/repeat/map_vision.hpp"
 #include "ffi/repeat/repeat_loop.hpp"
-#include "ffi/sim/simulation.hpp"
-#include "ffi/sim/world_loader.hpp"
+#include "ffi/repeat/route_keyframes.hpp"
+#include "ffi/robot/robot_factory.hpp"
 #include "ffi/toolkit/map_builder.hpp"
 #include "ffi/toolkit/telemetry_log.hpp"
 #include "shared_data.hpp"
@@ -43,33 +44,37 @@ long procStatusKb(const std::string& key) {
 
 struct RepeatRun {
   ffi::repeat::RepeatOutcome outcome;
-  std::vector<nlohmann::json> records;
+  std::vector<ffi::repeat::CycleRecord> records;
   double wall_s = 0.0;
 };
 
-// One closed-loop repeat of `map_file` in `world_file` (static scenario), as ffi-repeat runs it.
-RepeatRun repeatInSimulator(const fs::path& map_file, const fs::path& world_file, double max_duration_s) {
+// One closed-loop repeat of `map_file` in `world_file` (static scenario), wired as ffi-repeat wires it
+// (the robot factory; the compute time charged to simulated time unless `frozen_time`).
+RepeatRun repeatInSimulator(const fs::path& map_file, const fs::path& world_file, double max_duration_s, bool frozen_time) {
   ffi::repeat::RepeatConfig config;
   config.max_duration_s = max_duration_s;
   const auto map = ffi::mapformat::MapStore::open(map_file);
-  config.vision.backend = map.info().features.name == "xfeat" ? ffi::vision::Backend::XFeat : ffi::vision::Backend::Orb;
+  config.vision = ffi::repeat::visionForMap(config.vision, YAML::Node(), map.info(), map_file.string());
   auto extractor = ffi::vision::makeExtractor(config.vision);
   ffi::repeat::RouteKeyframes keyframes(map, "");
-  const auto world = ffi::sim::loadWorld(world_file, "static");
-  ffi::sim::SimulationConfig sim_config;
-  const auto& first = keyframes.header(0);
-  if (first.ground_truth) sim_config.start = ffi::sim::Pose{first.ground_truth->x, first.ground_truth->y, first.ground_truth->theta};
-  ffi::sim::Simulation sim(world, sim_config);
-  config.grid.robot_radius_m = world.robot.radius;
-  config.grid.self_radius_m = world.robot.radius + 0.02;
-  config.grid.lidar_x_m = world.lidar.mount_x;
-  config.grid.lidar_y_m = world.lidar.mount_y;
+  ffi::robot::SimulatorRobot spec;
+  spec.world = world_file;
+  spec.scenario = "static";
+  spec.charge_compute_time = !frozen_time;
+  if (const auto& g = keyframes.header(0).ground_truth) spec.start = ffi::sim::Pose{g->x, g->y, g->theta};
+  auto robot = ffi::robot::openRobot(spec);
+  const auto g = *robot->geometry();
+  config.grid.robot_radius_m = g.radius_m;
+  config.grid.lidar_x_m = g.lidar_x_m;
+  config.grid.lidar_y_m = g.lidar_y_m;
+  config.candidates.max_accel = g.max_accel;
+  config.candidates.max_turn_accel = g.max_turn_accel;
   RepeatRun run;
   ffi::repeat::RepeatHooks hooks;
-  hooks.telemetry = [&](const nlohmann::json& r) {
-    if (r.contains("timings_ms")) run.records.push_back(r);
+  hooks.telemetry = [&](const ffi::repeat::CycleRecord& r) {
+    if (r.frame) run.records.push_back(r);
   };
-  ffi::repeat::RepeatLoop loop(keyframes, *extractor, config, sim.camera(), &sim.lidar(), sim.base(), sim.clock(), hooks);
+  ffi::repeat::RepeatLoop loop(keyframes, *extractor, config, {robot->camera(), robot->lidar(), *robot->base(), robot->clock()}, hooks);
   const auto t0 = std::chrono::steady_clock::now();
   run.outcome = loop.run();
   run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
@@ -119,17 +124,19 @@ int main(int argc, char** argv) {
   fs::path work = fs::temp_directory_path() / "ffi-repeat-benchmark", map_file, world_file, memory_run;
   int long_keyframes = 2000;
   double memory_seconds = 30.0;
+  bool frozen_time = false;
   app.add_option("--work", work, "folder for the taught session and the maps")->capture_default_str();
   app.add_option("--map", map_file, "an existing map of --world's route (default: teach and build the office route)");
   app.add_option("--world", world_file, "simulator world of --map");
   app.add_option("--long-keyframes", long_keyframes, "keyframes of the long map for the memory measurement")->capture_default_str();
   app.add_option("--memory-seconds", memory_seconds, "simulated seconds of repeat in each memory run")->capture_default_str();
   app.add_option("--memory-run", memory_run, "(internal) repeat MAP for --memory-seconds and print peak memory");
+  app.add_flag("--frozen-time", frozen_time, "do not charge the loop's compute time to simulated time (every frame is processed)");
   CLI11_PARSE(app, argc, argv);
   try {
     if (!memory_run.empty()) {
       const long before = procStatusKb("VmRSS");
-      const auto run = repeatInSimulator(memory_run, world_file, memory_seconds);
+      const auto run = repeatInSimulator(memory_run, world_file, memory_seconds, frozen_time);
       std::printf("rss_before_kb %ld\nrss_after_kb %ld\npeak_rss_kb %ld\nframes %d\nfinal_keyframe %zu\n", before, procStatusKb("VmRSS"),
                   procStatusKb("VmHWM"), run.outcome.frames, run.outcome.final_keyframe);
       return 0;
@@ -151,24 +158,28 @@ int main(int argc, char** argv) {
       return 2;
     }
 
-    std::cout << "repeating " << map_file.string() << " in closed loop, every frame ..." << std::endl;
-    const auto run = repeatInSimulator(map_file, world_file, 600.0);
+    std::cout << "repeating " << map_file.string() << " in closed loop"
+              << (frozen_time ? ", every frame (frozen time)" : ", compute time charged to simulated time") << " ..." << std::endl;
+    const auto run = repeatInSimulator(map_file, world_file, 600.0, frozen_time);
     const auto map = ffi::mapformat::MapStore::open(map_file);
     const auto summary = ffi::toolkit::summarizeTelemetry(run.records);
     std::size_t matched = 0;
-    for (const auto& r : run.records) matched += r["matched"].size();
-    std::printf("\nfeatures %s, %d frames in %.1f s of simulated time, status %s, %.2f keyframes matched per frame\n",
-                map.info().features.name.c_str(), run.outcome.frames, run.outcome.duration_s, ffi::repeat::toString(run.outcome.status),
+    for (const auto& r : run.records) matched += r.matched.size();
+    std::printf("\nfeatures %s, %d frames (%lld dropped while busy) in %.1f s of simulated time, status %s, %.2f keyframes matched per frame\n",
+                map.info().features.name.c_str(), run.outcome.frames, static_cast<long long>(run.outcome.frames_dropped), run.outcome.duration_s,
+                ffi::repeat::toString(run.outcome.status),
                 run.records.empty() ? 0.0 : static_cast<double>(matched) / static_cast<double>(run.records.size()));
     std::printf("%-11s %8s %8s %8s %8s\n", "stage", "p50 ms", "p95 ms", "mean ms", "max ms");
-    for (const char* stage : {"extract", "match", "verify", "track", "grid", "candidates", "total"}) {
+    for (const auto& stage : ffi::toolkit::kStageOrder) {
       const auto it = summary.timings.find(stage);
       if (it == summary.timings.end()) continue;
       const auto& t = it->second;
-      std::printf("%-11s %8.2f %8.2f %8.2f %8.2f\n", stage, t.p50_ms, t.p95_ms, t.mean_ms, t.max_ms);
+      std::printf("%-11s %8.2f %8.2f %8.2f %8.2f\n", stage.c_str(), t.p50_ms, t.p95_ms, t.mean_ms, t.max_ms);
     }
-    std::printf("decisions per second: %.1f (mean cycle), %.1f at the p95 cycle; whole loop with the simulator's rendering and physics: %.1f frames/s\n",
-                summary.decisions_per_s, 1000.0 / summary.timings.at("total").p95_ms, static_cast<double>(run.outcome.frames) / run.wall_s);
+    std::printf("decisions per second: %.1f (mean cycle), %.1f at the p95 cycle; %.1f per simulated second (what the robot saw); "
+                "whole loop with the simulator's rendering and physics: %.1f frames/s of wall time\n",
+                summary.decisions_per_s, 1000.0 / summary.timings.at("total").p95_ms,
+                run.outcome.duration_s > 0 ? run.outcome.frames / run.outcome.duration_s : 0.0, static_cast<double>(run.outcome.frames) / run.wall_s);
 
     const fs::path long_map = work / "long.ffimap";
     std::cout << "\nwriting a map of " << long_keyframes << " keyframes ..." << std::endl;

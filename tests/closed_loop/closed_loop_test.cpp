@@ -1,15 +1,20 @@
 // Closed loop in the simulator, through the real executables: ffi-teach records a route, ffi-map builds
-// the map, ffi-repeat drives it. XFeat where the model is present, ORB otherwise. Indoors: the office
-// route (static, start offset, camera failure, two segments stitched); outdoors: campus path 1 with a
-// person stopping in the path.
+// the map, ffi-repeat drives it with its compute time charged to simulated time (as a robot would see
+// it: frames that arrive while the loop is busy are dropped). XFeat where the model is present, ORB
+// otherwise. Indoors: the office route (static, start offset, camera and LiDAR failures, two segments
+// stitched); outdoors: campus path 1 with a person stopping in the path.
 
 #include <gtest/gtest.h>
 
 #include <nlohmann/json.hpp>
 
+#include <yaml-cpp/yaml.h>
+
 #include <fstream>
+#include <optional>
 #include <sstream>
 
+#include "ffi/repeat/cycle_record.hpp"
 #include "run_command.hpp"
 #include "shared_data.hpp"
 #include "shared_fixture.hpp"
@@ -48,10 +53,13 @@ nlohmann::json readJson(const std::filesystem::path& file) {
   return nlohmann::json::parse(in);
 }
 
-std::vector<nlohmann::json> readTelemetry(const std::filesystem::path& file) {
+using ffi::repeat::CycleRecord;
+using ffi::repeat::StopReason;
+
+std::vector<CycleRecord> readTelemetry(const std::filesystem::path& file) {
   std::ifstream in(file);
-  std::vector<nlohmann::json> out;
-  for (std::string line; std::getline(in, line);) out.push_back(nlohmann::json::parse(line));
+  std::vector<CycleRecord> out;
+  for (std::string line; std::getline(in, line);) out.push_back(ffi::repeat::cycleRecordFromJson(nlohmann::json::parse(line)));
   return out;
 }
 
@@ -76,6 +84,9 @@ void expectArrived(const nlohmann::json& summary, double max_end_distance_m) {
   EXPECT_EQ(summary["collisions"].get<int>(), 0);
   EXPECT_LT(summary["end_point_distance_m"].get<double>(), max_end_distance_m);
   EXPECT_EQ(summary["final_keyframe"].get<int>() + 1, summary["keyframes"].get<int>());
+  EXPECT_TRUE(summary["compute_time_charged"].get<bool>());
+  std::printf("[ info ] %d frames processed, %d dropped while busy, %.1f decisions per simulated second\n", summary["frames"].get<int>(),
+              summary["frames_dropped"].get<int>(), summary["decisions_per_s"].get<double>());
 }
 
 }  // namespace
@@ -94,10 +105,9 @@ TEST(ClosedLoop, OutdoorRouteWithAPersonStoppingInThePathCompletesWithoutCollisi
   // The person was really in the way: near x = 14 m on the first leg, the grid removed most candidates.
   int blocked = 0;
   for (const auto& rec : readTelemetry(out / "telemetry.jsonl")) {
-    if (!rec.contains("obstacles") || !rec.contains("ground_truth")) continue;
-    const double x = rec["ground_truth"]["x"].get<double>(), y = rec["ground_truth"]["y"].get<double>();
-    const auto& o = rec["obstacles"];
-    if (std::abs(y) < 2.0 && x > 9.0 && x < 14.5 && o["free_candidates"].get<int>() * 2 < o["candidates"].get<int>()) ++blocked;
+    if (!rec.frame || !rec.ground_truth) continue;
+    const double x = rec.ground_truth->x, y = rec.ground_truth->y;
+    if (std::abs(y) < 2.0 && x > 9.0 && x < 14.5 && rec.free_candidates * 2 < rec.candidates) ++blocked;
   }
   std::printf("[ info ] %d frames with the person blocking most candidates\n", blocked);
   EXPECT_GT(blocked, 5);
@@ -109,14 +119,25 @@ TEST(ClosedLoop, OfficeRouteEndsWithin30Centimetres) {
   ffi::test::TempDir out;
   const auto summary = repeatRun(map, world(), "--scenario static", out);
   expectArrived(summary, 0.3);
-  for (const char* file : {"telemetry.jsonl", "telemetry.png", "trajectory.png", "config.yaml", "repeat.log"}) {
+  for (const char* file : {"telemetry.jsonl", "config.yaml", "repeat.log"}) {
     EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
   }
-  // Every camera frame was processed: one telemetry record per frame.
+  // One telemetry record per processed frame; the pictures come from ffi-map telemetry.
   const auto records = readTelemetry(out / "telemetry.jsonl");
   int frames = 0;
-  for (const auto& rec : records) frames += rec.contains("frame");
+  for (const auto& rec : records) frames += rec.frame.has_value();
   EXPECT_EQ(frames, summary["frames"].get<int>());
+  EXPECT_EQ(records.back().frames_dropped, summary["frames_dropped"].get<int>());
+  const auto pictures = runCommand(std::string(FFI_MAP_EXE) + " telemetry " + out.path().string() + " -o " + (out / "telemetry.png").string() +
+                                       " --trajectory " + (out / "trajectory.png").string() + " --map " + map.string(),
+                                   out.path());
+  EXPECT_EQ(pictures.exit_code, 0) << pictures.err;
+  EXPECT_TRUE(std::filesystem::exists(out / "telemetry.png"));
+  EXPECT_TRUE(std::filesystem::exists(out / "trajectory.png"));
+  // The configuration written is the one that ran: the world's robot geometry, not the defaults.
+  const auto ran = YAML::LoadFile((out / "config.yaml").string());
+  EXPECT_DOUBLE_EQ(ran["repeat"]["grid"]["robot_radius_m"].as<double>(), 0.3);
+  EXPECT_DOUBLE_EQ(ran["repeat"]["candidates"]["max_accel"].as<double>(), 0.8);
 }
 
 TEST(ClosedLoop, StartOffsetOfHalfAMetreAndTenDegreesStillCompletes) {
@@ -134,26 +155,49 @@ TEST(ClosedLoop, CameraThatStopsStopsTheRobotWithinAControlCycle) {
             out, /*expected_exit=*/1);  // not arrived
   const auto records = readTelemetry(out / "telemetry.jsonl");
   double last_frame_t = 0.0, stop_t = -1.0;
-  nlohmann::json at_stop;
+  CycleRecord at_stop;
   for (const auto& rec : records) {
-    if (rec.contains("frame")) last_frame_t = rec["t"].get<double>();
-    if (stop_t < 0 && rec.value("stop_reason", std::string()).find("camera stale") != std::string::npos) {
-      stop_t = rec["t"].get<double>();
+    if (rec.frame) last_frame_t = rec.t;
+    if (stop_t < 0 && rec.stop_reason == StopReason::CameraStale) {
+      stop_t = rec.t;
       at_stop = rec;
     }
   }
-  ASSERT_GT(stop_t, 0.0) << "no camera-stale stop in the telemetry";
-  EXPECT_LT(last_frame_t, stops_at + 1e-6);
-  EXPECT_LE(stop_t - last_frame_t, 0.2);  // stopped within 0.2 s of simulated time after the last frame
+  ASSERT_GT(stop_t, 0.0) << "no camera_stale stop in the telemetry";
+  // The last frame was captured before the camera stopped; with compute time charged, the loop sees it
+  // up to one cycle later.
+  EXPECT_LT(last_frame_t, stops_at + 0.15);
+  EXPECT_LE(stop_t - last_frame_t, 0.25);  // stopped within 0.25 s of simulated time after the last frame it saw
   // The robot then stands still.
   const auto& last = records.back();
-  const auto& gt0 = at_stop["ground_truth"];
-  const auto& gt1 = last["ground_truth"];
-  EXPECT_LT(std::hypot(gt1["x"].get<double>() - gt0["x"].get<double>(), gt1["y"].get<double>() - gt0["y"].get<double>()), 0.2);  // braking at 0.8 m/s^2 from 0.4 m/s after 50 ms latency: 0.12 m
+  ASSERT_TRUE(at_stop.ground_truth && last.ground_truth);
+  EXPECT_LT(std::hypot(last.ground_truth->x - at_stop.ground_truth->x, last.ground_truth->y - at_stop.ground_truth->y), 0.2);  // braking at 0.8 m/s^2 from 0.4 m/s after 50 ms latency: 0.12 m
   std::ifstream log(out / "repeat.log");
   std::stringstream text;
   text << log.rdbuf();
-  EXPECT_NE(text.str().find("camera stale"), std::string::npos) << text.str();
+  EXPECT_NE(text.str().find("camera_stale"), std::string::npos) << text.str();
+}
+
+TEST(ClosedLoop, LidarThatStopsStopsTheRobot) {
+  const auto map = officeMap();
+  ffi::test::TempDir out;
+  std::ofstream(out / "short.yaml") << "repeat: {max_duration_s: 20}\n";
+  const double stops_at = 10.0;
+  repeatRun(map, world(), "--scenario static --lidar-stops-at " + std::to_string(stops_at) + " --config " + (out / "short.yaml").string(), out,
+            /*expected_exit=*/1);
+  const auto records = readTelemetry(out / "telemetry.jsonl");
+  std::optional<CycleRecord> first_stale;
+  bool drove_after = false;
+  for (const auto& rec : records) {
+    if (!first_stale && rec.stop_reason == StopReason::LidarStale) first_stale = rec;
+    if (first_stale && rec.decision == ffi::repeat::Decision::Drive) drove_after = true;
+  }
+  ASSERT_TRUE(first_stale) << "no lidar_stale stop";
+  // The last scan is from t < 10 s; lidar_timeout_s = 0.5 plus one control cycle.
+  EXPECT_LE(first_stale->t, stops_at + 0.5 + 0.2);
+  EXPECT_FALSE(drove_after) << "drove again without a LiDAR";
+  ASSERT_TRUE(first_stale->ground_truth && records.back().ground_truth);
+  EXPECT_LT(std::hypot(records.back().ground_truth->x - first_stale->ground_truth->x, records.back().ground_truth->y - first_stale->ground_truth->y), 0.2);
 }
 
 // The office route taught in two runs split in the first corridor (waypoints 0-1, then 1-5, each its own session and odometry
@@ -180,10 +224,10 @@ TEST(ClosedLoop, TwoSegmentRouteStitchedAtAJunctionEndsWithin30Centimetres) {
   // Tracking went through the junction: keyframes on both sides of it were tracked, in order.
   int last_before = -1, first_after = -1;
   for (const auto& rec : readTelemetry(out / "telemetry.jsonl")) {
-    if (!rec.contains("tracked") || rec.value("state", "") != "tracking") continue;
-    const int k = rec["tracked"].get<int>();
-    if (k == first_segment_keyframes - 1) last_before = rec["frame"].get<int>();
-    if (k == first_segment_keyframes && first_after < 0) first_after = rec["frame"].get<int>();
+    if (!rec.frame || rec.state != ffi::repeat::TrackingState::Tracking) continue;
+    const int k = static_cast<int>(rec.tracked);
+    if (k == first_segment_keyframes - 1) last_before = *rec.frame;
+    if (k == first_segment_keyframes && first_after < 0) first_after = *rec.frame;
   }
   EXPECT_GE(last_before, 0) << "the first segment's last keyframe was never tracked";
   EXPECT_GE(first_after, 0) << "the second segment's first keyframe was never tracked";

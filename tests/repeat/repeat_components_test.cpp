@@ -10,6 +10,7 @@
 #include "ffi/repeat/motion_probability.hpp"
 #include "ffi/repeat/obstacle_grid.hpp"
 #include "ffi/repeat/repeat_config.hpp"
+#include "ffi/repeat/route_keyframes.hpp"
 #include "ffi/repeat/trajectory_candidates.hpp"
 #include "ffi/vision/feature_set_codec.hpp"
 #include "ffi/vision/orb_extractor.hpp"
@@ -78,7 +79,7 @@ TEST(TrajectoryCandidates, PaperScoreAndObstacleRemoval) {
 }
 
 TEST(TrajectoryCandidates, DetoursFurtherThanTheDeviationLimitAreNotTaken) {
-  const auto candidates = sampleCandidates({});
+  const auto candidates = sampleCandidates({}, {0.4, 0.0});  // cruising at 0.4 m/s
   // A person 1.2 m straight ahead: the straight and gently turning candidates are blocked, the sharp
   // left and right turns stay free.
   ffi::mapformat::LaserScan person;
@@ -115,9 +116,10 @@ TEST(ObstacleGrid, FiltersNaNSelfHitsAndIsolatedReturns) {
   scan.angle_increment = 2 * M_PI / 360;
   scan.range_min = 0.05;
   scan.range_max = 20;
-  scan.ranges.assign(360, std::numeric_limits<float>::quiet_NaN());  // nothing but NaN: no crash, all free
+  scan.ranges.assign(360, std::numeric_limits<float>::quiet_NaN());  // nothing but NaN: no crash, no point, nothing valid
   ObstacleGridConfig config;
   EXPECT_EQ(buildObstacleGrid(scan, config).points_in, 0);
+  EXPECT_EQ(buildObstacleGrid(scan, config).validFraction(), 0.0);
   for (int i = 0; i < 360; ++i) scan.ranges[static_cast<std::size_t>(i)] = 0.2f;  // hits on the robot itself
   scan.ranges[90] = std::numeric_limits<float>::infinity();
   scan.ranges[91] = -1.f;

@@ -153,3 +153,35 @@ TEST(SimDeterminism, SameSeedSameImagesAndScans) {
   }
   EXPECT_GT(cv::norm(a.back(), c.back(), cv::NORM_INF), 0.0);  // another seed, other noise
 }
+
+// Honest time: what the runtime spends computing between two calls is charged to simulated time; the
+// camera then delivers only its newest frame and counts the ones it dropped.
+TEST(SimHonestTime, ComputeTimeIsChargedAndFramesArrivingWhileBusyAreDropped) {
+  const auto world = loadWorld(std::string(FFI_SOURCE_DIR) + "/samples/worlds/office.yaml");  // camera 15 Hz
+  const auto busyFor = [](std::chrono::milliseconds d) {
+    const auto until = std::chrono::steady_clock::now() + d;
+    while (std::chrono::steady_clock::now() < until) {
+    }
+  };
+  ffi::drivers::TimedImage frame;
+  SimulationConfig frozen;
+  Simulation still(world, frozen);
+  ASSERT_EQ(still.camera().read(frame, std::chrono::milliseconds(200)), ffi::drivers::ReadStatus::Ok);
+  busyFor(std::chrono::milliseconds(250));
+  ASSERT_EQ(still.camera().read(frame, std::chrono::milliseconds(200)), ffi::drivers::ReadStatus::Ok);
+  EXPECT_NEAR(still.time(), 1.0 / 15.0, 1e-6) << "frozen time: the computation took no simulated time";
+  EXPECT_EQ(still.camera().framesDropped(), 0);
+
+  SimulationConfig honest;
+  honest.charge_compute_time = true;
+  Simulation sim(world, honest);
+  ASSERT_EQ(sim.camera().read(frame, std::chrono::milliseconds(200)), ffi::drivers::ReadStatus::Ok);
+  const double t0 = sim.time();
+  busyFor(std::chrono::milliseconds(250));  // about 3.75 frame periods
+  sim.base().command(0.5, 0.0);             // takes effect after the computation
+  EXPECT_GE(sim.time() - t0, 0.25);
+  ASSERT_EQ(sim.camera().read(frame, std::chrono::milliseconds(200)), ffi::drivers::ReadStatus::Ok);
+  EXPECT_GE(sim.camera().framesDropped(), 2);  // frames at 1/15, 2/15, 3/15 s arrived; only the newest is read
+  EXPECT_LE(static_cast<double>(frame.stamp_ns) / 1e9, sim.time() + 1e-9);
+  EXPECT_GE(static_cast<double>(frame.stamp_ns) / 1e9, sim.time() - 1.0 / 15.0 - 1e-9);  // the newest one
+}

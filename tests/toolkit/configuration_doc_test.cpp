@@ -3,7 +3,9 @@
 #include <gtest/gtest.h>
 
 #include <fstream>
+#include <map>
 #include <set>
+#include <sstream>
 
 #include "ffi/repeat/repeat_config.hpp"
 #include "ffi/toolkit/map_build_config.hpp"
@@ -37,6 +39,25 @@ TEST(ConfigurationDocs, EveryKeyIsDocumentedAndEveryDocumentedKeyExists) {
   for (const auto& key : code) EXPECT_TRUE(documented.count(key)) << key << " is not in docs/configuration.md";
   for (const auto& key : documented) EXPECT_TRUE(code.count(key)) << "docs/configuration.md lists " << key << ", which the code does not have";
   EXPECT_GT(code.size(), 25u);
+}
+
+// The repeat rows are the field tables' own text: default, unit, range and meaning (`ffi-repeat
+// --config-reference` prints them).
+TEST(ConfigurationDocs, RepeatRowsAreGeneratedFromTheFieldTables) {
+  std::ifstream in(std::string(FFI_SOURCE_DIR) + "/docs/configuration.md");
+  std::map<std::string, std::string> documented;
+  for (std::string line; std::getline(in, line);) {
+    if (line.rfind("| `repeat.", 0) != 0) continue;
+    documented[line.substr(3, line.find('`', 3) - 3)] = line;
+  }
+  std::istringstream generated(ffi::repeat::repeatConfigMarkdown());
+  int rows = 0;
+  for (std::string line; std::getline(generated, line); ++rows) {
+    const std::string key = line.substr(3, line.find('`', 3) - 3);
+    ASSERT_TRUE(documented.count(key)) << key << " is missing; its row: " << line;
+    EXPECT_EQ(documented[key], line) << "docs/configuration.md's row for " << key << " differs from the field table (run ffi-repeat --config-reference)";
+  }
+  EXPECT_EQ(rows, static_cast<int>(documented.size()));
 }
 
 TEST(ConfigurationDocs, WrittenConfigurationReadsBackTheSame) {

@@ -6,6 +6,7 @@
 
 #include <fstream>
 
+#include "ffi/repeat/cycle_record.hpp"
 #include "ffi/toolkit/telemetry_log.hpp"
 #include "run_command.hpp"
 #include "temp_dir.hpp"
@@ -21,18 +22,30 @@ namespace {
 std::string telemetryText(int frames) {
   std::string text;
   for (int k = 0; k < frames; ++k) {
-    nlohmann::json r = {{"t", 0.1 * k}, {"frame", k}, {"tracked", k / 2}, {"state", k == 5 || k == 6 ? "lost" : "tracking"},
-                        {"matched", {{{"keyframe", k / 2}, {"inliers", 100 + k}}, {{"keyframe", k / 2 + 1}, {"inliers", 10}}}},
-                        {"event", k % 3}, {"timings_ms", {{"extract", 1.0}, {"total", k + 1.0}}}};
+    ffi::repeat::CycleRecord r;
+    r.t = 0.1 * k;
+    r.frame = k;
+    r.frames_dropped = k / 4;
+    r.tracked = static_cast<std::size_t>(k / 2);
+    r.state = k == 5 || k == 6 ? ffi::repeat::TrackingState::Lost : ffi::repeat::TrackingState::Tracking;
+    r.matched = {{r.tracked, 100 + k}, {r.tracked + 1, 10}};
+    r.event = k % 3;
+    r.timings_ms.extract = 1.0;
+    r.timings_ms.total = k + 1.0;
     if (k == 5 || k == 6) {
-      r["decision"] = "stop";
-      r["stop_reason"] = "tracking lost: no keyframe near 2 matches; searching";
+      r.decision = ffi::repeat::Decision::Stop;
+      r.stop_reason = ffi::repeat::StopReason::TrackingLost;
+      r.stop_detail = "no keyframe near the tracked position matches; searching";
     } else {
-      r["decision"] = "drive";
+      r.decision = ffi::repeat::Decision::Drive;
     }
-    text += r.dump() + "\n";
+    text += ffi::repeat::toJson(r).dump() + "\n";
   }
-  text += nlohmann::json{{"t", 0.1 * frames}, {"decision", "stop"}, {"stop_reason", "camera stale: no frame for 150 ms (timeout)"}}.dump() + "\n";
+  ffi::repeat::CycleRecord stale;
+  stale.t = 0.1 * frames;
+  stale.frames_dropped = frames / 4;
+  stale.stop_reason = ffi::repeat::StopReason::CameraStale;
+  text += ffi::repeat::toJson(stale).dump() + "\n";
   return text;
 }
 
@@ -51,8 +64,9 @@ TEST(TelemetryLog, SummaryCountsStatesStopsAndTimings) {
   EXPECT_EQ(s.states.at("lost"), 2);
   EXPECT_EQ(s.states.at("tracking"), 18);
   EXPECT_EQ(s.decisions.at("stop"), 3);
-  EXPECT_EQ(s.stop_reasons.at("tracking lost"), 2);
-  EXPECT_EQ(s.stop_reasons.at("camera stale"), 1);
+  EXPECT_EQ(s.stop_reasons.at("tracking_lost"), 2);
+  EXPECT_EQ(s.stop_reasons.at("camera_stale"), 1);
+  EXPECT_EQ(s.frames_dropped, 5);
   EXPECT_EQ(s.last_tracked, 9u);
   EXPECT_NEAR(s.median_inliers, 110.0, 1.0);              // 100..119, of the tracked keyframe only
   EXPECT_NEAR(s.timings.at("total").p50_ms, 10.5, 0.6);    // 1..20 ms
@@ -64,7 +78,7 @@ TEST(TelemetryLog, SummaryCountsStatesStopsAndTimings) {
 TEST(TelemetryLog, LastLineCutShortIsSkippedWithAWarning) {
   TempDir dir;
   const std::string text = telemetryText(10);
-  std::ofstream(dir / "t.jsonl") << text << R"({"t": 1.1, "frame": 11, "tra)";
+  std::ofstream(dir / "t.jsonl") << text << R"({"telemetry_version": 2, "t": 1.1, "frame": 11, "tra)";
   const auto log = readTelemetryLog(dir / "t.jsonl");
   EXPECT_EQ(log.records.size(), 11u);  // every complete record kept
   ASSERT_EQ(log.warnings.size(), 1u);
@@ -85,6 +99,15 @@ TEST(TelemetryLog, BadLineEmptyOrMissingFileIsAnErrorNamingTheFile) {
   EXPECT_THROW(readTelemetryLog(dir / "missing.jsonl"), TelemetryError);
   std::ofstream(dir / "array.jsonl") << "[1, 2, 3]\n{\"t\": 1}\n";  // JSON, but not a record
   EXPECT_THROW(readTelemetryLog(dir / "array.jsonl"), TelemetryError);
+  // A record of the first telemetry format (free-text stop reasons, no version) names the line and why.
+  std::ofstream(dir / "v1.jsonl") << R"({"t": 0.5, "frame": 3, "decision": "stop", "stop_reason": "camera stale"})" << "\n" << telemetryText(1);
+  try {
+    readTelemetryLog(dir / "v1.jsonl");
+    FAIL() << "no error";
+  } catch (const TelemetryError& e) {
+    EXPECT_NE(std::string(e.what()).find("v1.jsonl:1"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("telemetry_version"), std::string::npos) << e.what();
+  }
 }
 
 TEST(FfiMapTelemetry, PrintsJsonAndDrawsThePlot) {
@@ -94,7 +117,8 @@ TEST(FfiMapTelemetry, PrintsJsonAndDrawsThePlot) {
   ASSERT_EQ(r.exit_code, 0) << r.err;
   const auto j = nlohmann::json::parse(r.out);
   EXPECT_EQ(j["frames"], 30);
-  EXPECT_EQ(j["stop_reasons"]["tracking lost"], 2);
+  EXPECT_EQ(j["stop_reasons"]["tracking_lost"], 2);
+  EXPECT_EQ(j["frames_dropped"], 7);
   EXPECT_EQ(j["last_tracked"], 14);
   const cv::Mat plot = cv::imread((dir / "plot.png").string());
   ASSERT_FALSE(plot.empty());
@@ -102,21 +126,45 @@ TEST(FfiMapTelemetry, PrintsJsonAndDrawsThePlot) {
   // Readable text output too, in pipeline order.
   const auto text = runCommand(std::string(FFI_MAP_EXE) + " telemetry " + (dir / "telemetry.jsonl").string(), dir.path());
   EXPECT_EQ(text.exit_code, 0);
-  EXPECT_NE(text.out.find("stopped 2 cycle(s): tracking lost"), std::string::npos) << text.out;
+  EXPECT_NE(text.out.find("stopped 2 cycle(s): tracking_lost"), std::string::npos) << text.out;
   EXPECT_LT(text.out.find("extract"), text.out.find("total"));
 }
 
 TEST(FfiMapTelemetry, BadInputExitsWithTwoAndSaysWhich) {
   TempDir dir;
-  std::ofstream(dir / "bad.jsonl") << "{\"t\": 0}\n{oops\n{\"t\": 1}\n";
+  std::ofstream(dir / "bad.jsonl") << telemetryText(0) << "{oops\n" << telemetryText(0);
   const auto bad = runCommand(std::string(FFI_MAP_EXE) + " telemetry " + (dir / "bad.jsonl").string(), dir.path());
   EXPECT_EQ(bad.exit_code, 2);
   EXPECT_NE(bad.err.find("bad.jsonl:2"), std::string::npos) << bad.err;
   const auto missing = runCommand(std::string(FFI_MAP_EXE) + " telemetry " + (dir / "none").string(), dir.path());
   EXPECT_EQ(missing.exit_code, 2);
   EXPECT_NE(missing.err.find("none"), std::string::npos) << missing.err;
-  std::ofstream(dir / "ok.jsonl") << "{\"t\": 0, \"frame\": 0, \"tracked\": 0}\n";
+  std::ofstream(dir / "ok.jsonl") << telemetryText(1);
   const auto unwritable = runCommand(std::string(FFI_MAP_EXE) + " telemetry " + (dir / "ok.jsonl").string() + " -o /nonexistent-dir/p.png", dir.path());
   EXPECT_EQ(unwritable.exit_code, 2);
   EXPECT_NE(unwritable.err.find("/nonexistent-dir/p.png"), std::string::npos) << unwritable.err;
+}
+
+TEST(FfiMapTelemetry, TrajectoryNeedsGroundTruthAndIsDrawnFromIt) {
+  TempDir dir;
+  std::ofstream(dir / "real.jsonl") << telemetryText(5);  // a robot's telemetry: no ground truth
+  const auto none = runCommand(std::string(FFI_MAP_EXE) + " telemetry " + (dir / "real.jsonl").string() + " --trajectory " + (dir / "t.png").string(),
+                               dir.path());
+  EXPECT_EQ(none.exit_code, 2);
+  EXPECT_NE(none.err.find("no ground truth"), std::string::npos) << none.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "t.png"));
+  std::string text;
+  for (int k = 0; k < 20; ++k) {
+    ffi::repeat::CycleRecord r;
+    r.t = 0.1 * k;
+    r.frame = k;
+    r.ground_truth = ffi::repeat::GroundTruthSample{0.1 * k, 0.02 * k, 0.0, 0.5};
+    text += ffi::repeat::toJson(r).dump() + "\n";
+  }
+  std::ofstream(dir / "sim.jsonl") << text;
+  const auto drawn = runCommand(std::string(FFI_MAP_EXE) + " telemetry " + (dir / "sim.jsonl").string() + " --json --trajectory " + (dir / "t.png").string(),
+                                dir.path());
+  ASSERT_EQ(drawn.exit_code, 0) << drawn.err;
+  EXPECT_FALSE(cv::imread((dir / "t.png").string()).empty());
+  EXPECT_DOUBLE_EQ(nlohmann::json::parse(drawn.out)["min_clearance_m"].get<double>(), 0.5);
 }

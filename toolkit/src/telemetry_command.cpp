@@ -7,6 +7,7 @@
 #include <iostream>
 
 #include "command_support.hpp"
+#include "ffi/mapformat/map_store.hpp"
 #include "ffi/toolkit/telemetry_log.hpp"
 #include "ffi/toolkit/telemetry_plot.hpp"
 
@@ -17,11 +18,27 @@ namespace {
 struct TelemetryOptions {
   std::string run;
   std::string plot;
+  std::string trajectory;
+  std::string map;
   bool json = false;
 };
 
+// Keyframe positions of the map's ground truth (simulator-taught maps), in segment order.
+std::vector<std::array<double, 2>> taughtPositions(const std::string& map_file) {
+  std::vector<std::array<double, 2>> out;
+  if (map_file.empty()) return out;
+  const auto map = mapformat::MapStore::open(map_file);
+  for (const auto& segment : map.segments()) {
+    for (const auto& h : map.keyframeHeaders(segment.id)) {
+      if (h.ground_truth) out.push_back({h.ground_truth->x, h.ground_truth->y});
+    }
+  }
+  return out;
+}
+
 void printSummary(const TelemetryLog& log, const TelemetrySummary& s) {
-  std::cout << log.file.string() << ": " << s.frames << " frames (" << s.records << " records) over " << s.duration_s << " s\n";
+  std::cout << log.file.string() << ": " << s.frames << " frames (" << s.records << " records) over " << s.duration_s << " s, "
+            << s.frames_dropped << " camera frames dropped while busy, " << static_cast<int>(s.frames_per_s * 10) / 10.0 << " frames/s seen\n";
   std::cout << "  tracked keyframe " << s.first_tracked << " -> " << s.last_tracked << ", median inliers " << s.median_inliers << ", "
             << s.relocalisations << " relocalisation(s)\n  states:";
   for (const auto& [state, n] : s.states) std::cout << " " << state << " " << n;
@@ -31,12 +48,7 @@ void printSummary(const TelemetryLog& log, const TelemetrySummary& s) {
   for (const auto& [reason, n] : s.stop_reasons) std::cout << "  stopped " << n << " cycle(s): " << reason << "\n";
   if (!s.timings.empty()) {
     std::printf("  %-11s %8s %8s %8s %8s\n", "stage (ms)", "p50", "p95", "mean", "max");
-    // Pipeline order first, then anything a newer ffi-repeat adds.
-    std::vector<std::string> order = {"extract", "match", "verify", "track", "grid", "candidates", "total"};
-    for (const auto& [stage, t] : s.timings) {
-      if (std::find(order.begin(), order.end(), stage) == order.end()) order.push_back(stage);
-    }
-    for (const auto& stage : order) {
+    for (const auto& stage : kStageOrder) {
       const auto it = s.timings.find(stage);
       if (it == s.timings.end()) continue;
       const auto& t = it->second;
@@ -58,15 +70,30 @@ int runTelemetry(const TelemetryOptions& o) {
   if (!o.plot.empty()) {
     if (!cv::imwrite(o.plot, drawTelemetry(log.records))) throw CommandFailure(kExitError, o.plot + ": cannot write the plot (is the folder there, is it .png?)");
   }
+  if (!o.trajectory.empty()) {
+    const bool any = std::any_of(log.records.begin(), log.records.end(), [](const auto& r) { return r.ground_truth.has_value(); });
+    if (!any) throw CommandFailure(kExitError, log.file.string() + ": no ground truth in this telemetry (only simulator runs have it); no trajectory to draw");
+    std::vector<std::array<double, 2>> taught;
+    try {
+      taught = taughtPositions(o.map);
+    } catch (const std::exception& e) {
+      throw CommandFailure(kExitError, e.what());
+    }
+    if (!cv::imwrite(o.trajectory, drawTrajectory(log.records, taught))) {
+      throw CommandFailure(kExitError, o.trajectory + ": cannot write the picture (is the folder there, is it .png?)");
+    }
+  }
   if (o.json) {
     auto j = toJson(summary);
     j["file"] = log.file.string();
     j["warnings"] = log.warnings;
     if (!o.plot.empty()) j["plot"] = o.plot;
+    if (!o.trajectory.empty()) j["trajectory"] = o.trajectory;
     std::cout << j.dump(2) << "\n";
   } else {
     printSummary(log, summary);
     if (!o.plot.empty()) std::cout << "wrote " << o.plot << " (tracked keyframe, direction and inliers over time)\n";
+    if (!o.trajectory.empty()) std::cout << "wrote " << o.trajectory << " (taught keyframes against the repeated path, from above)\n";
   }
   return kExitOk;
 }
@@ -79,6 +106,8 @@ void addTelemetryCommand(CLI::App& app) {
                                      "Summarise ffi-repeat telemetry (states, stops, stage timings) and plot tracked keyframe, direction and inliers over time");
   cmd->add_option("run", o->run, "telemetry.jsonl, or the ffi-repeat output folder holding it")->required();
   cmd->add_option("-o,--plot", o->plot, "PNG to draw the plot into (default: no plot)");
+  cmd->add_option("--trajectory", o->trajectory, "PNG of the repeated path from above (simulator runs: their telemetry has ground truth)");
+  cmd->add_option("--map", o->map, "the map that was repeated: its keyframes' ground truth is drawn as the taught path")->check(CLI::ExistingFile);
   cmd->add_flag("--json", o->json, "print the summary as JSON");
   cmd->callback([o] { runTelemetry(*o); });
 }

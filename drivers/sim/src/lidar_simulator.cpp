@@ -1,6 +1,7 @@
 #include "ffi/sim/lidar_simulator.hpp"
 
 #include <cmath>
+#include <limits>
 
 namespace ffi::sim {
 
@@ -17,10 +18,15 @@ mapformat::LaserScan LidarSimulator::scan(const Scene& scene, const LidarPose& p
   for (int i = 0; i < spec_.beams; ++i) {
     const double a = pose.yaw + out.angle_min + i * out.angle_increment;
     const auto hit = scene.castNearest({pose.x, pose.y}, {std::cos(a), std::sin(a)}, pose.z);
-    float r = std::nanf("");
+    // REP-117: +inf is "no return within range" (free along the beam), NaN a failed measurement.
+    float r = std::numeric_limits<float>::infinity();
     if (hit) {
       const double range = hit->t + (spec_.noise_sigma > 0.0 ? noise(rng) : 0.0);
-      if (range >= spec_.range_min && range <= spec_.range_max) r = static_cast<float>(range);
+      if (range < spec_.range_min) {
+        r = -std::numeric_limits<float>::infinity();  // too close to measure
+      } else if (range <= spec_.range_max) {
+        r = static_cast<float>(range);
+      }
     }
     if (spec_.dropout > 0.0 && uniform(rng) < spec_.dropout) r = std::nanf("");
     out.ranges[static_cast<std::size_t>(i)] = r;

@@ -1,5 +1,6 @@
 #include "ffi/sim/simulation.hpp"
 
+#include <chrono>
 #include <cmath>
 
 #include "ffi/sim/geometry.hpp"
@@ -47,8 +48,45 @@ struct Simulation::Impl {
     return best - world.robot.radius;
   }
 
+  // Honest time: charge the wall time since the runtime last returned from the simulator.
+  void charge() {
+    if (!config.charge_compute_time || !wall_mark) return;
+    const double busy = std::chrono::duration<double>(std::chrono::steady_clock::now() - *wall_mark).count();
+    advanceTo(base_sim.time() + busy);
+    wall_mark.reset();
+  }
+  void mark() {
+    if (config.charge_compute_time) wall_mark = std::chrono::steady_clock::now();
+  }
+
+  // A frame is captured when it is due (pose, turn rate and agents of that moment) and rendered when read.
+  struct Capture {
+    double t = 0.0;
+    Pose pose;
+    double omega = 0.0;
+    unsigned index = 0;
+    std::vector<AgentState> agents;
+  };
+  drivers::TimedImage develop(const Capture& c) {
+    if (!c.agents.empty()) scene.setAgents(c.agents);
+    drivers::TimedImage frame{toNs(c.t), renderAt(c.pose, true, c.omega, c.index)};
+    if (!c.agents.empty()) scene.setAgents(agentStates());
+    return frame;
+  }
+
+  void captureFrameIfDue() {
+    if (base_sim.time() + 1e-12 < next_frame_t) return;
+    if (!config.camera_stops_at_s || next_frame_t < *config.camera_stops_at_s) {
+      if (pending_frame) ++frames_dropped;  // the runtime was busy: only the newest frame is kept
+      pending_frame = Capture{next_frame_t, base_sim.truePose(), base_sim.trueTurnRate(), frame_count++,
+                              agents.empty() ? std::vector<AgentState>{} : agentStates()};
+    }
+    next_frame_t += 1.0 / world.camera.rate_hz;
+  }
+
   void advanceTo(double t) {
     const double lidar_period = 1.0 / world.lidar.rate_hz;
+    captureFrameIfDue();
     while (base_sim.time() < t - 1e-12) {
       const double dt = std::min(config.physics_dt, t - base_sim.time());
       base_sim.step(dt, [this](const Pose& next) { return clearanceAt(next) < 0.0 && clearanceAt(next) < clearanceAt(base_sim.truePose()); });
@@ -61,6 +99,7 @@ struct Simulation::Impl {
         }
         next_scan_t += lidar_period;
       }
+      captureFrameIfDue();
     }
   }
 
@@ -97,18 +136,19 @@ struct Simulation::Impl {
   struct SimCamera final : drivers::Camera {
     explicit SimCamera(Impl& i) : impl(i) {}
     ReadStatus read(drivers::TimedImage& frame, std::chrono::milliseconds timeout) override {
-      const double now = impl.base_sim.time();
-      const double limit = now + timeout.count() / 1000.0;
-      const double due = next_t;
-      const bool stopped = impl.config.camera_stops_at_s && due >= *impl.config.camera_stops_at_s;
-      if (stopped || due > limit) {
-        impl.advanceTo(limit);
+      impl.charge();
+      if (!impl.pending_frame) {
+        const double limit = impl.base_sim.time() + timeout.count() / 1000.0;
+        const bool stopped = impl.config.camera_stops_at_s && impl.next_frame_t >= *impl.config.camera_stops_at_s;
+        impl.advanceTo(stopped ? limit : std::min(limit, impl.next_frame_t));
+      }
+      if (!impl.pending_frame) {
+        impl.mark();
         return ReadStatus::Timeout;
       }
-      impl.advanceTo(due);
-      next_t = due + 1.0 / impl.world.camera.rate_hz;
-      frame.stamp_ns = toNs(impl.base_sim.time());
-      frame.image = impl.renderAt(impl.base_sim.truePose(), true, impl.base_sim.trueTurnRate(), frames++);
+      frame = impl.develop(*impl.pending_frame);
+      impl.pending_frame.reset();
+      impl.mark();
       return ReadStatus::Ok;
     }
     std::optional<mapformat::CameraIntrinsics> intrinsics() const override {
@@ -116,23 +156,26 @@ struct Simulation::Impl {
       return mapformat::CameraIntrinsics{c.width, c.height, c.fx, c.fy, c.cx, c.cy, {}};
     }
     std::string describe() const override { return "simulated camera in world '" + impl.world.name + "'"; }
+    std::int64_t framesDropped() const override { return impl.frames_dropped; }
     Impl& impl;
-    double next_t = 0.0;
-    unsigned frames = 0;
   };
 
   struct SimLidar final : drivers::Lidar {
     explicit SimLidar(Impl& i) : impl(i) {}
     ReadStatus read(mapformat::LaserScan& scan, std::chrono::milliseconds timeout) override {
+      impl.charge();
       if (!impl.pending_scan) {
         const double limit = impl.base_sim.time() + timeout.count() / 1000.0;
         const double due = impl.next_scan_t;
         impl.advanceTo(std::min(limit, due));
-        if (!impl.pending_scan) return ReadStatus::Timeout;
       }
-      scan = std::move(*impl.pending_scan);
-      impl.pending_scan.reset();
-      return ReadStatus::Ok;
+      const bool ok = impl.pending_scan.has_value();
+      if (ok) {
+        scan = std::move(*impl.pending_scan);
+        impl.pending_scan.reset();
+      }
+      impl.mark();
+      return ok ? ReadStatus::Ok : ReadStatus::Timeout;
     }
     std::string describe() const override { return "simulated 2D LiDAR in world '" + impl.world.name + "'"; }
     Impl& impl;
@@ -140,16 +183,36 @@ struct Simulation::Impl {
 
   struct SimBase final : drivers::Base {
     explicit SimBase(Impl& i) : impl(i) {}
-    void command(double v, double omega) override { impl.base_sim.command(impl.base_sim.time(), v, omega); }
-    std::optional<mapformat::OdometrySample> odometry() override { return impl.base_sim.odometry(); }
+    void command(double v, double omega) override {
+      impl.charge();
+      // Honest time: the command acts when the computation (and any extra latency) would have finished.
+      if (impl.config.charge_compute_time && impl.config.extra_latency_s > 0.0) impl.advanceTo(impl.base_sim.time() + impl.config.extra_latency_s);
+      impl.base_sim.command(impl.base_sim.time(), v, omega);
+      impl.mark();
+    }
+    std::optional<mapformat::OdometrySample> odometry() override {
+      impl.charge();
+      auto sample = impl.base_sim.odometry();
+      impl.mark();
+      return sample;
+    }
     std::string describe() const override { return "simulated differential-drive base"; }
     Impl& impl;
   };
 
   struct SimClock final : drivers::Clock {
     explicit SimClock(Impl& i) : impl(i) {}
-    mapformat::Nanoseconds now() const override { return toNs(impl.base_sim.time()); }
-    void sleepUntil(mapformat::Nanoseconds t) override { impl.advanceTo(static_cast<double>(t) / 1e9); }
+    mapformat::Nanoseconds now() const override {
+      impl.charge();
+      const auto t = toNs(impl.base_sim.time());
+      impl.mark();
+      return t;
+    }
+    void sleepUntil(mapformat::Nanoseconds t) override {
+      impl.charge();
+      impl.advanceTo(static_cast<double>(t) / 1e9);
+      impl.mark();
+    }
     Impl& impl;
   };
 
@@ -164,6 +227,11 @@ struct Simulation::Impl {
   std::vector<AgentMotion> agents;
   std::optional<mapformat::LaserScan> pending_scan;
   double next_scan_t = 0.0;
+  std::optional<Capture> pending_frame;
+  double next_frame_t = 0.0;
+  unsigned frame_count = 0;
+  std::int64_t frames_dropped = 0;
+  std::optional<std::chrono::steady_clock::time_point> wall_mark;
   std::int64_t scan_count = 0;
   SimCamera camera;
   SimLidar lidar;
@@ -186,6 +254,7 @@ mapformat::GroundTruthPose Simulation::groundTruth() const {
   return {0, toNs(time()), p.x, p.y, p.theta};
 }
 int Simulation::collisions() const { return impl_->base_sim.collisions(); }
+std::int64_t Simulation::framesDropped() const { return impl_->frames_dropped; }
 double Simulation::distanceTravelled() const { return impl_->base_sim.distanceTravelled(); }
 double Simulation::clearance() const { return impl_->clearanceAt(truePose()); }
 const World& Simulation::world() const { return impl_->world; }

@@ -1,28 +1,42 @@
 // ffi-repeat: repeat a taught route from a map file.
 //   ffi-repeat --map MAP [--route NAME] --world WORLD [--scenario S]     closed loop in the simulator
 //   ffi-repeat --map MAP --replay SESSION                                shadow mode on a recording
+// Exit status: 0 arrived (shadow mode: the recording ended), 1 not arrived (timed out, interrupted),
+// 2 bad input (map, configuration, options), 3 fault while driving (the base was stopped first).
 #include <CLI/CLI.hpp>
 #include <opencv2/core/utils/logger.hpp>
-#include <opencv2/imgcodecs.hpp>
-#include <opencv2/imgproc.hpp>
 
 #include <csignal>
 #include <fstream>
 #include <iostream>
 
 #include "ffi/config/yaml_section.hpp"
-#include "ffi/drivers/session_replay.hpp"
+#include "ffi/drivers/base_watchdog.hpp"
 #include "ffi/mapformat/map_store.hpp"
+#include "ffi/repeat/map_vision.hpp"
 #include "ffi/repeat/repeat_loop.hpp"
-#include "ffi/sim/simulation.hpp"
-#include "ffi/sim/world_drawing.hpp"
-#include "ffi/sim/world_loader.hpp"
-#include "ffi/vision/vision_error.hpp"
-#include "ffi/toolkit/telemetry_plot.hpp"
+#include "ffi/repeat/route_keyframes.hpp"
+#include "ffi/robot/robot_factory.hpp"
 
 namespace {
+
 std::atomic<bool> g_stop{false};
 void onSignal(int) { g_stop = true; }
+
+constexpr int kExitArrived = 0, kExitNotArrived = 1, kExitBadInput = 2, kExitFault = 3;
+
+// The robot's geometry, where the driver knows it, replaces the configuration's.
+void applyGeometry(ffi::repeat::RepeatConfig& config, const ffi::robot::RobotGeometry& g) {
+  config.grid.robot_radius_m = g.radius_m;
+  config.grid.lidar_x_m = g.lidar_x_m;
+  config.grid.lidar_y_m = g.lidar_y_m;
+  config.candidates.max_accel = g.max_accel;
+  config.candidates.max_turn_accel = g.max_turn_accel;
+  config.candidates.speed = std::min(config.candidates.speed, g.max_speed);
+  config.candidates.slow_speed = std::min(config.candidates.slow_speed, config.candidates.speed);
+  config.candidates.max_turn_rate = std::min(config.candidates.max_turn_rate, g.max_turn_rate);
+}
+
 }  // namespace
 
 int main(int argc, char** argv) {
@@ -31,8 +45,9 @@ int main(int argc, char** argv) {
   std::string map_file, route, config_file, world_file, scenario, replay, out_dir = "repeat-output", features;
   unsigned seed = 1;
   std::vector<double> offset;
-  double camera_stops_at = -1.0, replay_rate = 0.0;
-  app.add_option("--map", map_file, "map file")->required();
+  double camera_stops_at = -1.0, lidar_stops_at = -1.0, replay_rate = 0.0, extra_latency = 0.0;
+  bool no_lidar = false, frozen_time = false, config_reference = false;
+  app.add_option("--map", map_file, "map file");
   app.add_option("--route", route, "route (default: the map's only route or segment)");
   app.add_option("--config", config_file, "YAML configuration (repeat: and vision: sections)")->check(CLI::ExistingFile);
   app.add_option("--world", world_file, "simulator world: closed loop")->check(CLI::ExistingFile);
@@ -40,125 +55,173 @@ int main(int argc, char** argv) {
   app.add_option("--seed", seed, "simulator seed")->capture_default_str();
   app.add_option("--start-offset", offset, "start LATERAL_M HEADING_DEG away from the taught start (simulator)")->expected(2);
   app.add_option("--camera-stops-at", camera_stops_at, "fault injection: the simulated camera stops at this time (s)");
+  app.add_option("--lidar-stops-at", lidar_stops_at, "fault injection: the simulated LiDAR stops at this time (s)");
+  app.add_flag("--frozen-time", frozen_time,
+               "simulator: do not charge the loop's compute time to simulated time (the default charges it, as a robot would see it)");
+  app.add_option("--extra-latency", extra_latency, "simulator: extra delay of every command on top of the compute time (s)")->capture_default_str();
   app.add_option("--replay", replay, "a recorded session: shadow mode (nothing is commanded)")->check(CLI::ExistingFile);
   app.add_option("--replay-rate", replay_rate, "replay speed: 1 recorded rate, 0 as fast as possible")->capture_default_str();
-  app.add_option("--features", features, "override the feature backend (must match the map's)");
-  app.add_option("-o,--out", out_dir, "folder for telemetry.jsonl, config.yaml, repeat.log, summary.json, pictures")->capture_default_str();
+  app.add_option("--features", features, "check the feature backend (must match the map's)");
+  app.add_flag("--no-lidar", no_lidar, "repeat without a LiDAR: no obstacle avoidance, speed capped at repeat.safety.no_lidar_max_speed");
+  app.add_flag("--config-reference", config_reference, "print every repeat parameter (default, unit, range, meaning) as Markdown and exit");
+  app.add_option("-o,--out", out_dir, "folder for telemetry.jsonl, config.yaml, repeat.log, summary.json")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
+  if (config_reference) {
+    std::cout << "| key | default | unit | range | meaning |\n|---|---|---|---|---|\n" << ffi::repeat::repeatConfigMarkdown();
+    return 0;
+  }
+  if (map_file.empty()) {
+    std::cerr << "ffi-repeat: --map is required (see --help)\n";
+    return kExitBadInput;
+  }
   if (world_file.empty() == replay.empty()) {
     std::cerr << "ffi-repeat: give either --world (simulator) or --replay SESSION (shadow mode)\n";
-    return 2;
+    return kExitBadInput;
   }
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
+
+  // Everything that can be refused is checked before anything moves.
+  ffi::repeat::RepeatConfig config;
+  std::unique_ptr<ffi::mapformat::MapStore> map;
+  std::unique_ptr<ffi::repeat::RouteKeyframes> keyframes;
+  std::unique_ptr<ffi::vision::FeatureExtractor> extractor;
+  std::unique_ptr<ffi::robot::RobotConnection> robot;
   try {
-    ffi::repeat::RepeatConfig config;
-    if (!config_file.empty()) config = ffi::repeat::repeatConfigFromYaml(ffi::config::loadYamlFile(config_file), config_file);
-    const auto map = ffi::mapformat::MapStore::open(map_file);
-    // The live features must be the map's kind.
-    const std::string backend = features.empty() ? map.info().features.name : features;
-    config.vision.backend = backend == "xfeat" ? ffi::vision::Backend::XFeat : ffi::vision::Backend::Orb;
-    if (backend != map.info().features.name) {
-      std::cerr << "ffi-repeat: the map was built with " << map.info().features.name << " features, not " << backend << "\n";
-      return 2;
+    YAML::Node user_yaml;
+    if (!config_file.empty()) {
+      user_yaml = ffi::config::loadYamlFile(config_file);
+      config = ffi::repeat::repeatConfigFromYaml(user_yaml, config_file);
     }
-    auto extractor = ffi::vision::makeExtractor(config.vision);
-    ffi::repeat::RouteKeyframes keyframes(map, route);
-    std::filesystem::create_directories(out_dir);
-    const auto path = [&](const char* name) { return (std::filesystem::path(out_dir) / name).string(); };
-    {
-      YAML::Emitter yaml;
-      yaml << ffi::repeat::toYaml(config);
-      std::ofstream(path("config.yaml")) << "# effective ffi-repeat configuration\n" << yaml.c_str() << "\n";
+    if (no_lidar) config.safety.use_lidar = false;
+    map = std::make_unique<ffi::mapformat::MapStore>(ffi::mapformat::MapStore::open(map_file));
+    if (!features.empty() && features != map->info().features.name) {
+      std::cerr << "ffi-repeat: the map was built with " << map->info().features.name << " features, not " << features << "\n";
+      return kExitBadInput;
     }
-    std::ofstream telemetry(path("telemetry.jsonl")), log(path("repeat.log"));
-    std::vector<nlohmann::json> records;
-    ffi::repeat::RepeatHooks hooks;
-    hooks.telemetry = [&](const nlohmann::json& r) {
-      telemetry << r.dump() << "\n";
-      records.push_back(r);
-    };
-    hooks.log = [&](const std::string& line) {
-      log << line << "\n" << std::flush;
-      std::cerr << line << "\n";
-    };
-    std::cout << "repeating route '" << keyframes.name() << "' (" << keyframes.size() << " keyframes) with " << backend << " features\n";
-    nlohmann::json summary = {{"map", map_file}, {"route", keyframes.name()}, {"keyframes", keyframes.size()}, {"features", backend}};
-    ffi::repeat::RepeatOutcome outcome;
+    config.vision = ffi::repeat::visionForMap(config.vision, user_yaml, map->info(), map_file);
+    keyframes = std::make_unique<ffi::repeat::RouteKeyframes>(*map, route);
     if (!world_file.empty()) {
-      const auto world = ffi::sim::loadWorld(world_file, scenario);
-      ffi::sim::SimulationConfig sim_config;
-      sim_config.seed = seed;
-      // The taught start is the first keyframe's ground truth where the map has it.
-      const auto& first = keyframes.header(0);
-      ffi::sim::Pose start = first.ground_truth ? ffi::sim::Pose{first.ground_truth->x, first.ground_truth->y, first.ground_truth->theta}
-                                                : ffi::sim::Simulation::defaultStart(world);
-      if (!offset.empty()) {
-        start.x += -std::sin(start.theta) * offset[0];
-        start.y += std::cos(start.theta) * offset[0];
-        start.theta += offset[1] * M_PI / 180.0;
+      ffi::robot::SimulatorRobot spec;
+      spec.world = world_file;
+      spec.scenario = scenario;
+      spec.seed = seed;
+      spec.charge_compute_time = !frozen_time;
+      spec.extra_latency_s = extra_latency;
+      // The taught start is the first keyframe's ground truth where the map has it (placing the simulated
+      // robot; the loop never sees it).
+      if (const auto& g = keyframes->header(0).ground_truth) {
+        ffi::sim::Pose start{g->x, g->y, g->theta};
+        if (!offset.empty()) {
+          start.x += -std::sin(start.theta) * offset[0];
+          start.y += std::cos(start.theta) * offset[0];
+          start.theta += offset[1] * M_PI / 180.0;
+        }
+        spec.start = start;
+      } else if (!offset.empty()) {
+        std::cerr << "ffi-repeat: --start-offset needs a map with ground truth at its first keyframe (a simulator-taught map)\n";
+        return kExitBadInput;
       }
-      sim_config.start = start;
-      if (camera_stops_at >= 0) sim_config.camera_stops_at_s = camera_stops_at;
-      ffi::sim::Simulation sim(world, sim_config);
-      config.grid.robot_radius_m = world.robot.radius;
-      config.grid.self_radius_m = world.robot.radius + 0.02;
-      config.grid.lidar_x_m = world.lidar.mount_x;
-      config.grid.lidar_y_m = world.lidar.mount_y;
-      std::vector<ffi::sim::Vec2> repeated;
-      double min_clearance = 1e9;
-      hooks.telemetry = [&](const nlohmann::json& r) {
-        nlohmann::json rec = r;
-        const auto p = sim.truePose();
-        rec["ground_truth"] = {{"x", p.x}, {"y", p.y}, {"theta", p.theta}};
-        telemetry << rec.dump() << "\n";
-        records.push_back(rec);
-        repeated.push_back({p.x, p.y});
-        min_clearance = std::min(min_clearance, sim.clearance());
-      };
-      ffi::repeat::RepeatLoop loop(keyframes, *extractor, config, sim.camera(), &sim.lidar(), sim.base(), sim.clock(), hooks);
-      outcome = loop.run(&g_stop);
-      sim.advanceTo(sim.time() + 1.0);  // let the robot come to rest
-      const auto& last = keyframes.header(keyframes.size() - 1);
-      const ffi::sim::Vec2 taught_end = last.ground_truth ? ffi::sim::Vec2{last.ground_truth->x, last.ground_truth->y} : world.teach_path.back();
-      const auto p = sim.truePose();
-      const double end_distance = std::hypot(p.x - taught_end.x, p.y - taught_end.y);
-      summary["end_point_distance_m"] = end_distance;
-      summary["collisions"] = sim.collisions();
-      summary["min_clearance_m"] = min_clearance;
-      summary["final_pose"] = {{"x", p.x}, {"y", p.y}, {"theta", p.theta}};
-      // Taught (keyframe ground truth) against repeated (true poses), from above.
-      auto view = ffi::sim::drawTopDown(sim.world(), sim.agentStates(), p);
-      std::vector<ffi::sim::Vec2> taught;
-      for (std::size_t i = 0; i < keyframes.size(); ++i) {
-        if (const auto& g = keyframes.header(i).ground_truth) taught.push_back({g->x, g->y});
-      }
-      ffi::sim::drawPath(view, taught, cv::Scalar(200, 120, 30), 3);
-      ffi::sim::drawPath(view, repeated, cv::Scalar(30, 30, 220), 2);
-      cv::putText(view.image, "blue: taught (keyframes)   red: repeated", {8, 46}, cv::FONT_HERSHEY_SIMPLEX, 0.5, cv::Scalar(60, 60, 60), 1, cv::LINE_AA);
-      cv::imwrite(path("trajectory.png"), view.image);
-      std::printf("end-point distance: %.3f m (collisions %d, min clearance %.2f m)\n", end_distance, sim.collisions(), min_clearance);
+      if (camera_stops_at >= 0) spec.camera_stops_at_s = camera_stops_at;
+      if (lidar_stops_at >= 0) spec.lidar_stops_at_s = lidar_stops_at;
+      robot = ffi::robot::openRobot(spec);
     } else {
-      ffi::drivers::SessionReplay session(replay, {replay_rate});
-      ffi::repeat::RepeatLoop loop(keyframes, *extractor, config, session.camera(), &session.lidar(), session.base(), session.clock(),
-                                   hooks, /*shadow=*/true);
-      outcome = loop.run(&g_stop);
-      summary["shadow"] = true;
-      summary["commands_ignored"] = session.commandsIgnored();
+      robot = ffi::robot::openRobot(ffi::robot::ReplayRobot{replay, replay_rate});
     }
-    cv::imwrite(path("telemetry.png"), ffi::toolkit::drawTelemetry(records));
-    summary["status"] = ffi::repeat::toString(outcome.status);
-    summary["frames"] = outcome.frames;
-    summary["duration_s"] = outcome.duration_s;
-    summary["final_keyframe"] = outcome.final_keyframe;
-    summary["safety_stops"] = outcome.safety_stops;
-    std::ofstream(path("summary.json")) << summary.dump(2) << "\n";
-    std::cout << "status: " << ffi::repeat::toString(outcome.status) << " after " << outcome.frames << " frames, " << outcome.duration_s
-              << " s; tracked keyframe " << outcome.final_keyframe << " of " << keyframes.size() - 1 << "\nwrote " << out_dir
-              << "/{summary.json, telemetry.jsonl, telemetry.png, config.yaml, repeat.log" << (world_file.empty() ? "" : ", trajectory.png") << "}\n";
-    return outcome.status == ffi::repeat::RepeatStatus::Arrived || !replay.empty() ? 0 : 1;
+    if (const auto geometry = robot->geometry()) applyGeometry(config, *geometry);
+    if (config.safety.use_lidar && !robot->lidar()) {
+      throw ffi::config::ConfigError(robot->describe() + " has no LiDAR: give --no-lidar to repeat without obstacle avoidance");
+    }
+    if (!robot->base()) throw ffi::config::ConfigError(robot->describe() + " has no base to drive");
+    ffi::repeat::validate(config);
+    extractor = ffi::vision::makeExtractor(config.vision);
   } catch (const std::exception& e) {
     std::cerr << "ffi-repeat: " << e.what() << "\n";
-    return 2;
+    return kExitBadInput;
   }
+
+  std::filesystem::create_directories(out_dir);
+  const auto path = [&](const char* name) { return (std::filesystem::path(out_dir) / name).string(); };
+  {
+    // Exactly what runs: after the map's descriptor settings and the robot's geometry were applied.
+    YAML::Emitter yaml;
+    yaml << ffi::repeat::toYaml(config);
+    std::ofstream(path("config.yaml")) << "# effective ffi-repeat configuration (what ran)\n" << yaml.c_str() << "\n";
+  }
+  std::ofstream telemetry(path("telemetry.jsonl")), log(path("repeat.log"));
+  const auto logLine = [&](const std::string& line) {
+    log << line << "\n" << std::flush;
+    std::cerr << line << "\n";
+  };
+  ffi::sim::Simulation* sim = robot->simulation();
+  double min_clearance = 1e9;
+  ffi::repeat::RepeatHooks hooks;
+  hooks.telemetry = [&](ffi::repeat::CycleRecord r) {
+    if (sim) {  // evaluation only: written next to what the loop decided, never read by it
+      const auto p = sim->truePose();
+      r.ground_truth = ffi::repeat::GroundTruthSample{p.x, p.y, p.theta, sim->clearance()};
+      min_clearance = std::min(min_clearance, r.ground_truth->clearance_m);
+    }
+    telemetry << ffi::repeat::toJson(r).dump() << "\n" << std::flush;
+  };
+  hooks.log = logLine;
+
+  // On a real-time robot a watchdog thread stops the base when the loop stops commanding it.
+  std::unique_ptr<ffi::drivers::BaseWatchdog> watchdog;
+  ffi::drivers::Base* base = robot->base();
+  if (robot->realTime()) {
+    watchdog = std::make_unique<ffi::drivers::BaseWatchdog>(
+        *base, std::chrono::milliseconds(static_cast<long>(config.safety.command_timeout_s * 1000.0)),
+        [&](std::chrono::milliseconds since) { logLine("watchdog: no command for " + std::to_string(since.count()) + " ms: base stopped"); });
+    base = watchdog.get();
+  }
+  const bool shadow = !robot->drivesABase();
+  const std::string backend = map->info().features.name;
+  std::cout << "repeating route '" << keyframes->name() << "' (" << keyframes->size() << " keyframes) with " << backend << " features on "
+            << robot->robotName() << (shadow ? " (shadow mode)" : "") << (sim && !frozen_time ? ", compute time charged to simulated time" : "")
+            << "\n";
+  nlohmann::json summary = {{"map", map_file}, {"route", keyframes->name()}, {"keyframes", keyframes->size()}, {"features", backend},
+                            {"driver", robot->describe()}};
+  ffi::repeat::RepeatOutcome outcome;
+  try {
+    ffi::repeat::RepeatLoop loop(*keyframes, *extractor, config, {robot->camera(), config.safety.use_lidar ? robot->lidar() : nullptr, *base, robot->clock()},
+                                 hooks, shadow);
+    outcome = loop.run(&g_stop);
+  } catch (const std::exception& e) {
+    base->stop();
+    logLine(std::string("fault: ") + e.what());
+    outcome.status = ffi::repeat::RepeatStatus::Fault;
+    outcome.fault = e.what();
+  }
+  watchdog.reset();
+  if (sim) {
+    sim->advanceTo(sim->time() + 1.0);  // let the robot come to rest
+    const auto& last = keyframes->header(keyframes->size() - 1);
+    const ffi::sim::Vec2 taught_end = last.ground_truth ? ffi::sim::Vec2{last.ground_truth->x, last.ground_truth->y} : sim->world().teach_path.back();
+    const auto p = sim->truePose();
+    const double end_distance = std::hypot(p.x - taught_end.x, p.y - taught_end.y);
+    summary["end_point_distance_m"] = end_distance;
+    summary["collisions"] = sim->collisions();
+    summary["min_clearance_m"] = min_clearance;
+    summary["final_pose"] = {{"x", p.x}, {"y", p.y}, {"theta", p.theta}};
+    summary["compute_time_charged"] = !frozen_time;
+    std::printf("end-point distance: %.3f m (collisions %d, min clearance %.2f m)\n", end_distance, sim->collisions(), min_clearance);
+  }
+  if (shadow) summary["shadow"] = true;
+  summary["status"] = ffi::repeat::toString(outcome.status);
+  summary["frames"] = outcome.frames;
+  summary["frames_dropped"] = outcome.frames_dropped;
+  summary["duration_s"] = outcome.duration_s;
+  summary["decisions_per_s"] = outcome.duration_s > 0 ? outcome.frames / outcome.duration_s : 0.0;
+  summary["final_keyframe"] = outcome.final_keyframe;
+  summary["safety_stops"] = outcome.safety_stops;
+  if (!outcome.fault.empty()) summary["fault"] = outcome.fault;
+  std::ofstream(path("summary.json")) << summary.dump(2) << "\n";
+  std::cout << "status: " << ffi::repeat::toString(outcome.status) << " after " << outcome.frames << " frames (" << outcome.frames_dropped
+            << " dropped), " << outcome.duration_s << " s; tracked keyframe " << outcome.final_keyframe << " of " << keyframes->size() - 1
+            << "\nwrote " << out_dir << "/{summary.json, telemetry.jsonl, config.yaml, repeat.log}; pictures: ffi-map telemetry " << out_dir
+            << " -o plot.png --map " << map_file << "\n";
+  if (outcome.status == ffi::repeat::RepeatStatus::Fault) return kExitFault;
+  if (outcome.status == ffi::repeat::RepeatStatus::Arrived) return kExitArrived;
+  return shadow ? kExitArrived : kExitNotArrived;  // shadow mode: the recording was evaluated
 }

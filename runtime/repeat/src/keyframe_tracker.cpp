@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ffi/repeat/odometry_travel.hpp"
+
 namespace ffi::repeat {
 
 const char* toString(TrackingState state) {
@@ -14,7 +16,7 @@ const char* toString(TrackingState state) {
   return "?";
 }
 
-KeyframeTracker::KeyframeTracker(RouteKeyframes& route, vision::FlowEstimatorConfig estimator, TrackingConfig config,
+KeyframeTracker::KeyframeTracker(KeyframeSource& route, vision::FlowEstimatorConfig estimator, TrackingConfig config,
                                  double start_position)
     : route_(route), estimator_(estimator), config_(config), s_(start_position) {}
 
@@ -26,7 +28,7 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, double
   const double last = static_cast<double>(route_.size() - 1);
   // Predict: odometry travel in keyframes.
   const auto here = static_cast<std::size_t>(std::clamp(std::floor(s_), 0.0, last));
-  const double ds = travelled_m / route_.spacing(here);
+  const double ds = travelled_m / keyframeSpacing(route_, here);
   s_ = std::min(s_ + ds, last);
   p_ += config_.process_noise * std::abs(ds) + 0.01;
 
@@ -65,6 +67,18 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, double
       r.relocalised = true;
       s_ = static_cast<double>(matches[best].first);
       p_ = 1.0;
+      // Steer by the keyframes found, not by those that failed: the flow window restarts at the match.
+      const std::size_t found = matches[best].first, after = std::min<std::size_t>(found + 1, route_.size() - 1);
+      const auto flowOf = [&](std::size_t k) -> std::optional<double> {
+        for (const auto& [index, m] : matches) {
+          if (index == k) return m.flow.valid ? std::optional<double>(m.value) : std::nullopt;
+        }
+        matches.emplace_back(k, matchKeyframe(live, k));
+        const auto& m = matches.back().second;
+        return m.flow.valid ? std::optional<double>(m.value) : std::nullopt;
+      };
+      r.flows = {flowOf(found)};
+      if (after != found) r.flows.push_back(flowOf(after));
     }
   }
 

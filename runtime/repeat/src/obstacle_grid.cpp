@@ -29,14 +29,19 @@ ObstacleGrid buildObstacleGrid(const mapformat::LaserScan& scan, const ObstacleG
   grid.occupied = cv::Mat::zeros(cells, cells, CV_8U);
 
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
+  const double self_radius = config.robot_radius_m + config.self_margin_m;
+  grid.beams = static_cast<int>(scan.ranges.size());
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
     const float r = scan.ranges[i];
-    if (!std::isfinite(r) || r < scan.range_min || r > scan.range_max) continue;  // NaN, inf, out of range
+    if (std::isnan(r) || r < scan.range_min) continue;  // not a measurement (NaN, -inf, too close to measure)
+    ++grid.valid_beams;
+    if (!std::isfinite(r) || r > scan.range_max) continue;  // no return within range: free along the beam
+    ++grid.points_in;
     const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
-    cloud->push_back(pcl::PointXYZ(static_cast<float>(config.lidar_x_m + r * std::cos(a)),
-                                   static_cast<float>(config.lidar_y_m + r * std::sin(a)), 0.f));
+    const double x = config.lidar_x_m + r * std::cos(a), y = config.lidar_y_m + r * std::sin(a);
+    if (std::hypot(x, y) <= self_radius) continue;  // within the footprint: a hit on the robot itself
+    cloud->push_back(pcl::PointXYZ(static_cast<float>(x), static_cast<float>(y), 0.f));
   }
-  grid.points_in = static_cast<int>(cloud->size());
   if (cloud->empty()) {
     grid.inflated = grid.occupied.clone();
     return grid;
@@ -47,14 +52,6 @@ ObstacleGrid buildObstacleGrid(const mapformat::LaserScan& scan, const ObstacleG
   crop.setMin(Eigen::Vector4f(-range, -range, -1.f, 1.f));
   crop.setMax(Eigen::Vector4f(range, range, 1.f, 1.f));
   crop.setInputCloud(cloud);
-  auto cropped = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  crop.filter(*cropped);
-  // Hits on the robot itself (bumpers, mast, cables) are within the footprint.
-  crop.setInputCloud(cropped);
-  const auto self = static_cast<float>(config.self_radius_m);
-  crop.setMin(Eigen::Vector4f(-self, -self, -1.f, 1.f));
-  crop.setMax(Eigen::Vector4f(self, self, 1.f, 1.f));
-  crop.setNegative(true);
   auto outside = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   crop.filter(*outside);
   // Thin out, then drop isolated returns (dust, rain, a stray beam).

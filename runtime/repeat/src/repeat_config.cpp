@@ -1,43 +1,123 @@
 #include "ffi/repeat/repeat_config.hpp"
 
+#include <sstream>
+
+#include "ffi/config/field_table.hpp"
 #include "ffi/config/yaml_section.hpp"
 
 namespace ffi::repeat {
 
+namespace {
+
+using config::FieldTable;
+
+const FieldTable<RepeatConfig> kTop{
+    {"max_duration_s", &RepeatConfig::max_duration_s, "s", 1, 86400, "give up (route not completed) after this long"},
+};
+
+const FieldTable<TrackingConfig> kTracking{
+    {"min_inliers", &TrackingConfig::min_inliers, "matches", 5, 10000, "fewer verified matches with K_l and K_l+1: local loop detection"},
+    {"search_window", &TrackingConfig::search_window, "keyframes", 1, 100,
+     "local loop detection: keyframes on each side of l (widened up to 3x while lost)"},
+    {"lost_after_frames", &TrackingConfig::lost_after_frames, "frames", 1, 1000,
+     "consecutive failed frames before tracking counts as lost (the robot stops)"},
+    {"process_noise", &TrackingConfig::process_noise, "keyframes^2 per keyframe", 0.001, 100, "Kalman prediction noise of the odometry travel"},
+    {"measurement_noise", &TrackingConfig::measurement_noise, "keyframes^2", 0.001, 100,
+     "Kalman noise of a match with 100 inliers (scales with 100 / inliers)"},
+};
+
+const FieldTable<MotionProbabilityConfig> kProbability{
+    {"sigma_px", &MotionProbabilityConfig::sigma_px, "px", 0.1, 1000, "the paper's sigma, for an image `reference_width_px` wide"},
+    {"reference_width_px", &MotionProbabilityConfig::reference_width_px, "px", 16, 20000, "sigma scales with image width / this"},
+    {"sigma_w", &MotionProbabilityConfig::sigma_w, "keyframes", 0.1, 100, "the paper's window weight spread"},
+    {"expected_direction", &MotionProbabilityConfig::expected_direction, "", 0, 0,
+     "true: goal direction = 45 deg x (p_left - p_right); false: the most probable event's goal (the paper)"},
+};
+
+const FieldTable<ObstacleGridConfig> kGrid{
+    {"size_m", &ObstacleGridConfig::size_m, "m", 1, 100, "local grid side, centred on the robot"},
+    {"cell_m", &ObstacleGridConfig::cell_m, "m", 0.01, 0.5, "grid cell"},
+    {"max_range_m", &ObstacleGridConfig::max_range_m, "m", 0.5, 100, "LiDAR points further away are cropped"},
+    {"self_margin_m", &ObstacleGridConfig::self_margin_m, "m", 0, 0.2,
+     "hits within the footprint (a circle of robot_radius_m) grown by this are the robot itself"},
+    {"voxel_m", &ObstacleGridConfig::voxel_m, "m", 0.005, 0.5, "PCL voxel-grid leaf"},
+    {"outlier_neighbours", &ObstacleGridConfig::outlier_neighbours, "points", 1, 100, "PCL statistical outlier removal: neighbours"},
+    {"outlier_stddev", &ObstacleGridConfig::outlier_stddev, "", 0.1, 100, "... and allowed spread in standard deviations"},
+    {"robot_radius_m", &ObstacleGridConfig::robot_radius_m, "m", 0.05, 5,
+     "footprint radius; inflation = robot radius + safety margin (the driver's robot geometry overrides it)"},
+    {"safety_margin_m", &ObstacleGridConfig::safety_margin_m, "m", 0, 2, "clearance kept beyond the footprint"},
+    {"lidar_x_m", &ObstacleGridConfig::lidar_x_m, "m", -10, 10, "LiDAR position in the robot frame, forward (the driver's geometry overrides it)"},
+    {"lidar_y_m", &ObstacleGridConfig::lidar_y_m, "m", -10, 10, "LiDAR position in the robot frame, left"},
+};
+
+const FieldTable<CandidateConfig> kCandidates{
+    {"speed", &CandidateConfig::speed, "m/s", 0.01, 5, "fastest candidate set"},
+    {"slow_speed", &CandidateConfig::slow_speed, "m/s", 0.01, 5,
+     "slowest set; the commanded speed goes from slow to fast with p(straight)"},
+    {"speed_levels", &CandidateConfig::speed_levels, "", 1, 20, "speed sets from speed down to slow_speed"},
+    {"max_turn_rate", &CandidateConfig::max_turn_rate, "rad/s", 0.01, 10, "largest turn rate of a candidate"},
+    {"turn_samples", &CandidateConfig::turn_samples, "", 1, 201, "turn rates per speed set, from -max to +max"},
+    {"horizon_s", &CandidateConfig::horizon_s, "s", 0.1, 20, "how far ahead a candidate's swept points are checked"},
+    {"step_s", &CandidateConfig::step_s, "s", 0.01, 1, "sampling of the swept points"},
+    {"min_turn_radius_m", &CandidateConfig::min_turn_radius_m, "m", 0, 100, "candidates turning tighter are not generated (0: any)"},
+    {"corner_lookahead_m", &CandidateConfig::corner_lookahead_m, "m", 0, 20, "look this far ahead on the taught route (odometry)..."},
+    {"corner_turn_deg", &CandidateConfig::corner_turn_deg, "deg", 0, 180, "...and drive at slow_speed where it turns by more than this"},
+    {"max_goal_deviation_deg", &CandidateConfig::max_goal_deviation_deg, "deg", 1, 180,
+     "a free candidate whose end point lies further than this from the goal direction is not taken; with none left the robot stops "
+     "and waits (`no_candidate_towards_route`): a detour that turns the camera away from the route loses the keyframes"},
+    {"max_accel", &CandidateConfig::max_accel, "m/s^2", 0.01, 20,
+     "acceleration limit: a command moves at most this times control_period_s from the current speed (the driver's geometry overrides it)"},
+    {"max_turn_accel", &CandidateConfig::max_turn_accel, "rad/s^2", 0.01, 50, "turn acceleration limit, likewise"},
+    {"control_period_s", &CandidateConfig::control_period_s, "s", 0.005, 1, "one control cycle, for the acceleration limits"},
+};
+
+const FieldTable<SafetyConfig> kSafety{
+    {"camera_timeout_s", &SafetyConfig::camera_timeout_s, "s", 0.01, 5, "no camera frame for this long: stop (`camera_stale`)"},
+    {"lidar_timeout_s", &SafetyConfig::lidar_timeout_s, "s", 0.01, 5, "no LiDAR scan for this long: stop (`lidar_stale`)"},
+    {"command_timeout_s", &SafetyConfig::command_timeout_s, "s", 0.05, 5,
+     "base watchdog (own thread): no velocity command for this long stops the base, whatever the loop is doing"},
+    {"min_valid_fraction", &SafetyConfig::min_valid_fraction, "", 0, 1,
+     "a scan with fewer valid beams (a hit, or no return within range) is unknown, not free: stop (`scan_invalid`)"},
+    {"use_lidar", &SafetyConfig::use_lidar, "", 0, 0,
+     "false: no obstacle avoidance at all (also `ffi-repeat --no-lidar`); logged, and the speed is capped at no_lidar_max_speed"},
+    {"no_lidar_max_speed", &SafetyConfig::no_lidar_max_speed, "m/s", 0.01, 1, "speed cap without a LiDAR"},
+    {"searching_max_speed", &SafetyConfig::searching_max_speed, "m/s", 0.01, 5, "speed cap while tracking searches for the route (not yet lost)"},
+};
+
+const FieldTable<EndOfRouteConfig> kEnd{
+    {"scale_ratio_reached", &EndOfRouteConfig::scale_ratio_reached, "", 0.5, 2,
+     "at the last keyframe: arrived when spread(live) / spread(K_last) reaches this"},
+    {"confirm_frames", &EndOfRouteConfig::confirm_frames, "frames", 1, 100, "... for this many consecutive frames"},
+};
+
+// Every section of `repeat:` with its struct and table, in file order.
+template <class Config, class Visitor>
+void forEachSection(Config& c, Visitor&& visit) {
+  visit("", c, kTop);
+  visit("tracking", c.tracking, kTracking);
+  visit("probability", c.probability, kProbability);
+  visit("grid", c.grid, kGrid);
+  visit("candidates", c.candidates, kCandidates);
+  visit("safety", c.safety, kSafety);
+  visit("end", c.end, kEnd);
+}
+
+std::string prefixed(const std::string& section) { return section.empty() ? "repeat" : "repeat." + section; }
+
+}  // namespace
+
 RepeatConfig repeatConfigFromYaml(const YAML::Node& root, const std::string& source) {
   RepeatConfig c;
   config::YamlSection r(root["repeat"], source + ": repeat");
-  r.read("max_duration_s", c.max_duration_s);
-  auto t = r.child("tracking");
-  t.read("min_inliers", c.tracking.min_inliers).read("search_window", c.tracking.search_window);
-  t.read("lost_after_frames", c.tracking.lost_after_frames).read("process_noise", c.tracking.process_noise);
-  t.read("measurement_noise", c.tracking.measurement_noise);
-  t.finish();
-  auto p = r.child("probability");
-  p.read("sigma_px", c.probability.sigma_px).read("reference_width_px", c.probability.reference_width_px);
-  p.read("sigma_w", c.probability.sigma_w).read("expected_direction", c.probability.expected_direction);
-  p.finish();
-  auto g = r.child("grid");
-  g.read("size_m", c.grid.size_m).read("cell_m", c.grid.cell_m).read("max_range_m", c.grid.max_range_m);
-  g.read("self_radius_m", c.grid.self_radius_m).read("voxel_m", c.grid.voxel_m);
-  g.read("outlier_neighbours", c.grid.outlier_neighbours).read("outlier_stddev", c.grid.outlier_stddev);
-  g.read("robot_radius_m", c.grid.robot_radius_m).read("safety_margin_m", c.grid.safety_margin_m);
-  g.read("lidar_x_m", c.grid.lidar_x_m).read("lidar_y_m", c.grid.lidar_y_m);
-  g.finish();
-  auto k = r.child("candidates");
-  k.read("speed", c.candidates.speed).read("slow_speed", c.candidates.slow_speed).read("speed_levels", c.candidates.speed_levels);
-  k.read("max_turn_rate", c.candidates.max_turn_rate).read("turn_samples", c.candidates.turn_samples);
-  k.read("horizon_s", c.candidates.horizon_s).read("step_s", c.candidates.step_s);
-  k.read("min_turn_radius_m", c.candidates.min_turn_radius_m).read("corner_lookahead_m", c.candidates.corner_lookahead_m);
-  k.read("corner_turn_deg", c.candidates.corner_turn_deg).read("max_goal_deviation_deg", c.candidates.max_goal_deviation_deg);
-  k.finish();
-  auto s = r.child("safety");
-  s.read("camera_timeout_s", c.safety.camera_timeout_s).read("lidar_timeout_s", c.safety.lidar_timeout_s);
-  s.read("command_timeout_s", c.safety.command_timeout_s);
-  s.finish();
-  auto e = r.child("end");
-  e.read("scale_ratio_reached", c.end.scale_ratio_reached).read("confirm_frames", c.end.confirm_frames);
-  e.finish();
+  forEachSection(c, [&](const std::string& name, auto& part, const auto& table) {
+    if (name.empty()) {
+      config::readFields(r, part, table);
+      return;
+    }
+    auto child = r.child(name);
+    config::readFields(child, part, table);
+    child.finish();
+  });
   r.finish();
   c.vision = vision::visionConfigFromYaml(config::YamlSection(root["vision"], source + ": vision"));
   return c;
@@ -45,46 +125,35 @@ RepeatConfig repeatConfigFromYaml(const YAML::Node& root, const std::string& sou
 
 YAML::Node toYaml(const RepeatConfig& c) {
   YAML::Node n;
-  auto r = n["repeat"];
-  r["max_duration_s"] = c.max_duration_s;
-  r["tracking"]["min_inliers"] = c.tracking.min_inliers;
-  r["tracking"]["search_window"] = c.tracking.search_window;
-  r["tracking"]["lost_after_frames"] = c.tracking.lost_after_frames;
-  r["tracking"]["process_noise"] = c.tracking.process_noise;
-  r["tracking"]["measurement_noise"] = c.tracking.measurement_noise;
-  r["probability"]["sigma_px"] = c.probability.sigma_px;
-  r["probability"]["reference_width_px"] = c.probability.reference_width_px;
-  r["probability"]["sigma_w"] = c.probability.sigma_w;
-  r["probability"]["expected_direction"] = c.probability.expected_direction;
-  r["grid"]["size_m"] = c.grid.size_m;
-  r["grid"]["cell_m"] = c.grid.cell_m;
-  r["grid"]["max_range_m"] = c.grid.max_range_m;
-  r["grid"]["self_radius_m"] = c.grid.self_radius_m;
-  r["grid"]["voxel_m"] = c.grid.voxel_m;
-  r["grid"]["outlier_neighbours"] = c.grid.outlier_neighbours;
-  r["grid"]["outlier_stddev"] = c.grid.outlier_stddev;
-  r["grid"]["robot_radius_m"] = c.grid.robot_radius_m;
-  r["grid"]["safety_margin_m"] = c.grid.safety_margin_m;
-  r["grid"]["lidar_x_m"] = c.grid.lidar_x_m;
-  r["grid"]["lidar_y_m"] = c.grid.lidar_y_m;
-  r["candidates"]["speed"] = c.candidates.speed;
-  r["candidates"]["slow_speed"] = c.candidates.slow_speed;
-  r["candidates"]["speed_levels"] = c.candidates.speed_levels;
-  r["candidates"]["max_turn_rate"] = c.candidates.max_turn_rate;
-  r["candidates"]["turn_samples"] = c.candidates.turn_samples;
-  r["candidates"]["horizon_s"] = c.candidates.horizon_s;
-  r["candidates"]["step_s"] = c.candidates.step_s;
-  r["candidates"]["min_turn_radius_m"] = c.candidates.min_turn_radius_m;
-  r["candidates"]["corner_lookahead_m"] = c.candidates.corner_lookahead_m;
-  r["candidates"]["corner_turn_deg"] = c.candidates.corner_turn_deg;
-  r["candidates"]["max_goal_deviation_deg"] = c.candidates.max_goal_deviation_deg;
-  r["safety"]["camera_timeout_s"] = c.safety.camera_timeout_s;
-  r["safety"]["lidar_timeout_s"] = c.safety.lidar_timeout_s;
-  r["safety"]["command_timeout_s"] = c.safety.command_timeout_s;
-  r["end"]["scale_ratio_reached"] = c.end.scale_ratio_reached;
-  r["end"]["confirm_frames"] = c.end.confirm_frames;
+  forEachSection(c, [&](const std::string& name, const auto& part, const auto& table) {
+    config::writeFields(name.empty() ? n["repeat"] : n["repeat"][name], part, table);
+  });
   n["vision"] = vision::toYaml(c.vision);
   return n;
+}
+
+void validate(const RepeatConfig& c) {
+  forEachSection(c, [&](const std::string& name, const auto& part, const auto& table) { config::validateFields(part, table, prefixed(name)); });
+  const auto refuse = [](const std::string& what) { throw config::ConfigError(what); };
+  if (c.candidates.slow_speed > c.candidates.speed) {
+    refuse("repeat.candidates.slow_speed = " + config::shortDecimal(c.candidates.slow_speed) + " is faster than repeat.candidates.speed = " +
+           config::shortDecimal(c.candidates.speed) + "; slow_speed must not exceed speed");
+  }
+  if (c.candidates.step_s > c.candidates.horizon_s) {
+    refuse("repeat.candidates.step_s = " + config::shortDecimal(c.candidates.step_s) + " is longer than repeat.candidates.horizon_s = " +
+           config::shortDecimal(c.candidates.horizon_s));
+  }
+  if (c.grid.cell_m * 4 > c.grid.size_m) {
+    refuse("repeat.grid.cell_m = " + config::shortDecimal(c.grid.cell_m) + " leaves fewer than 4 cells across repeat.grid.size_m = " +
+           config::shortDecimal(c.grid.size_m));
+  }
+}
+
+std::string repeatConfigMarkdown() {
+  const RepeatConfig defaults;
+  std::ostringstream out;
+  forEachSection(defaults, [&](const std::string& name, const auto& part, const auto& table) { out << config::markdownRows(part, table, prefixed(name)); });
+  return out.str();
 }
 
 }  // namespace ffi::repeat

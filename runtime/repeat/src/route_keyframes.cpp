@@ -1,6 +1,5 @@
 #include "ffi/repeat/route_keyframes.hpp"
 
-#include <cmath>
 #include <stdexcept>
 
 #include "ffi/vision/feature_set_codec.hpp"
@@ -52,16 +51,9 @@ const vision::ImageFeatures& RouteKeyframes::features(std::size_t i) {
   return cache_.front().second;
 }
 
-double RouteKeyframes::spacing(std::size_t i) const {
-  if (i + 1 >= headers_.size()) return 0.3;
-  const auto& a = headers_[i].odom;
-  const auto& b = headers_[i + 1].odom;
-  // Across a junction the two segments' odometry frames differ: fall back to a typical spacing.
-  // A radian of turn counts as 0.5 m, as in the repeat loop's travel (turn-on-the-spot keyframes).
-  const double d = headers_[i].segment_id == headers_[i + 1].segment_id
-                       ? std::hypot(b.x - a.x, b.y - a.y) + 0.5 * std::abs(std::remainder(b.theta - a.theta, 2.0 * M_PI))
-                       : 0.3;
-  return std::max(d, 0.05);
+TaughtPose RouteKeyframes::taughtPose(std::size_t i) const {
+  const auto& h = headers_.at(i);
+  return {h.segment_id, h.odom.x, h.odom.y, h.odom.theta};
 }
 
 }  // namespace ffi::repeat

@@ -6,7 +6,12 @@
 
 namespace ffi::repeat {
 
-std::vector<Candidate> sampleCandidates(const CandidateConfig& c) {
+Velocity accelerationLimited(Velocity current, Velocity target, double max_accel, double max_turn_accel, double dt) {
+  const auto approach = [dt](double from, double to, double accel) { return from + std::clamp(to - from, -accel * dt, accel * dt); };
+  return {approach(current.v, target.v, max_accel), approach(current.omega, target.omega, max_turn_accel)};
+}
+
+std::vector<Candidate> sampleCandidates(const CandidateConfig& c, Velocity current) {
   std::vector<Candidate> out;
   std::vector<double> speeds;
   for (int k = 0; k < std::max(1, c.speed_levels); ++k) {
@@ -19,11 +24,16 @@ std::vector<Candidate> sampleCandidates(const CandidateConfig& c) {
       Candidate cand;
       cand.v = v;
       cand.omega = omega;
+      cand.command = accelerationLimited(current, {v, omega}, c.max_accel, c.max_turn_accel, c.control_period_s);
       double x = 0.0, y = 0.0, th = 0.0;
+      Velocity at = current;
       for (double t = c.step_s; t <= c.horizon_s + 1e-9; t += c.step_s) {
-        x += v * c.step_s * std::cos(th + 0.5 * omega * c.step_s);
-        y += v * c.step_s * std::sin(th + 0.5 * omega * c.step_s);
-        th += omega * c.step_s;
+        const Velocity next = accelerationLimited(at, {v, omega}, c.max_accel, c.max_turn_accel, c.step_s);
+        const double mv = 0.5 * (at.v + next.v), mw = 0.5 * (at.omega + next.omega);
+        x += mv * c.step_s * std::cos(th + 0.5 * mw * c.step_s);
+        y += mv * c.step_s * std::sin(th + 0.5 * mw * c.step_s);
+        th += mw * c.step_s;
+        at = next;
         cand.points.push_back({x, y});
       }
       cand.end_direction_deg = std::atan2(y, x) * 180.0 / M_PI;

@@ -6,16 +6,13 @@
 
 #include <unistd.h>
 
-#include <cmath>
 #include <csignal>
 #include <iostream>
 #include <memory>
 
-#include "ffi/drivers/opencv_camera.hpp"
 #include "ffi/mapformat/errors.hpp"
+#include "ffi/robot/robot_factory.hpp"
 #include "ffi/sim/scripted_operator.hpp"
-#include "ffi/sim/simulation.hpp"
-#include "ffi/sim/world_loader.hpp"
 #include "ffi/teach/teach_recorder.hpp"
 #include "ffi/vision/orb_extractor.hpp"
 
@@ -66,52 +63,43 @@ int main(int argc, char** argv) {
                 << " m, " << s.last_features << " features/frame, " << s.warnings << " warnings "
                 << (s.last_warning.empty() ? "" : "(" + s.last_warning + ")") << (tty ? "          " : "\n") << std::flush;
     };
+    std::unique_ptr<ffi::robot::RobotConnection> robot;
     if (!world_file.empty()) {
-      auto world = ffi::sim::loadWorld(world_file, scenario);
-      if (rate > 0) world.camera.rate_hz = rate;
-      if (!path_part.empty()) {
-        const int n = static_cast<int>(world.teach_path.size());
-        if (path_part[0] < 0 || path_part[1] >= n || path_part[1] <= path_part[0]) {
-          std::cerr << "ffi-teach: --path-part " << path_part[0] << " " << path_part[1] << ": the teach path of " << world_file << " has waypoints 0.."
-                    << n - 1 << "; give FIRST < LAST in that range\n";
-          return 2;
-        }
-        // A later part starts where the one before it ended, facing the way that one drove (as an operator
-        // who carries on does): the turn onto the new leg is part of this segment.
-        const auto& full = world.teach_path;
-        const auto first = static_cast<std::size_t>(path_part[0]);
-        const ffi::sim::Vec2 from = full[first > 0 ? first - 1 : first], to = full[first > 0 ? first : first + 1];
-        world.robot.start = cv::Vec3d(full[first].x, full[first].y, std::atan2(to.y - from.y, to.x - from.x));
-        world.teach_path = std::vector<ffi::sim::Vec2>(full.begin() + path_part[0], full.begin() + path_part[1] + 1);
+      ffi::robot::SimulatorRobot spec;
+      spec.world = world_file;
+      spec.scenario = scenario;
+      spec.seed = seed;
+      if (rate > 0) spec.camera_rate_hz = rate;
+      if (!path_part.empty()) spec.path_part = std::pair{path_part[0], path_part[1]};
+      try {
+        robot = ffi::robot::openRobot(spec);
+      } catch (const std::invalid_argument& e) {
+        std::cerr << "ffi-teach: " << e.what() << "\n";
+        return 2;
       }
-      ffi::sim::SimulationConfig sim_config;
-      sim_config.seed = seed;
-      ffi::sim::Simulation sim(world, sim_config);
-      info.driver = "sim";
-      info.robot = "simulated robot in " + world.name + (scenario.empty() ? "" : " / " + scenario);
-      info.camera = sim.camera().intrinsics();
-      info.robot_footprint_json = "{\"radius\": " + std::to_string(world.robot.radius) + "}";
+    } else {
+      robot = ffi::robot::openRobot(ffi::robot::CameraOnlyRobot{camera_source});
+    }
+    info.driver = robot->describe();
+    info.robot = robot->robotName();
+    info.camera = robot->camera().intrinsics();
+    if (const auto g = robot->geometry()) info.robot_footprint_json = "{\"radius\": " + std::to_string(g->radius_m) + "}";
+    if (ffi::sim::Simulation* sim = robot->simulation()) {
       info.config_yaml = "world: " + world_file + "\nscenario: " + scenario + "\nseed: " + std::to_string(seed) + "\n" +
                          (path_part.empty() ? "" : "path_part: [" + std::to_string(path_part[0]) + ", " + std::to_string(path_part[1]) + "]\n");
       ffi::mapformat::SessionWriter writer(output, info, options);
-      ffi::sim::ScriptedOperator op(world.teach_path);
-      ffi::teach::TeachRecorder recorder(writer, sim.camera(), &sim.lidar(), &sim.base(), sim.clock(), &checker, config);
+      ffi::sim::ScriptedOperator op(sim->world().teach_path);
+      ffi::teach::TeachRecorder recorder(writer, robot->camera(), robot->lidar(), robot->base(), robot->clock(), &checker, config);
       status = recorder.run(
           [&]() -> std::optional<ffi::teach::OperatorInput> {
-            const auto cmd = op.next(sim.truePose());
+            const auto cmd = op.next(sim->truePose());
             if (cmd.done) return std::nullopt;
             return ffi::teach::OperatorInput{cmd.v, cmd.omega, "scripted"};
           },
-          [&] { return std::optional(sim.groundTruth()); }, &g_stop, print);
+          [&] { return std::optional(sim->groundTruth()); }, &g_stop, print);
     } else {
-      ffi::drivers::OpenCvCameraConfig camera_config;
-      camera_config.source = camera_source;
-      auto camera = ffi::drivers::openCamera(camera_config, std::make_shared<ffi::drivers::WallClock>());
-      ffi::drivers::WallClock clock;
-      info.driver = "opencv";
-      info.robot = camera->describe();
       ffi::mapformat::SessionWriter writer(output, info, options);
-      ffi::teach::TeachRecorder recorder(writer, *camera, nullptr, nullptr, clock, &checker, config);
+      ffi::teach::TeachRecorder recorder(writer, robot->camera(), robot->lidar(), robot->base(), robot->clock(), &checker, config);
       status = recorder.run({}, {}, &g_stop, print);
     }
     std::cerr << "\n";

@@ -37,6 +37,9 @@ class Camera {
   virtual std::optional<mapformat::CameraIntrinsics> intrinsics() const { return std::nullopt; }
   virtual std::string describe() const = 0;
   virtual std::string lastError() const { return {}; }
+  // Frames that arrived but were replaced by a newer one before anyone read them (the reader was busy);
+  // drivers that keep only the newest frame count them.
+  virtual std::int64_t framesDropped() const { return 0; }
 };
 
 class Lidar {

@@ -20,6 +20,7 @@ class ThreadedCamera : public Camera {
   ReadStatus read(TimedImage& frame, std::chrono::milliseconds timeout) override;
   std::string describe() const override { return description_; }
   std::string lastError() const override;
+  std::int64_t framesDropped() const override;
 
  private:
   struct Shared;  // what the grab thread and read() share; outlives this object if the thread is stuck

@@ -22,7 +22,8 @@ struct CameraFrame {
 };
 
 // One 2D LiDAR sweep. Beam i points at angle_min + i * angle_increment (radians, robot frame,
-// counter-clockwise from x). A range outside [range_min, range_max] or NaN means "no return".
+// counter-clockwise from x). Non-finite ranges follow REP-117: +inf (or above range_max) is no return
+// within range, NaN a failed measurement, -inf (or below range_min) too close to measure.
 struct LaserScan {
   std::int64_t id = 0;
   Nanoseconds stamp_ns = 0;

@@ -3,6 +3,13 @@
 // implement the same interfaces as real hardware; time advances when the runtime waits for a sensor or
 // sleeps, so a closed loop runs as fast as the computer allows and gives the same result every time
 // for the same seed.
+//
+// Honest time (charge_compute_time): the wall time the runtime spends between two calls into the
+// simulator (its computation) is charged to simulated time before the second call takes effect, plus
+// extra_latency_s on every velocity command. The world moves on while the loop computes, the camera
+// keeps only its newest frame (older ones are dropped and counted), and a command acts when the
+// computation would have finished on this computer. Results then depend on the computer's speed and
+// are no longer bit-for-bit repeatable; closed-loop tests, the demo and the benchmark run this way.
 
 #include <memory>
 #include <optional>
@@ -22,6 +29,8 @@ struct SimulationConfig {
   std::optional<Pose> start;      // overrides the world's start pose (e.g. a start offset)
   std::optional<double> camera_stops_at_s;  // fault injection: the camera delivers nothing after this
   std::optional<double> lidar_stops_at_s;
+  bool charge_compute_time = false;  // honest time (see above)
+  double extra_latency_s = 0.0;      // honest time: added to every command's delay (s)
 };
 
 class Simulation {
@@ -39,6 +48,7 @@ class Simulation {
   Pose truePose() const;
   mapformat::GroundTruthPose groundTruth() const;
   int collisions() const;
+  std::int64_t framesDropped() const;  // camera frames replaced by a newer one before being read
   double distanceTravelled() const;
   // Distance from the robot's footprint edge to the nearest surface (negative: overlapping).
   double clearance() const;

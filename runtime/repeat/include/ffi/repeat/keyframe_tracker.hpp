@@ -9,7 +9,7 @@
 #include <optional>
 #include <vector>
 
-#include "ffi/repeat/route_keyframes.hpp"
+#include "ffi/repeat/keyframe_source.hpp"
 #include "ffi/vision/flow_estimator.hpp"
 
 namespace ffi::repeat {
@@ -30,7 +30,9 @@ struct TrackingResult {
   std::size_t tracked = 0;                    // index of the tracked keyframe
   double position = 0.0;                      // filtered along-route position (keyframes)
   double variance = 0.0;
-  std::vector<std::optional<double>> flows;   // f(I_t | K_{l+n}), n = 0, 1 (l before the update)
+  // f(I_t | K_{l+n}), n = 0, 1: l is the keyframe predicted from odometry, or after a relocalisation the
+  // keyframe found (steering never uses the flows of keyframes that failed to match).
+  std::vector<std::optional<double>> flows;
   std::vector<int> inliers;                   // per matched keyframe
   std::vector<std::size_t> matched;           // which keyframes were matched this frame
   std::optional<vision::PairFlow> tracked_flow;  // the match with the tracked keyframe
@@ -41,7 +43,7 @@ struct TrackingResult {
 
 class KeyframeTracker {
  public:
-  KeyframeTracker(RouteKeyframes& route, vision::FlowEstimatorConfig estimator, TrackingConfig config = {},
+  KeyframeTracker(KeyframeSource& route, vision::FlowEstimatorConfig estimator, TrackingConfig config = {},
                   double start_position = 0.0);
   // `travelled_m`: odometry distance since the previous frame.
   TrackingResult update(const vision::ImageFeatures& live, double travelled_m);
@@ -50,7 +52,7 @@ class KeyframeTracker {
  private:
   vision::PairFlow matchKeyframe(const vision::ImageFeatures& live, std::size_t index);
 
-  RouteKeyframes& route_;
+  KeyframeSource& route_;
   vision::FlowEstimator estimator_;
   TrackingConfig config_;
   double s_, p_ = 1.0;

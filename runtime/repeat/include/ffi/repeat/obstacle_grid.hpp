@@ -1,7 +1,14 @@
 #pragma once
 // The LiDAR scan as a local occupancy grid in the robot frame (DESIGN.md section 8, step 5): the scan
-// becomes a PCL point cloud, PCL filters it (crop box, removal of hits on the robot itself, voxel grid,
-// statistical outlier removal), the points are rasterised and inflated by the robot radius plus a margin.
+// becomes a PCL point cloud, PCL filters it (crop box, voxel grid, statistical outlier removal) after
+// hits on the robot itself are removed by the footprint (a circle of robot_radius_m + self_margin_m around
+// the robot's centre: nothing outside the body is ever dropped as a self-hit); the points are rasterised
+// and inflated by the robot radius plus a margin.
+//
+// Beam semantics follow REP-117: a finite range within [range_min, range_max] is a hit; +inf, or a range
+// beyond range_max, is "no return within range" (free); NaN, -inf or a range below range_min is not a
+// measurement. The grid counts the valid beams (hits and no-returns) so that a scan that says nothing
+// (a covered or failing sensor) is "unknown", never "free".
 
 #include <opencv2/core.hpp>
 
@@ -13,7 +20,7 @@ struct ObstacleGridConfig {
   double size_m = 8.0;            // grid side, centred on the robot
   double cell_m = 0.05;           // cell size
   double max_range_m = 6.0;       // crop: points further away are ignored
-  double self_radius_m = 0.35;    // hits closer than this are the robot itself
+  double self_margin_m = 0.02;    // hits within the footprint grown by this are the robot itself
   double voxel_m = 0.05;          // voxel-grid leaf size
   int outlier_neighbours = 6;     // statistical outlier removal: neighbours considered
   double outlier_stddev = 2.0;    // ... and the allowed spread (standard deviations)
@@ -27,6 +34,8 @@ struct ObstacleGrid {
   cv::Mat inflated;  // CV_8U, 255 = within robot radius + margin of an occupied cell
   double cell_m = 0.05;
   int points_in = 0, points_kept = 0;  // before and after filtering
+  int beams = 0, valid_beams = 0;      // beams of the scan; hits plus no-returns (REP-117)
+  double validFraction() const { return beams > 0 ? static_cast<double>(valid_beams) / beams : 0.0; }
   // Robot-frame metres -> cell (x forward is up in the image, y left is left).
   cv::Point toCell(double x, double y) const;
   bool blocked(double x, double y) const;  // inflated; outside the grid counts as free

@@ -1,6 +1,8 @@
 #pragma once
-// Every parameter of ffi-repeat in one struct (YAML section `repeat:` plus `vision:`); the effective
-// configuration is written next to the telemetry. docs/configuration.md lists every key.
+// Every parameter of ffi-repeat in one struct (YAML section `repeat:` plus `vision:`). Each sub-struct
+// has one field table (repeat_config.cpp) from which reading, writing, range validation and the rows of
+// docs/configuration.md are derived. ffi-repeat validates before anything moves and writes the
+// configuration that actually ran (after the robot's geometry was applied) next to the telemetry.
 
 #include <yaml-cpp/yaml.h>
 
@@ -9,16 +11,11 @@
 #include "ffi/repeat/keyframe_tracker.hpp"
 #include "ffi/repeat/motion_probability.hpp"
 #include "ffi/repeat/obstacle_grid.hpp"
+#include "ffi/repeat/safety_supervisor.hpp"
 #include "ffi/repeat/trajectory_candidates.hpp"
 #include "ffi/vision/vision_config.hpp"
 
 namespace ffi::repeat {
-
-struct SafetyConfig {
-  double camera_timeout_s = 0.15;   // no camera frame for this long: stop (the camera stopped)
-  double lidar_timeout_s = 0.5;     // no LiDAR scan for this long: stop
-  double command_timeout_s = 0.5;   // the loop has not commanded the base for this long: stop
-};
 
 struct EndOfRouteConfig {
   double scale_ratio_reached = 0.995;  // at the last keyframe, arrived when spread(live)/spread(K) >= this
@@ -36,7 +33,14 @@ struct RepeatConfig {
   double max_duration_s = 600.0;  // give up after this long (route not completed)
 };
 
-RepeatConfig repeatConfigFromYaml(const YAML::Node& root, const std::string& source);  // throws config::ConfigError
+// Reads `repeat:` and `vision:`; unknown keys and wrong types throw config::ConfigError naming the key.
+// Does not validate ranges (a file may set only some keys; the robot's geometry is applied later).
+RepeatConfig repeatConfigFromYaml(const YAML::Node& root, const std::string& source);
 YAML::Node toYaml(const RepeatConfig& config);
+// Every value within its documented range, and the few rules between values (slow_speed <= speed, ...).
+// Throws config::ConfigError naming the key, the value and the range.
+void validate(const RepeatConfig& config);
+// The `repeat.*` rows of docs/configuration.md (| key | default | unit | range | meaning |).
+std::string repeatConfigMarkdown();
 
 }  // namespace ffi::repeat

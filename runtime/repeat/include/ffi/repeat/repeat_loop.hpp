@@ -1,19 +1,25 @@
 #pragma once
-// The repeat runtime (DESIGN.md section 8): per camera frame, features -> keyframe tracking -> flow
-// window -> movement probability -> local goal; LiDAR -> obstacle grid -> free trajectory candidates ->
-// the best one is commanded. Safety stops (stale camera or LiDAR, lost tracking, no free candidate,
-// command timeout) act in the same control cycle and are logged with their reason. One telemetry record
-// per frame. In shadow mode everything is computed and logged, nothing is commanded.
+// The repeat runtime (DESIGN.md section 8). run() is a short loop: wait for the newest camera frame, then
+// step(). step() composes the stages, each its own tested piece:
+//   localisation (features + keyframe tracking with the odometry motion model)
+//   guidance     (flow window -> movement probability -> goal direction, wanted speed, corners)
+//   planning     (LiDAR -> obstacle grid -> trajectory candidates under the acceleration limits)
+//   arrival      (last keyframe reached and confirmed)
+// and hands what it learnt to the SafetySupervisor, which alone decides drive or stop. Any exception in a
+// stage is a fault: the base is stopped, the record says why, and run() ends with RepeatStatus::Fault.
+// In shadow mode everything is computed and recorded, nothing is commanded.
 
 #include <atomic>
 #include <functional>
+#include <optional>
 #include <string>
 
-#include <nlohmann/json.hpp>
-
 #include "ffi/drivers/sensor_interfaces.hpp"
+#include "ffi/repeat/arrival_detector.hpp"
+#include "ffi/repeat/cycle_record.hpp"
+#include "ffi/repeat/keyframe_source.hpp"
+#include "ffi/repeat/localisation.hpp"
 #include "ffi/repeat/repeat_config.hpp"
-#include "ffi/repeat/route_keyframes.hpp"
 #include "ffi/vision/feature_extractor.hpp"
 
 namespace ffi::repeat {
@@ -23,6 +29,7 @@ enum class RepeatStatus {
   TimedOut,     // max_duration_s passed without arriving
   EndOfStream,  // the camera (a replay) ended
   Interrupted,  // the caller asked to stop
+  Fault,        // a stage failed; the base was stopped (RepeatOutcome::fault says why)
 };
 const char* toString(RepeatStatus status);
 
@@ -31,34 +38,65 @@ struct RepeatOutcome {
   int frames = 0;
   double duration_s = 0.0;
   std::size_t final_keyframe = 0;
-  int safety_stops = 0;  // control cycles that ended in a safety stop
+  int safety_stops = 0;         // control cycles that ended in a stop (arrival excluded)
+  std::int64_t frames_dropped = 0;
+  std::string fault;            // status == Fault: what failed
 };
 
 struct RepeatHooks {
-  std::function<void(const nlohmann::json&)> telemetry;  // one record per frame
-  std::function<void(const std::string&)> log;           // events for people (stops, relocalisation)
+  std::function<void(const CycleRecord&)> telemetry;  // one record per control cycle
+  std::function<void(const std::string&)> log;        // events for people (stops, resumes, faults)
+};
+
+// What the loop drives. `lidar` is null only when the configuration says so (safety.use_lidar: false).
+struct RepeatDevices {
+  drivers::Camera& camera;
+  drivers::Lidar* lidar;
+  drivers::Base& base;
+  drivers::Clock& clock;
 };
 
 class RepeatLoop {
  public:
-  // `lidar` may be null (no obstacle avoidance, logged once). The references must outlive the loop.
-  RepeatLoop(RouteKeyframes& route, vision::FeatureExtractor& extractor, const RepeatConfig& config, drivers::Camera& camera,
-             drivers::Lidar* lidar, drivers::Base& base, drivers::Clock& clock, RepeatHooks hooks, bool shadow = false);
+  // Validates `config` (throws config::ConfigError) and refuses a missing LiDAR unless use_lidar is false.
+  // The references must outlive the loop.
+  RepeatLoop(KeyframeSource& route, vision::FeatureExtractor& extractor, const RepeatConfig& config, RepeatDevices devices,
+             RepeatHooks hooks = {}, bool shadow = false);
+
   RepeatOutcome run(const std::atomic<bool>* stop_requested = nullptr);
 
- private:
-  void stop(const std::string& reason, nlohmann::json& record);
+  // One control cycle on a new camera frame at time `now` (the devices' clock): polls LiDAR and odometry,
+  // runs the stages, asks the supervisor, commands the base (or stops it) and returns the record.
+  CycleRecord step(const drivers::TimedImage& frame, drivers::Nanoseconds now);
+  // A control cycle in which no frame arrived: the supervisor sees the camera's age.
+  CycleRecord stepWithoutFrame(drivers::Nanoseconds now);
 
-  RouteKeyframes& route_;
-  vision::FeatureExtractor& extractor_;
+  void setPaused(bool paused) { paused_ = paused; }
+  bool arrived() const { return arrived_; }
+  std::size_t trackedKeyframe() const { return tracked_; }
+
+ private:
+  void pollLidar(drivers::Nanoseconds now);
+  void act(CycleRecord& record, const SafetyDecision& decision, Velocity drive);
+
+  KeyframeSource& route_;
   RepeatConfig config_;
-  drivers::Camera& camera_;
-  drivers::Lidar* lidar_;
-  drivers::Base& base_;
-  drivers::Clock& clock_;
+  RepeatDevices devices_;
   RepeatHooks hooks_;
   bool shadow_;
-  std::string last_stop_reason_;
+  Localisation localisation_;
+  ArrivalDetector arrival_;
+  std::atomic<bool> paused_{false};
+
+  drivers::Nanoseconds start_t_ = 0;
+  std::optional<drivers::Nanoseconds> last_frame_t_;
+  std::optional<mapformat::LaserScan> scan_;
+  std::optional<drivers::Nanoseconds> scan_arrival_t_;
+  Velocity current_;  // what the base was last told
+  int frames_ = 0;
+  bool arrived_ = false;
+  std::size_t tracked_ = 0;
+  StopReason last_stop_ = StopReason::None;
   int safety_stops_ = 0;
 };
 

@@ -8,21 +8,22 @@
 #include <vector>
 
 #include "ffi/mapformat/map_store.hpp"
-#include "ffi/vision/image_features.hpp"
+#include "ffi/repeat/keyframe_source.hpp"
 
 namespace ffi::repeat {
 
-class RouteKeyframes {
+class RouteKeyframes final : public KeyframeSource {
  public:
   // `route`: a route name; empty: the map's only route, or its only segment. Throws std::runtime_error
   // with the choices when that is ambiguous or the route is unknown.
   RouteKeyframes(const mapformat::MapStore& map, const std::string& route, std::size_t cache_size = 24);
 
-  std::size_t size() const { return headers_.size(); }
+  std::size_t size() const override { return headers_.size(); }
+  TaughtPose taughtPose(std::size_t i) const override;
+  // Loads on demand; a damaged feature blob throws (mapformat's error names the keyframe).
+  const vision::ImageFeatures& features(std::size_t i) override;
+
   const mapformat::KeyframeHeader& header(std::size_t i) const { return headers_[i]; }
-  const vision::ImageFeatures& features(std::size_t i);  // loads on demand
-  // Odometry distance from keyframe i to i + 1 (m), at least min_spacing.
-  double spacing(std::size_t i) const;
   const std::string& name() const { return name_; }
   std::int64_t featureLoads() const { return loads_; }
 

@@ -1,10 +1,15 @@
 #pragma once
-// Trajectory candidates (DESIGN.md section 8, step 6): fixed (v, omega) commands sampled once from the
-// kinematic model, each with the points it sweeps over a short horizon in the robot frame. Candidates
+// Trajectory candidates (DESIGN.md section 8, step 6): a fixed set of target (v, omega) commands, each
+// with the points the robot sweeps over a short horizon in the robot frame when it accelerates from its
+// current (v, omega) towards the target under the acceleration limits (section 8.6). What a chosen
+// candidate commands this cycle is one control period's step towards its target, so every command is
+// reachable from the current velocity within one cycle, and the collision check covers the path the
+// robot really drives (a robot turning left keeps turning left for a moment). Candidates
 // whose points fall on inflated obstacle cells are removed; the rest are scored against the goal
 // direction with the paper's S = 1 - sqrt(sqrt(0.005 * theta_a)), theta_a = |theta_g - theta_p| in
 // degrees (theta_p: direction of the candidate's end point). No free candidate: stop.
 
+#include <array>
 #include <optional>
 #include <vector>
 
@@ -26,10 +31,18 @@ struct CandidateConfig {
   // A free candidate ending more than this far from the goal direction is not taken: a detour that
   // turns the camera away from the route loses the keyframes, so the robot waits for the way to clear.
   double max_goal_deviation_deg = 25.0;
+  double max_accel = 0.8;          // m/s^2, the robot's (the driver's robot geometry overrides it)
+  double max_turn_accel = 3.0;     // rad/s^2
+  double control_period_s = 0.0667;  // one control cycle: how far a command may move per cycle
+};
+
+struct Velocity {
+  double v = 0.0, omega = 0.0;  // m/s, rad/s
 };
 
 struct Candidate {
-  double v = 0.0, omega = 0.0;
+  double v = 0.0, omega = 0.0;                 // target
+  Velocity command;                            // this cycle's command: one period towards the target
   std::vector<std::array<double, 2>> points;  // swept positions (robot frame)
   double end_direction_deg = 0.0;              // theta_p
 };
@@ -41,7 +54,10 @@ struct CandidateChoice {
   int usable = 0;  // free and within max_goal_deviation_deg of the goal direction
 };
 
-std::vector<Candidate> sampleCandidates(const CandidateConfig& config);
+// `current`: the velocity the base is at (the last command; zero after a stop).
+std::vector<Candidate> sampleCandidates(const CandidateConfig& config, Velocity current = {});
+// `current` moved towards `target` by at most accel * dt.
+Velocity accelerationLimited(Velocity current, Velocity target, double max_accel, double max_turn_accel, double dt);
 double candidateScore(double goal_direction_deg, double end_direction_deg);  // the paper's S
 // The best free candidate at `speed` (m/s) within `max_deviation_deg` of the goal direction, falling back
 // to slower sets when every such candidate at that speed is blocked.

@@ -1,0 +1,71 @@
+#pragma once
+// The one place that opens "the robot": from a description of where the robot is (the simulator, a
+// recorded session, a camera on its own; the ROS bridge plugs in here), the camera, LiDAR, base and clock
+// the runtimes drive, and the robot's geometry where the driver knows it. ffi-teach, ffi-repeat,
+// repeat_benchmark and the closed-loop tests use it; no other code wires drivers together.
+
+#include <filesystem>
+#include <memory>
+#include <optional>
+#include <string>
+#include <variant>
+
+#include "ffi/drivers/sensor_interfaces.hpp"
+#include "ffi/sim/simulation.hpp"
+
+namespace ffi::robot {
+
+// What the driver knows of the robot's body and limits (the simulator: its world file).
+struct RobotGeometry {
+  double radius_m = 0.3;                       // round footprint
+  double lidar_x_m = 0.0, lidar_y_m = 0.0;     // LiDAR position in the robot frame
+  double max_speed = 0.6, max_turn_rate = 1.2;            // m/s, rad/s
+  double max_accel = 0.8, max_turn_accel = 3.0;           // m/s^2, rad/s^2
+};
+
+struct SimulatorRobot {
+  std::filesystem::path world;
+  std::string scenario;
+  unsigned seed = 1;
+  std::optional<sim::Pose> start;               // default: the world's start
+  std::optional<double> camera_rate_hz;         // overrides the world's camera rate
+  std::optional<std::pair<int, int>> path_part; // teach only waypoints FIRST..LAST of the teach path
+  std::optional<double> camera_stops_at_s, lidar_stops_at_s;  // fault injection
+  bool charge_compute_time = false;             // honest time (ffi/sim/simulation.hpp)
+  double extra_latency_s = 0.0;
+};
+
+struct ReplayRobot {
+  std::filesystem::path session;
+  double rate = 0.0;  // 1 recorded rate, 0 as fast as the consumer reads
+};
+
+struct CameraOnlyRobot {
+  std::string source;  // device index, /dev/videoN, video file or image folder
+};
+
+using RobotSpec = std::variant<SimulatorRobot, ReplayRobot, CameraOnlyRobot>;
+
+class RobotConnection {
+ public:
+  virtual ~RobotConnection() = default;
+  virtual drivers::Camera& camera() = 0;
+  virtual drivers::Lidar* lidar() = 0;   // null: this robot has none
+  virtual drivers::Base* base() = 0;     // null: nothing to drive (a camera on its own)
+  virtual drivers::Clock& clock() = 0;
+  virtual std::optional<RobotGeometry> geometry() const = 0;  // empty: take it from the configuration
+  // False for a replay: commands go nowhere (shadow mode).
+  virtual bool drivesABase() const = 0;
+  // True where time is the wall clock (a real robot): a hung loop is then a real-time event, and the
+  // base gets a watchdog thread. The simulator's base has its own watchdog in simulated time.
+  virtual bool realTime() const = 0;
+  virtual std::string describe() const = 0;   // "sim", "replay", "opencv"
+  virtual std::string robotName() const = 0;  // for people and session metadata
+  // The simulator behind this robot, for evaluation (ground truth) and the scripted operator; null elsewhere.
+  virtual sim::Simulation* simulation() { return nullptr; }
+};
+
+// Throws std::runtime_error (or the driver's own error) naming what could not be opened.
+std::unique_ptr<RobotConnection> openRobot(const RobotSpec& spec);
+
+}  // namespace ffi::robot

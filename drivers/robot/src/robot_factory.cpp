@@ -1,0 +1,128 @@
+#include "ffi/robot/robot_factory.hpp"
+
+#include <cmath>
+#include <stdexcept>
+
+#include "ffi/drivers/opencv_camera.hpp"
+#include "ffi/drivers/session_replay.hpp"
+#include "ffi/sim/world_loader.hpp"
+
+namespace ffi::robot {
+
+namespace {
+
+class SimulatorConnection final : public RobotConnection {
+ public:
+  explicit SimulatorConnection(const SimulatorRobot& spec) : sim_(makeWorld(spec), makeConfig(spec)) {}
+  drivers::Camera& camera() override { return sim_.camera(); }
+  drivers::Lidar* lidar() override { return &sim_.lidar(); }
+  drivers::Base* base() override { return &sim_.base(); }
+  drivers::Clock& clock() override { return sim_.clock(); }
+  std::optional<RobotGeometry> geometry() const override {
+    const auto& w = sim_.world();
+    return RobotGeometry{w.robot.radius, w.lidar.mount_x, w.lidar.mount_y, w.robot.max_speed, w.robot.max_turn_rate,
+                         w.robot.max_accel, w.robot.max_turn_accel};
+  }
+  bool drivesABase() const override { return true; }
+  bool realTime() const override { return false; }
+  std::string describe() const override { return "sim"; }
+  std::string robotName() const override {
+    const auto& w = sim_.world();
+    return "simulated robot in " + w.name + (w.scenario.empty() ? "" : " / " + w.scenario);
+  }
+  sim::Simulation* simulation() override { return &sim_; }
+
+ private:
+  static sim::World makeWorld(const SimulatorRobot& spec) {
+    auto world = sim::loadWorld(spec.world.string(), spec.scenario);
+    if (spec.camera_rate_hz) {
+      if (!(*spec.camera_rate_hz > 0.0)) throw std::invalid_argument("camera rate must be positive");
+      world.camera.rate_hz = *spec.camera_rate_hz;
+    }
+    if (spec.path_part) {
+      const auto [first_i, last_i] = *spec.path_part;
+      const int n = static_cast<int>(world.teach_path.size());
+      if (first_i < 0 || last_i >= n || last_i <= first_i) {
+        throw std::invalid_argument("path part " + std::to_string(first_i) + " " + std::to_string(last_i) + ": the teach path of " +
+                                    spec.world.string() + " has waypoints 0.." + std::to_string(n - 1) + "; give FIRST < LAST in that range");
+      }
+      // A later part starts where the one before it ended, facing the way that one drove (as an operator
+      // who carries on does): the turn onto the new leg is part of this segment.
+      const auto& full = world.teach_path;
+      const auto first = static_cast<std::size_t>(first_i);
+      const sim::Vec2 from = full[first > 0 ? first - 1 : first], to = full[first > 0 ? first : first + 1];
+      world.robot.start = cv::Vec3d(full[first].x, full[first].y, std::atan2(to.y - from.y, to.x - from.x));
+      world.teach_path = std::vector<sim::Vec2>(full.begin() + first_i, full.begin() + last_i + 1);
+    }
+    return world;
+  }
+  static sim::SimulationConfig makeConfig(const SimulatorRobot& spec) {
+    sim::SimulationConfig c;
+    c.seed = spec.seed;
+    c.start = spec.start;
+    c.camera_stops_at_s = spec.camera_stops_at_s;
+    c.lidar_stops_at_s = spec.lidar_stops_at_s;
+    c.charge_compute_time = spec.charge_compute_time;
+    c.extra_latency_s = spec.extra_latency_s;
+    return c;
+  }
+  sim::Simulation sim_;
+};
+
+class ReplayConnection final : public RobotConnection {
+ public:
+  explicit ReplayConnection(const ReplayRobot& spec) : replay_(spec.session, {spec.rate}) {}
+  drivers::Camera& camera() override { return replay_.camera(); }
+  drivers::Lidar* lidar() override { return &replay_.lidar(); }
+  drivers::Base* base() override { return &replay_.base(); }
+  drivers::Clock& clock() override { return replay_.clock(); }
+  std::optional<RobotGeometry> geometry() const override { return std::nullopt; }
+  bool drivesABase() const override { return false; }
+  bool realTime() const override { return false; }
+  std::string describe() const override { return "replay"; }
+  std::string robotName() const override { return "session replay"; }
+
+ private:
+  drivers::SessionReplay replay_;
+};
+
+class CameraOnlyConnection final : public RobotConnection {
+ public:
+  explicit CameraOnlyConnection(const CameraOnlyRobot& spec) {
+    drivers::OpenCvCameraConfig config;
+    config.source = spec.source;
+    camera_ = drivers::openCamera(config, clock_);
+  }
+  drivers::Camera& camera() override { return *camera_; }
+  drivers::Lidar* lidar() override { return nullptr; }
+  drivers::Base* base() override { return nullptr; }
+  drivers::Clock& clock() override { return *clock_; }
+  std::optional<RobotGeometry> geometry() const override { return std::nullopt; }
+  bool drivesABase() const override { return false; }
+  bool realTime() const override { return true; }
+  std::string describe() const override { return "opencv"; }
+  std::string robotName() const override { return camera_->describe(); }
+
+ private:
+  std::shared_ptr<drivers::WallClock> clock_ = std::make_shared<drivers::WallClock>();
+  std::unique_ptr<drivers::Camera> camera_;
+};
+
+}  // namespace
+
+std::unique_ptr<RobotConnection> openRobot(const RobotSpec& spec) {
+  return std::visit(
+      [](const auto& s) -> std::unique_ptr<RobotConnection> {
+        using S = std::decay_t<decltype(s)>;
+        if constexpr (std::is_same_v<S, SimulatorRobot>) {
+          return std::make_unique<SimulatorConnection>(s);
+        } else if constexpr (std::is_same_v<S, ReplayRobot>) {
+          return std::make_unique<ReplayConnection>(s);
+        } else {
+          return std::make_unique<CameraOnlyConnection>(s);
+        }
+      },
+      spec);
+}
+
+}  // namespace ffi::robot

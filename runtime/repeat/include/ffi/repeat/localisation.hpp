@@ -1,0 +1,29 @@
+#pragma once
+// Localisation stage of the repeat loop: features of the live image, then keyframe tracking with the
+// odometry travel since the previous frame (the one odometry motion model, odometry_travel.hpp).
+
+#include <optional>
+
+#include "ffi/mapformat/session_records.hpp"
+#include "ffi/repeat/keyframe_tracker.hpp"
+#include "ffi/vision/feature_extractor.hpp"
+
+namespace ffi::repeat {
+
+class Localisation {
+ public:
+  Localisation(KeyframeSource& route, vision::FeatureExtractor& extractor, const vision::FlowEstimatorConfig& estimator,
+               const TrackingConfig& tracking);
+
+  vision::ImageFeatures extract(const cv::Mat& image);
+  // `odometry`: the newest sample, if one arrived since the previous frame (travel is measured between
+  // consecutive samples; without a new one the robot is taken not to have moved).
+  TrackingResult track(const vision::ImageFeatures& live, const std::optional<mapformat::OdometrySample>& odometry);
+
+ private:
+  vision::FeatureExtractor& extractor_;
+  KeyframeTracker tracker_;
+  std::optional<mapformat::OdometrySample> last_odometry_;
+};
+
+}  // namespace ffi::repeat

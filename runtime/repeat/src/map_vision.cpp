@@ -1,0 +1,59 @@
+#include "ffi/repeat/map_vision.hpp"
+
+#include "ffi/config/yaml_section.hpp"
+
+namespace ffi::repeat {
+
+namespace {
+
+constexpr const char* kDescriptorKeys[][2] = {
+    {"xfeat", "top_k"},      {"xfeat", "detection_threshold"}, {"xfeat", "nms_size"},   {"xfeat", "fit"},
+    {"xfeat", "padding_margin_px"}, {"orb", "max_features"},   {"orb", "scale_factor"}, {"orb", "levels"},
+    {"orb", "edge_threshold"},      {"orb", "fast_threshold"}};
+
+bool sameScalar(const YAML::Node& a, const YAML::Node& b) {
+  if (!a.IsScalar() || !b.IsScalar()) return false;
+  try {
+    return std::abs(a.as<double>() - b.as<double>()) <= 1e-6 * std::max(1.0, std::abs(b.as<double>()));
+  } catch (const YAML::Exception&) {
+    return a.Scalar() == b.Scalar();
+  }
+}
+
+}  // namespace
+
+vision::VisionConfig visionForMap(const vision::VisionConfig& configured, const YAML::Node& user_root, const mapformat::MapInfo& map,
+                                  const std::string& map_file) {
+  vision::VisionConfig out = configured;
+  out.backend = map.features.name == "xfeat" ? vision::Backend::XFeat : vision::Backend::Orb;
+  if (map.build_parameters_yaml.empty()) return out;  // an old or hand-made map: the defaults
+  YAML::Node stored;
+  try {
+    stored = YAML::Load(map.build_parameters_yaml);
+  } catch (const YAML::Exception& e) {
+    throw config::ConfigError(map_file + ": the stored build parameters are not readable YAML (" + e.what() + "); rebuild the map");
+  }
+  const vision::VisionConfig from_map = vision::visionConfigFromYaml(config::YamlSection(stored["vision"], map_file + " (build_parameters): vision"));
+  const YAML::Node map_yaml = vision::toYaml(from_map);
+  const YAML::Node user_vision = user_root && user_root.IsMap() ? user_root["vision"] : YAML::Node();
+  for (const auto& [section, key] : kDescriptorKeys) {
+    if (!user_vision || !user_vision.IsMap() || !user_vision[section] || !user_vision[section].IsMap()) continue;
+    const YAML::Node set = user_vision[section][key];
+    if (!set || set.IsNull()) continue;
+    const YAML::Node want = map_yaml[section][key];
+    if (!sameScalar(set, want)) {
+      throw config::ConfigError(std::string("vision.") + section + "." + key + " = " + YAML::Dump(set) + " differs from the map's " +
+                                YAML::Dump(want) + " (" + map_file + "): it defines the descriptors, so live features would not match the map's; "
+                                "remove it from the configuration or rebuild the map with it");
+    }
+  }
+  const std::string model_path = out.xfeat.model_path;
+  const int threads = out.xfeat.threads;
+  out.xfeat = from_map.xfeat;
+  out.xfeat.model_path = model_path;  // where the model is on this machine
+  out.xfeat.threads = threads;
+  out.orb = from_map.orb;
+  return out;
+}
+
+}  // namespace ffi::repeat

@@ -1,0 +1,509 @@
+// The repeat loop's safety, piece by piece: the SafetySupervisor's table (every StopReason and their
+// priority), RepeatLoop::step on fake drivers and in-memory keyframes (each stop reason reached through
+// the real stages, fault, arrival), and the faults found in the first repeat runtime: the square self-hit
+// filter, scans without valid returns counted as free, unchecked parameters, acceleration limits ignored,
+// steering by the flows of keyframes that failed to match.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <deque>
+#include <functional>
+#include <set>
+#include <limits>
+
+#include "ffi/config/yaml_section.hpp"
+#include "ffi/repeat/cycle_record.hpp"
+#include "ffi/repeat/keyframe_tracker.hpp"
+#include "ffi/repeat/obstacle_grid.hpp"
+#include "ffi/repeat/repeat_config.hpp"
+#include "ffi/repeat/repeat_loop.hpp"
+#include "ffi/repeat/safety_supervisor.hpp"
+#include "ffi/repeat/trajectory_candidates.hpp"
+#include "ffi/vision/orb_extractor.hpp"
+#include "synthetic_images.hpp"
+
+using namespace ffi::repeat;
+using ffi::drivers::Nanoseconds;
+using ffi::drivers::ReadStatus;
+
+namespace {
+
+constexpr Nanoseconds kMs = 1'000'000;
+
+// ------------------------------------------------------------------------------------------ fakes
+class MemoryKeyframes final : public KeyframeSource {
+ public:
+  MemoryKeyframes(const std::vector<cv::Mat>& images, ffi::vision::FeatureExtractor& extractor, double spacing_m = 0.2) {
+    for (std::size_t i = 0; i < images.size(); ++i) {
+      features_.push_back(extractor.detectAndCompute(images[i]));
+      poses_.push_back({1, spacing_m * static_cast<double>(i), 0.0, 0.0});
+    }
+  }
+  std::size_t size() const override { return features_.size(); }
+  TaughtPose taughtPose(std::size_t i) const override { return poses_.at(i); }
+  const ffi::vision::ImageFeatures& features(std::size_t i) override {
+    if (damaged && *damaged == i) throw std::runtime_error("keyframe " + std::to_string(i) + ": feature blob is damaged (checksum mismatch)");
+    return features_.at(i);
+  }
+  std::optional<std::size_t> damaged;
+
+ private:
+  std::vector<ffi::vision::ImageFeatures> features_;
+  std::vector<TaughtPose> poses_;
+};
+
+struct FakeCamera final : ffi::drivers::Camera {
+  std::deque<ffi::drivers::TimedImage> frames;
+  ReadStatus read(ffi::drivers::TimedImage& frame, std::chrono::milliseconds) override {
+    if (frames.empty()) return ReadStatus::EndOfStream;
+    frame = frames.front();
+    frames.pop_front();
+    return ReadStatus::Ok;
+  }
+  std::string describe() const override { return "fake camera"; }
+};
+
+struct FakeLidar final : ffi::drivers::Lidar {
+  std::deque<ffi::mapformat::LaserScan> scans;
+  ReadStatus read(ffi::mapformat::LaserScan& scan, std::chrono::milliseconds) override {
+    if (scans.empty()) return ReadStatus::Timeout;
+    scan = scans.front();
+    scans.pop_front();
+    return ReadStatus::Ok;
+  }
+  std::string describe() const override { return "fake LiDAR"; }
+};
+
+struct FakeBase final : ffi::drivers::Base {
+  std::vector<Velocity> commands;
+  int stops = 0;
+  Velocity last;
+  void command(double v, double omega) override {
+    commands.push_back({v, omega});
+    last = {v, omega};
+  }
+  void stop() override {
+    ++stops;
+    last = {};
+  }
+  std::optional<ffi::mapformat::OdometrySample> odometry() override { return std::nullopt; }
+  std::string describe() const override { return "fake base"; }
+};
+
+struct FakeClock final : ffi::drivers::Clock {
+  Nanoseconds t = 0;
+  Nanoseconds now() const override { return t; }
+  void sleepUntil(Nanoseconds until) override { t = std::max(t, until); }
+};
+
+// A 360-beam scan: `range(angle)` per beam (radians, robot frame).
+template <class F>
+ffi::mapformat::LaserScan makeScan(F range) {
+  ffi::mapformat::LaserScan s;
+  s.angle_min = -M_PI;
+  s.angle_increment = M_PI / 180.0;
+  s.range_min = 0.05;
+  s.range_max = 20.0;
+  for (int i = 0; i < 360; ++i) s.ranges.push_back(static_cast<float>(range(s.angle_min + i * s.angle_increment)));
+  return s;
+}
+ffi::mapformat::LaserScan openScan() { return makeScan([](double) { return std::numeric_limits<double>::infinity(); }); }
+ffi::mapformat::LaserScan nanScan() { return makeScan([](double) { return std::nan(""); }); }
+ffi::mapformat::LaserScan wallAhead(double distance) {
+  return makeScan([=](double a) { return std::abs(a) < 1.3 ? distance / std::cos(a) : std::numeric_limits<double>::infinity(); });
+}
+
+// A straight route of keyframes, windows of one textured scene 30 px apart; images[k] is K_k's view.
+struct Route {
+  Route(int keyframes = 6) : scene(ffi::test::texturedScene({640 + 30 * keyframes + 40, 500}, 77)) {
+    for (int i = 0; i < keyframes; ++i) images.push_back(ffi::test::window(scene, 30 * i));
+  }
+  cv::Mat scene;
+  std::vector<cv::Mat> images;
+};
+
+// The loop on fakes: a route, ORB, fake devices, a configuration close to the defaults.
+struct LoopRig {
+  explicit LoopRig(int keyframes = 6, RepeatConfig c = {}) : route(keyframes), keyframes_(route.images, orb), config(c) {}
+  ffi::vision::OrbExtractor orb;
+  Route route;
+  MemoryKeyframes keyframes_;
+  RepeatConfig config;
+  FakeCamera camera;
+  FakeLidar lidar;
+  FakeBase base;
+  FakeClock clock;
+  std::vector<std::string> log;
+  std::unique_ptr<RepeatLoop> loop;
+
+  RepeatLoop& make(bool with_lidar = true) {
+    RepeatHooks hooks;
+    hooks.log = [this](const std::string& line) { log.push_back(line); };
+    loop = std::make_unique<RepeatLoop>(keyframes_, orb, config, RepeatDevices{camera, with_lidar ? &lidar : nullptr, base, clock}, hooks);
+    return *loop;
+  }
+  CycleRecord stepOn(const cv::Mat& image, Nanoseconds t) {
+    clock.t = t;
+    return loop->step({t, image}, t);
+  }
+};
+
+}  // namespace
+
+// ------------------------------------------------------------------------------ SafetySupervisor
+TEST(SafetySupervisor, EveryStopReasonHasARuleAndTheTableGivesTheirPriority) {
+  SafetyConfig c;
+  SafetyInputs ok;
+  ok.camera_age_s = 0.0;
+  ok.scan_age_s = 0.05;
+  ok.scan_valid_fraction = 1.0;
+  ok.free_candidates = ok.usable_candidates = 10;
+  ok.have_candidate = true;
+  EXPECT_TRUE(superviseCycle(ok, c).drive);
+
+  struct Row {
+    StopReason expected;
+    std::function<void(SafetyInputs&)> apply;
+  };
+  // Each row breaks one rule on top of every row below it breaking theirs: the first row's reason
+  // must win over all the others (priority), and each row alone gives its own reason.
+  const std::vector<Row> table = {
+      {StopReason::Fault, [](SafetyInputs& in) { in.fault = "vision error"; }},
+      {StopReason::Paused, [](SafetyInputs& in) { in.paused = true; }},
+      {StopReason::CameraStale, [&](SafetyInputs& in) { in.camera_age_s = c.camera_timeout_s + 0.01; }},
+      {StopReason::NoFirstScan, [](SafetyInputs& in) { in.scan_age_s.reset(); }},
+      {StopReason::LidarStale, [&](SafetyInputs& in) { in.scan_age_s = c.lidar_timeout_s + 0.01; }},
+      {StopReason::ScanInvalid, [&](SafetyInputs& in) { in.scan_valid_fraction = c.min_valid_fraction - 0.01; }},
+      {StopReason::TrackingLost, [](SafetyInputs& in) { in.tracking = TrackingState::Lost; }},
+      {StopReason::Blocked, [](SafetyInputs& in) { in.have_candidate = false, in.free_candidates = in.usable_candidates = 0; }},
+      {StopReason::NoCandidateTowardsRoute, [](SafetyInputs& in) { in.have_candidate = false, in.usable_candidates = 0; }},
+  };
+  std::set<StopReason> covered{StopReason::None};
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    SafetyInputs alone = ok;
+    table[i].apply(alone);
+    const auto d = superviseCycle(alone, c);
+    EXPECT_FALSE(d.drive) << toString(table[i].expected);
+    EXPECT_EQ(d.reason, table[i].expected) << "alone: " << toString(table[i].expected) << " gave " << toString(d.reason);
+    EXPECT_FALSE(d.detail.empty());
+    SafetyInputs all = ok;
+    // Rows i.. applied, later (lower-priority) rows first so that "no scan" is not undone by "stale".
+    for (std::size_t k = table.size(); k-- > i;) {
+      if (table[k].expected == StopReason::LidarStale && i <= 3) continue;  // NoFirstScan already removed the scan
+      table[k].apply(all);
+    }
+    EXPECT_EQ(superviseCycle(all, c).reason, table[i].expected) << "priority at row " << i;
+    covered.insert(table[i].expected);
+  }
+  for (StopReason r : kAllStopReasons) {
+    EXPECT_TRUE(covered.count(r)) << toString(r) << " has no row in the table";
+    EXPECT_EQ(stopReasonFromString(toString(r)), r);
+  }
+  // Without a LiDAR (chosen), scan rules do not apply; NaN ages never pass.
+  SafetyInputs no_lidar = ok;
+  no_lidar.lidar_configured = false;
+  no_lidar.scan_age_s.reset();
+  EXPECT_TRUE(superviseCycle(no_lidar, c).drive);
+  SafetyInputs nan_age = ok;
+  nan_age.camera_age_s = std::nan("");
+  EXPECT_EQ(superviseCycle(nan_age, c).reason, StopReason::CameraStale);
+  EXPECT_DOUBLE_EQ(safetySpeedLimit(false, TrackingState::Tracking, c), c.no_lidar_max_speed);
+  EXPECT_DOUBLE_EQ(safetySpeedLimit(true, TrackingState::Searching, c), c.searching_max_speed);
+  EXPECT_TRUE(std::isinf(safetySpeedLimit(true, TrackingState::Tracking, c)));
+}
+
+// ------------------------------------------------------------------------------- fault 1: footprint
+TEST(ObstacleGridFootprint, AReturnJustOutsideTheFootprintAtFortyFiveDegreesIsKeptAndBlocks) {
+  ObstacleGridConfig gc;  // robot radius 0.3 m, self margin 0.02 m, inflation 0.4 m
+  // A post 0.05 m outside the footprint at 45 degrees (front left): beams 40..50 degrees at 0.35 m.
+  const auto scan = makeScan([](double a) {
+    return std::abs(a - M_PI / 4) <= 5.0 * M_PI / 180.0 ? 0.35 : std::numeric_limits<double>::infinity();
+  });
+  const ObstacleGrid grid = buildObstacleGrid(scan, gc);
+  EXPECT_GT(grid.points_kept, 0) << "hits outside the footprint were dropped as self-hits";
+  EXPECT_NE(grid.occupied.at<uchar>(grid.toCell(0.35 * std::cos(M_PI / 4), 0.35 * std::sin(M_PI / 4))), 0);
+  // 0.05 m from the body is inside the 0.1 m safety margin: nothing may drive.
+  const auto choice = chooseCandidate(sampleCandidates({}), grid, 0.0, 0.4);
+  EXPECT_FALSE(choice.best.has_value());
+  EXPECT_EQ(choice.free, 0);
+  // Hits inside the footprint (a mast, a bumper) are still the robot itself.
+  const ObstacleGrid self = buildObstacleGrid(makeScan([](double) { return 0.25; }), gc);
+  EXPECT_EQ(self.points_kept, 0);
+  EXPECT_TRUE(chooseCandidate(sampleCandidates({}), self, 0.0, 0.4).best.has_value());
+}
+
+// ---------------------------------------------------------------------------- fault 2: scan validity
+TEST(ObstacleGridValidity, BeamsFollowRep117AndAScanWithoutMeasurementsIsNotFree) {
+  ObstacleGridConfig gc;
+  EXPECT_DOUBLE_EQ(buildObstacleGrid(openScan(), gc).validFraction(), 1.0);  // +inf: nothing within range, a valid reading
+  EXPECT_DOUBLE_EQ(buildObstacleGrid(nanScan(), gc).validFraction(), 0.0);
+  EXPECT_DOUBLE_EQ(buildObstacleGrid({}, gc).validFraction(), 0.0);          // no beams at all
+  auto mixed = openScan();
+  for (std::size_t i = 0; i < 270; ++i) mixed.ranges[i] = i % 2 ? -std::numeric_limits<float>::infinity() : 0.01f;  // too close / below range_min
+  EXPECT_NEAR(buildObstacleGrid(mixed, gc).validFraction(), 0.25, 1e-9);
+  SafetyInputs in;
+  in.scan_age_s = 0.0;
+  in.scan_valid_fraction = buildObstacleGrid(nanScan(), gc).validFraction();
+  in.have_candidate = true;
+  in.free_candidates = in.usable_candidates = 63;
+  EXPECT_EQ(superviseCycle(in, {}).reason, StopReason::ScanInvalid);
+}
+
+// ----------------------------------------------------------------------------- fault 5: parameters
+TEST(RepeatConfigValidation, EveryParameterIsRangeCheckedNamingKeyValueAndRange) {
+  EXPECT_NO_THROW(validate(RepeatConfig{}));
+  const auto refused = [](const std::string& yaml, const std::string& key) {
+    const RepeatConfig c = repeatConfigFromYaml(YAML::Load(yaml), "test.yaml");
+    try {
+      validate(c);
+      ADD_FAILURE() << yaml << " was accepted";
+    } catch (const ffi::config::ConfigError& e) {
+      const std::string what = e.what();
+      EXPECT_NE(what.find(key), std::string::npos) << what;
+      EXPECT_NE(what.find("outside ["), std::string::npos) << what;
+    }
+  };
+  refused("repeat: {tracking: {lost_after_frames: 0}}", "repeat.tracking.lost_after_frames = 0");
+  refused("repeat: {grid: {cell_m: 0}}", "repeat.grid.cell_m = 0");
+  refused("repeat: {probability: {sigma_w: 0}}", "repeat.probability.sigma_w = 0");
+  refused("repeat: {probability: {sigma_px: .nan}}", "repeat.probability.sigma_px = nan");
+  refused("repeat: {candidates: {speed: -1}}", "repeat.candidates.speed = -1");
+  refused("repeat: {safety: {camera_timeout_s: .inf}}", "repeat.safety.camera_timeout_s = inf");
+  RepeatConfig slow_faster;
+  slow_faster.candidates.slow_speed = 0.5;
+  EXPECT_THROW(validate(slow_faster), ffi::config::ConfigError);
+  // The loop refuses a bad configuration before anything moves.
+  ffi::vision::OrbExtractor orb;
+  Route route(3);
+  MemoryKeyframes keyframes(route.images, orb);
+  RepeatConfig bad;
+  bad.tracking.lost_after_frames = 0;
+  FakeCamera camera;
+  FakeLidar lidar;
+  FakeBase base;
+  FakeClock clock;
+  EXPECT_THROW(RepeatLoop(keyframes, orb, bad, {camera, &lidar, base, clock}), ffi::config::ConfigError);
+  EXPECT_TRUE(base.commands.empty());
+}
+
+TEST(RepeatConfigValidation, WrittenConfigurationReadsBackIdentical) {
+  RepeatConfig c;
+  c.tracking.min_inliers = 77;
+  c.grid.self_margin_m = 0.03;
+  c.safety.use_lidar = false;
+  c.candidates.control_period_s = 0.1;
+  const auto back = repeatConfigFromYaml(YAML::Load(YAML::Dump(toYaml(c))), "t");
+  EXPECT_EQ(YAML::Dump(toYaml(back)), YAML::Dump(toYaml(c)));
+  EXPECT_FALSE(back.safety.use_lidar);
+  EXPECT_DOUBLE_EQ(back.candidates.control_period_s, 0.1);
+}
+
+// ----------------------------------------------------------------------- fault 7: acceleration limits
+TEST(TrajectoryCandidatesAcceleration, EveryCommandIsReachableWithinOneCycleAndPathsStartFromTheCurrentTurn) {
+  CandidateConfig c;  // 0.8 m/s^2, 3 rad/s^2, 0.0667 s
+  const Velocity current{0.3, 0.6};
+  for (const Candidate& cand : sampleCandidates(c, current)) {
+    EXPECT_LE(std::abs(cand.command.v - current.v), c.max_accel * c.control_period_s + 1e-12);
+    EXPECT_LE(std::abs(cand.command.omega - current.omega), c.max_turn_accel * c.control_period_s + 1e-12);
+  }
+  // From rest the first command of the fast straight candidate is one cycle of acceleration.
+  const auto from_rest = sampleCandidates(c, {});
+  const auto fast = std::find_if(from_rest.begin(), from_rest.end(), [&](const Candidate& k) { return k.v == c.speed && k.omega == 0.0; });
+  ASSERT_NE(fast, from_rest.end());
+  EXPECT_NEAR(fast->command.v, c.max_accel * c.control_period_s, 1e-12);
+  // Turning hard left, a right-turn candidate still swings left first: its first point lies to the left.
+  c.max_turn_accel = 1.0;  // a heavy robot: the swing lasts 0.8 s
+  const auto turning = sampleCandidates(c, {0.4, 0.8});
+  const auto right = std::find_if(turning.begin(), turning.end(), [&](const Candidate& k) { return k.v == c.speed && k.omega < -0.7; });
+  ASSERT_NE(right, turning.end());
+  EXPECT_GT(right->points.front()[1], 0.0);
+  // An obstacle on the left that only the swing reaches blocks that candidate; from rest it is free.
+  const double post_angle = std::atan2(0.35, 0.7), post_range = std::hypot(0.7, 0.35);  // front left, at (0.7, 0.35)
+  const auto post = makeScan([&](double a) { return std::abs(a - post_angle) < 0.04 ? post_range : std::numeric_limits<double>::infinity(); });
+  const ObstacleGrid grid = buildObstacleGrid(post, ObstacleGridConfig{});
+  const auto blockedOf = [&](const std::vector<Candidate>& set) {
+    for (const Candidate& k : set) {
+      if (k.v != c.speed || k.omega > -0.7) continue;
+      for (const auto& p : k.points) {
+        if (grid.blocked(p[0], p[1])) return true;
+      }
+      return false;
+    }
+    return false;
+  };
+  EXPECT_FALSE(blockedOf(sampleCandidates(c, {})));
+  EXPECT_TRUE(blockedOf(turning));
+}
+
+// ----------------------------------------------------------------------- fault 8: relocalisation flows
+TEST(KeyframeTrackerRelocalisation, SteersByTheKeyframesFoundNotByThoseThatFailed) {
+  ffi::vision::OrbExtractor orb;
+  const cv::Mat place_a = ffi::test::texturedScene({640 + 6 * 30 + 40, 500}, 31);
+  const cv::Mat place_b = ffi::test::texturedScene({640 + 6 * 30 + 40, 500}, 32);
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < 6; ++i) images.push_back(ffi::test::window(place_a, 30 * i));
+  for (int i = 0; i < 6; ++i) images.push_back(ffi::test::window(place_b, 30 * i));
+  MemoryKeyframes route(images, orb);
+  KeyframeTracker tracker(route, {}, {}, 7.0);
+  tracker.update(orb.detectAndCompute(images[7]), 0.0);
+  const auto r = tracker.update(orb.detectAndCompute(images[4]), 0.0);  // the view jumps back to place A
+  ASSERT_TRUE(r.relocalised);
+  ASSERT_EQ(r.tracked, 4u);
+  ASSERT_EQ(r.flows.size(), 2u);
+  // f(I | K4) for the same view is about 0; f(I | K5), 30 px further along, is about -30 px. The failed
+  // K7 / K8 of place B gave no flow at all.
+  ASSERT_TRUE(r.flows[0].has_value());
+  ASSERT_TRUE(r.flows[1].has_value());
+  EXPECT_LT(std::abs(*r.flows[0]), 3.0);
+  EXPECT_NEAR(*r.flows[1], -30.0, 5.0);
+}
+
+// -------------------------------------------------------------------------- RepeatLoop::step on fakes
+TEST(RepeatLoopStep, DrivesWithAFreeScanWithinTheAccelerationLimit) {
+  LoopRig rig;
+  auto& loop = rig.make();
+  rig.lidar.scans.push_back(openScan());
+  const auto r = rig.stepOn(rig.route.images[0], 0);
+  EXPECT_EQ(r.decision, Decision::Drive) << r.stop_detail;
+  ASSERT_EQ(rig.base.commands.size(), 1u);
+  EXPECT_GT(rig.base.commands[0].v, 0.0);
+  EXPECT_LE(rig.base.commands[0].v, rig.config.candidates.max_accel * rig.config.candidates.control_period_s + 1e-9);
+  EXPECT_EQ(r.state, TrackingState::Tracking);
+  EXPECT_EQ(r.tracked, 0u);
+  EXPECT_EQ(loop.trackedKeyframe(), 0u);
+  // The record is the typed one, and survives its own serialiser unchanged.
+  const auto back = cycleRecordFromJson(toJson(r));
+  EXPECT_EQ(toJson(back), toJson(r));
+}
+
+TEST(RepeatLoopStep, NoMotionBeforeTheFirstScan) {
+  LoopRig rig;
+  rig.make();
+  const auto r = rig.stepOn(rig.route.images[0], 0);
+  EXPECT_EQ(r.decision, Decision::Stop);
+  EXPECT_EQ(r.stop_reason, StopReason::NoFirstScan);
+  EXPECT_TRUE(rig.base.commands.empty());
+  EXPECT_EQ(rig.base.stops, 1);
+}
+
+TEST(RepeatLoopStep, AScanWithoutValidReturnsStopsWithItsOwnReason) {
+  LoopRig rig;
+  rig.make();
+  rig.lidar.scans.push_back(nanScan());
+  const auto r = rig.stepOn(rig.route.images[0], 0);
+  EXPECT_EQ(r.stop_reason, StopReason::ScanInvalid);
+  EXPECT_TRUE(rig.base.commands.empty());
+}
+
+TEST(RepeatLoopStep, StaleLidarStops) {
+  LoopRig rig;
+  rig.make();
+  rig.lidar.scans.push_back(openScan());
+  EXPECT_EQ(rig.stepOn(rig.route.images[0], 0).decision, Decision::Drive);
+  const auto r = rig.stepOn(rig.route.images[0], 600 * kMs);  // no scan since t = 0; limit 0.5 s
+  EXPECT_EQ(r.stop_reason, StopReason::LidarStale);
+  EXPECT_DOUBLE_EQ(rig.base.last.v, 0.0);
+}
+
+TEST(RepeatLoopStep, StaleCameraStops) {
+  LoopRig rig;
+  auto& loop = rig.make();
+  rig.lidar.scans.push_back(openScan());
+  EXPECT_EQ(rig.stepOn(rig.route.images[0], 0).decision, Decision::Drive);
+  rig.clock.t = 200 * kMs;
+  const auto r = loop.stepWithoutFrame(200 * kMs);
+  EXPECT_EQ(r.stop_reason, StopReason::CameraStale);
+  EXPECT_FALSE(r.frame.has_value());
+  EXPECT_EQ(rig.base.stops, 1);
+}
+
+TEST(RepeatLoopStep, LostTrackingStops) {
+  RepeatConfig c;
+  c.tracking.lost_after_frames = 2;
+  LoopRig rig(6, c);
+  rig.make();
+  const cv::Mat elsewhere = ffi::test::texturedScene({640, 480}, 999);
+  CycleRecord r;
+  for (int k = 0; k < 3; ++k) {
+    rig.lidar.scans.push_back(openScan());
+    r = rig.stepOn(elsewhere, k * 66 * kMs);
+  }
+  EXPECT_EQ(r.state, TrackingState::Lost);
+  EXPECT_EQ(r.stop_reason, StopReason::TrackingLost);
+}
+
+TEST(RepeatLoopStep, AWallAheadBlocks) {
+  LoopRig rig;
+  rig.make();
+  rig.lidar.scans.push_back(wallAhead(0.45));
+  const auto r = rig.stepOn(rig.route.images[0], 0);
+  EXPECT_EQ(r.stop_reason, StopReason::Blocked);
+  EXPECT_EQ(r.free_candidates, 0);
+  EXPECT_TRUE(rig.base.commands.empty());
+}
+
+TEST(RepeatLoopStep, ADamagedKeyframeIsAFaultThatStopsTheBase) {
+  LoopRig rig;
+  rig.keyframes_.damaged = 1;  // K_{l+1} of the first frame
+  rig.make();
+  rig.lidar.scans.push_back(openScan());
+  const auto r = rig.stepOn(rig.route.images[0], 0);
+  EXPECT_EQ(r.stop_reason, StopReason::Fault);
+  EXPECT_NE(r.stop_detail.find("damaged"), std::string::npos) << r.stop_detail;
+  EXPECT_EQ(rig.base.stops, 1);
+  EXPECT_TRUE(rig.base.commands.empty());
+  ASSERT_FALSE(rig.log.empty());
+  EXPECT_EQ(rig.log.back().rfind("fault: ", 0), 0u) << rig.log.back();
+}
+
+TEST(RepeatLoopStep, ArrivesAtTheLastKeyframeAfterConfirmation) {
+  LoopRig rig(2);
+  rig.make();
+  rig.lidar.scans.push_back(openScan());
+  const auto first = rig.stepOn(rig.route.images[1], 0);
+  EXPECT_NE(first.decision, Decision::Arrived);  // confirm_frames = 2
+  const auto second = rig.stepOn(rig.route.images[1], 66 * kMs);
+  EXPECT_EQ(second.decision, Decision::Arrived);
+  EXPECT_TRUE(rig.loop->arrived());
+  EXPECT_GE(rig.base.stops, 1);
+  EXPECT_DOUBLE_EQ(rig.base.last.v, 0.0);
+}
+
+TEST(RepeatLoopStep, PausedStopsAndResumes) {
+  LoopRig rig;
+  auto& loop = rig.make();
+  rig.lidar.scans.push_back(openScan());
+  loop.setPaused(true);
+  EXPECT_EQ(rig.stepOn(rig.route.images[0], 0).stop_reason, StopReason::Paused);
+  loop.setPaused(false);
+  EXPECT_EQ(rig.stepOn(rig.route.images[0], 66 * kMs).decision, Decision::Drive);
+}
+
+TEST(RepeatLoopRun, AFaultEndsTheRunWithTheBaseStoppedAndTheLastRecordWritten) {
+  LoopRig rig;
+  rig.keyframes_.damaged = 1;
+  std::vector<CycleRecord> records;
+  RepeatHooks hooks;
+  hooks.telemetry = [&](const CycleRecord& r) { records.push_back(r); };
+  RepeatLoop loop(rig.keyframes_, rig.orb, rig.config, {rig.camera, &rig.lidar, rig.base, rig.clock}, hooks);
+  rig.lidar.scans.push_back(openScan());
+  for (int i = 0; i < 5; ++i) rig.camera.frames.push_back({i * 66 * kMs, rig.route.images[0]});
+  const auto outcome = loop.run();
+  EXPECT_EQ(outcome.status, RepeatStatus::Fault);
+  EXPECT_NE(outcome.fault.find("damaged"), std::string::npos) << outcome.fault;
+  ASSERT_EQ(records.size(), 1u);
+  EXPECT_EQ(records.back().stop_reason, StopReason::Fault);
+  EXPECT_GE(rig.base.stops, 1);
+  EXPECT_TRUE(rig.base.commands.empty());
+}
+
+TEST(RepeatLoopNoLidar, AMissingLidarMustBeChosenAndCapsTheSpeed) {
+  LoopRig rig;
+  EXPECT_THROW(rig.make(/*with_lidar=*/false), std::invalid_argument);
+  rig.config.safety.use_lidar = false;
+  rig.make(false);
+  const auto r = rig.stepOn(rig.route.images[0], 0);
+  EXPECT_EQ(r.decision, Decision::Drive) << r.stop_detail;
+  EXPECT_LE(r.wanted_speed, rig.config.safety.no_lidar_max_speed + 1e-12);
+}
