@@ -1,7 +1,8 @@
 #!/usr/bin/env bash
 # The README's main command: the whole teach-and-repeat job in the simulator's default world.
 #   ffi-teach (the scripted operator drives the taught route) -> ffi-map build -> ffi-map report
-#   -> ffi-repeat (closed loop, every camera frame) -> ffi-map telemetry, then the end-point distance.
+#   -> ffi-repeat (closed loop, the loop's compute time charged to simulated time) -> ffi-map telemetry
+#   (summary, pictures), then the end-point distance.
 # Settings (environment):
 #   FFI_DEMO_DIR       output folder         (default: ./demo-output)
 #   FFI_DEMO_WORLD     simulator world       (default: samples/worlds/office.yaml)
@@ -34,17 +35,18 @@ echo "== 4. ffi-repeat: closed loop in the simulator, scenario '$scenario'"
 status=0
 "$repeat" --map "$out/route.ffimap" --world "$world" --scenario "$scenario" -o "$out/repeat" || status=$?
 echo "== 5. ffi-map telemetry"
-"$ffi_map" telemetry "$out/repeat" -o "$out/repeat/telemetry.png"
+"$ffi_map" telemetry "$out/repeat" -o "$out/repeat/telemetry.png" --trajectory "$out/repeat/trajectory.png" --map "$out/route.ffimap"
 
 value() { sed -n "s/^ *\"$1\": \"\{0,1\}\([^\",]*\)\"\{0,1\},\{0,1\}$/\1/p" "$out/repeat/summary.json"; }
 echo
 echo "results in $out:"
 echo "  route.ffimap                 the map (ffi-map inspect, check, diff, edit work on it)"
 echo "  map-report.html              the map report: summary, warnings, flow and inlier plots, keyframes"
-echo "  repeat/trajectory.png        from above: the taught path (blue) and the repeated one (red), ground truth"
+echo "  repeat/trajectory.png        from above: the taught keyframes (blue) and the repeated path (red), ground truth"
 echo "  repeat/telemetry.png         tracked keyframe, direction and inliers over time"
-echo "  repeat/telemetry.jsonl       one record per frame (docs/telemetry.md); repeat/summary.json, repeat/repeat.log"
+echo "  repeat/telemetry.jsonl       one record per control cycle (docs/telemetry.md); repeat/summary.json, repeat/repeat.log,"
+echo "  repeat/config.yaml           the configuration that ran"
 echo
-echo "repeat $(value status) after $(value frames) frames; end-point distance $(printf '%.3f' "$(value end_point_distance_m)") m," \
+echo "repeat $(value status) after $(value frames) frames ($(value frames_dropped) dropped while the loop was busy); end-point distance $(printf '%.3f' "$(value end_point_distance_m)") m," \
      "collisions $(value collisions)"
 exit "$status"

@@ -91,6 +91,7 @@ ffi_add_gtest(repeat_tests
   SOURCES repeat/repeat_components_test.cpp
           repeat/repeat_safety_test.cpp
           repeat/cycle_record_test.cpp
+          repeat/detour_planner_test.cpp
   LIBS ffi::repeat ffi::vision)
 
 if(FFI_BUILD_BENCHMARKS)

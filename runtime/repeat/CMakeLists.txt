@@ -10,6 +10,7 @@ ffi_library(repeat SOURCES
   src/keyframe_tracker.cpp
   src/localisation.cpp
   src/guidance.cpp
+  src/detour_planner.cpp
   src/arrival_detector.cpp
   src/safety_supervisor.cpp
   src/cycle_record.cpp

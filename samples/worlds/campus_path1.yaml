@@ -58,5 +58,15 @@ lidar: {beams: 360, fov_deg: 360, range_min: 0.1, range_max: 20, rate_hz: 10, no
 base: {latency_s: 0.05, slip_sigma: 0.03, odom_scale_error: 0.015, odom_heading_drift: 0.004}
 scenarios:
   static: {agents: false}
+  # Repeat scenarios with an obstacle that was not there when the route was taught (add_boxes may stand
+  # on the teach path): a 0.7 m box on the first leg, with room to go round it, and the same box between
+  # two hedges that leave no way round for this robot.
+  box: {agents: false, add_boxes: [{centre: [12, 0], size: [0.7, 0.7], height: 1.0, texture: hedge}]}
+  box_narrow:
+    agents: false
+    add_boxes:
+      - {centre: [12, 0], size: [0.7, 0.7], height: 1.0, texture: hedge}
+      - {centre: [12, 1.0], size: [3.0, 0.9], height: 1.0, texture: hedge}
+      - {centre: [12, -1.0], size: [3.0, 0.9], height: 1.0, texture: hedge}
   dynamic: {}
   evening: {agents: false, lighting: {gain: 0.5, gamma: 1.35}, camera_noise_sigma: 4.0}

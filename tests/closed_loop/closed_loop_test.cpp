@@ -233,3 +233,53 @@ TEST(ClosedLoop, TwoSegmentRouteStitchedAtAJunctionEndsWithin30Centimetres) {
   EXPECT_GE(first_after, 0) << "the second segment's first keyframe was never tracked";
 }
 
+
+// Outdoors, the first leg of campus path 1 (37 m) taught without obstacles; on repeat a 0.7 m box stands
+// on the taught path. The robot waits detour.wait_s, goes round it within the detour corridor and
+// comes back to the route.
+namespace {
+std::filesystem::path campusLegMap() {
+  const auto dir = ffi::test::sharedFixture("campus1-leg-closed-loop-" + backend(), [](const std::filesystem::path& d) {
+    teach(worldFile("campus_path1"), "--path-part 0 1", d / "leg.ffisession", d);
+    buildMap((d / "leg.ffisession").string(), d / "leg.ffimap", d);
+  });
+  return dir / "leg.ffimap";
+}
+}  // namespace
+
+TEST(ClosedLoop, ABoxOnTheTaughtPathIsPassedWithABoundedDetour) {
+  ffi::test::TempDir out;
+  const auto summary = repeatRun(campusLegMap(), worldFile("campus_path1"), "--scenario box", out);
+  expectArrived(summary, 0.5);
+  EXPECT_GE(summary["min_clearance_m"].get<double>(), 0.1);
+  int detouring = 0;
+  double widest = 0.0;
+  for (const auto& rec : readTelemetry(out / "telemetry.jsonl")) {
+    detouring += rec.detouring;
+    widest = std::max(widest, std::abs(rec.detour_lateral_m));
+  }
+  std::printf("[ info ] %d cycles detouring, at most %.2f m from the route\n", detouring, widest);
+  EXPECT_GT(detouring, 0) << "arrived without a detour: was the box in the way?";
+  EXPECT_LE(widest, 1.5 + 0.2);  // detour.max_lateral_m, plus the last cycle's motion
+}
+
+TEST(ClosedLoop, ABoxWithNoWayRoundStopsTheRobotAndSaysWhy) {
+  ffi::test::TempDir out;
+  std::ofstream(out / "short.yaml") << "repeat: {max_duration_s: 100}\n";
+  const auto summary = repeatRun(campusLegMap(), worldFile("campus_path1"), "--scenario box_narrow --config " + (out / "short.yaml").string(), out,
+                                 /*expected_exit=*/1);
+  ASSERT_FALSE(summary.is_null());
+  EXPECT_EQ(summary["status"], "timed out");
+  EXPECT_EQ(summary["collisions"].get<int>(), 0);
+  EXPECT_GE(summary["min_clearance_m"].get<double>(), 0.05);
+  const auto records = readTelemetry(out / "telemetry.jsonl");
+  ASSERT_FALSE(records.empty());
+  const auto& last = records.back();
+  EXPECT_EQ(last.decision, ffi::repeat::Decision::Stop);
+  const bool said_why = last.stop_reason == StopReason::NoPassage || last.stop_reason == StopReason::Blocked ||
+                        last.stop_reason == StopReason::NoCandidateTowardsRoute;
+  EXPECT_TRUE(said_why) << ffi::repeat::toString(last.stop_reason) << ": " << last.stop_detail;
+  std::printf("[ info ] stopped: %s: %s\n", ffi::repeat::toString(last.stop_reason), last.stop_detail.c_str());
+  ASSERT_TRUE(last.ground_truth);
+  EXPECT_LT(last.ground_truth->x, 12.0 - 0.35 - 0.35);  // in front of the box, not through it
+}

@@ -58,7 +58,8 @@ TEST(TrajectoryCandidates, PaperScoreAndObstacleRemoval) {
   EXPECT_DOUBLE_EQ(choice.best->omega, 0.0);
   EXPECT_DOUBLE_EQ(choice.best->v, 0.4);
   choice = chooseCandidate(candidates, empty, 45.0, 0.1);
-  EXPECT_GT(choice.best->omega, 0.7);
+  EXPECT_GT(choice.best->omega, 0.5);
+  EXPECT_NEAR(choice.best->end_direction_deg, 45.0, 5.0);  // its end point lies in the goal direction
   EXPECT_DOUBLE_EQ(choice.best->v, 0.1);
   // A wall 0.45 m ahead across the whole front: inflated by 0.4 m it leaves nothing free ahead.
   ffi::mapformat::LaserScan wall;

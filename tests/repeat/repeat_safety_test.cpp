@@ -176,6 +176,7 @@ TEST(SafetySupervisor, EveryStopReasonHasARuleAndTheTableGivesTheirPriority) {
       {StopReason::LidarStale, [&](SafetyInputs& in) { in.scan_age_s = c.lidar_timeout_s + 0.01; }},
       {StopReason::ScanInvalid, [&](SafetyInputs& in) { in.scan_valid_fraction = c.min_valid_fraction - 0.01; }},
       {StopReason::TrackingLost, [](SafetyInputs& in) { in.tracking = TrackingState::Lost; }},
+      {StopReason::NoPassage, [](SafetyInputs& in) { in.detouring = true, in.have_candidate = false; }},
       {StopReason::Blocked, [](SafetyInputs& in) { in.have_candidate = false, in.free_candidates = in.usable_candidates = 0; }},
       {StopReason::NoCandidateTowardsRoute, [](SafetyInputs& in) { in.have_candidate = false, in.usable_candidates = 0; }},
   };

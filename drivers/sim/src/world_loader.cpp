@@ -121,6 +121,26 @@ void checkTexture(const Reader& r, const World& w, const std::string& name, cons
   r.fail(field, "unknown texture '" + name + "' (defined: " + (known.empty() ? "none" : known) + ")");
 }
 
+// `added_by_scenario`: obstacles that were not there when the route was taught; they may stand on the
+// teach path (a scenario for repeating), which the validation refuses for the world as taught.
+void readBoxes(const Reader& r, const YAML::Node& boxes, const std::string& key, bool added_by_scenario, World& w) {
+  if (!boxes.IsSequence()) r.fail(key, "expected a list");
+  for (std::size_t i = 0; i < boxes.size(); ++i) {
+    const std::string field = key + "[" + std::to_string(i) + "]";
+    const YAML::Node& n = boxes[i];
+    BoxSpec b;
+    b.centre = r.vec2(r.require(n, "centre", field), field + ".centre");
+    b.size = r.vec2(r.require(n, "size", field), field + ".size");
+    if (b.size.x <= 0 || b.size.y <= 0) r.fail(field + ".size", "must be > 0");
+    b.yaw = r.number(n, "yaw_deg", 0.0, field) * M_PI / 180.0;
+    b.height = r.positive(n, "height", 1.0, field);
+    b.texture = r.require(n, "texture", field).as<std::string>();
+    b.added_by_scenario = added_by_scenario;
+    checkTexture(r, w, b.texture, field + ".texture");
+    w.boxes.push_back(b);
+  }
+}
+
 void readGeometry(const Reader& r, const YAML::Node& root, World& w) {
   if (const YAML::Node walls = root["walls"]) {
     if (!walls.IsSequence()) r.fail("walls", "expected a list");
@@ -144,21 +164,7 @@ void readGeometry(const Reader& r, const YAML::Node& root, World& w) {
       }
     }
   }
-  if (const YAML::Node boxes = root["boxes"]) {
-    for (std::size_t i = 0; i < boxes.size(); ++i) {
-      const std::string field = "boxes[" + std::to_string(i) + "]";
-      const YAML::Node& n = boxes[i];
-      BoxSpec b;
-      b.centre = r.vec2(r.require(n, "centre", field), field + ".centre");
-      b.size = r.vec2(r.require(n, "size", field), field + ".size");
-      if (b.size.x <= 0 || b.size.y <= 0) r.fail(field + ".size", "must be > 0");
-      b.yaw = r.number(n, "yaw_deg", 0.0, field) * M_PI / 180.0;
-      b.height = r.positive(n, "height", 1.0, field);
-      b.texture = r.require(n, "texture", field).as<std::string>();
-      checkTexture(r, w, b.texture, field + ".texture");
-      w.boxes.push_back(b);
-    }
-  }
+  if (const YAML::Node boxes = root["boxes"]) readBoxes(r, boxes, "boxes", false, w);
   if (const YAML::Node pillars = root["pillars"]) {
     for (std::size_t i = 0; i < pillars.size(); ++i) {
       const std::string field = "pillars[" + std::to_string(i) + "]";
@@ -273,6 +279,7 @@ void validate(const Reader& r, World& w) {
       }
     }
     for (std::size_t i = 0; i < w.boxes.size(); ++i) {
+      if (w.boxes[i].added_by_scenario) continue;  // absent when taught
       for (const auto& [p, q] : boxEdges(w.boxes[i])) {
         if (segmentsIntersect(a, b, p, q)) {
           r.fail("teach_path[" + std::to_string(k) + "]", "the path from this waypoint to the next crosses boxes[" + std::to_string(i) + "]");
@@ -318,6 +325,7 @@ World parse(const YAML::Node& root, const std::string& source, const std::string
     readLighting(r, section(s, "lighting"), w.lighting, field + ".lighting");
     if (s["agents"] && !s["agents"].as<bool>()) w.agents.clear();
     if (s["camera_noise_sigma"]) w.camera.noise_sigma = r.positive(s, "camera_noise_sigma", 0.0, field, true);
+    if (s["add_boxes"]) readBoxes(r, s["add_boxes"], field + ".add_boxes", true, w);
     w.scenario = scenario;
   }
   validate(r, w);

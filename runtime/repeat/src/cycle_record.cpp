@@ -109,6 +109,7 @@ json toJson(const CycleRecord& r) {
                     {"free_candidates", r.free_candidates},
                     {"usable_candidates", r.usable_candidates},
                     {"candidates", r.candidates}};
+  j["detour"] = {{"active", r.detouring}, {"lateral_m", r.detour_lateral_m}};
   j["decision"] = toString(r.decision);
   j["stop_reason"] = toString(r.stop_reason);
   j["stop_detail"] = r.stop_detail;
@@ -160,6 +161,9 @@ CycleRecord cycleRecordFromJson(const json& j) {
   r.free_candidates = o.get<int>("free_candidates");
   r.usable_candidates = o.get<int>("usable_candidates");
   r.candidates = o.get<int>("candidates");
+  const Reader d(in.at("detour"));
+  r.detouring = d.get<bool>("active");
+  r.detour_lateral_m = d.get<double>("lateral_m");
   r.decision = enumFrom(in.get<std::string>("decision"), kDecisions, "decision");
   r.stop_reason = enumFrom(in.get<std::string>("stop_reason"), kAllStopReasons, "stop_reason");
   r.stop_detail = in.get<std::string>("stop_detail");

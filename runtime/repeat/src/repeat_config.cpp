@@ -58,6 +58,8 @@ const FieldTable<CandidateConfig> kCandidates{
     {"max_turn_rate", &CandidateConfig::max_turn_rate, "rad/s", 0.01, 10, "largest turn rate of a candidate"},
     {"turn_samples", &CandidateConfig::turn_samples, "", 1, 201, "turn rates per speed set, from -max to +max"},
     {"horizon_s", &CandidateConfig::horizon_s, "s", 0.1, 20, "how far ahead a candidate's swept points are checked"},
+    {"min_lookahead_m", &CandidateConfig::min_lookahead_m, "m", 0, 10,
+     "slower candidates are checked on until they cover this distance (or turned 90 deg): the robot stops as far from an obstacle at any speed"},
     {"step_s", &CandidateConfig::step_s, "s", 0.01, 1, "sampling of the swept points"},
     {"min_turn_radius_m", &CandidateConfig::min_turn_radius_m, "m", 0, 100, "candidates turning tighter are not generated (0: any)"},
     {"corner_lookahead_m", &CandidateConfig::corner_lookahead_m, "m", 0, 20, "look this far ahead on the taught route (odometry)..."},
@@ -69,6 +71,21 @@ const FieldTable<CandidateConfig> kCandidates{
      "acceleration limit: a command moves at most this times control_period_s from the current speed (the driver's geometry overrides it)"},
     {"max_turn_accel", &CandidateConfig::max_turn_accel, "rad/s^2", 0.01, 50, "turn acceleration limit, likewise"},
     {"control_period_s", &CandidateConfig::control_period_s, "s", 0.005, 1, "one control cycle, for the acceleration limits"},
+};
+
+const FieldTable<DetourConfig> kDetour{
+    {"enabled", &DetourConfig::enabled, "", 0, 0,
+     "false: never leave the goal direction by more than candidates.max_goal_deviation_deg (wait instead)"},
+    {"wait_s", &DetourConfig::wait_s, "s", 0, 600,
+     "the way towards the route blocked this long (people usually step aside first) before a detour starts"},
+    {"max_deviation_deg", &DetourConfig::max_deviation_deg, "deg", 1, 180, "allowed deviation from the goal direction while detouring"},
+    {"max_lateral_m", &DetourConfig::max_lateral_m, "m", 0.1, 20,
+     "a detour never takes the robot further than this sideways from the route (odometry from where it began); no way round within it: `no_passage`"},
+    {"min_inliers", &DetourConfig::min_inliers, "matches", 5, 10000,
+     "tracking counts as confident (a detour may start or go on) with at least this many inliers on the tracked keyframe"},
+    {"return_gain_deg_per_m", &DetourConfig::return_gain_deg_per_m, "deg/m", 0, 180, "while detouring, the goal turns back towards the route by this much per metre of offset"},
+    {"done_lateral_m", &DetourConfig::done_lateral_m, "m", 0.01, 5, "back within this of the route with the way free: the detour is over"},
+    {"max_speed", &DetourConfig::max_speed, "m/s", 0.01, 5, "speed cap while detouring"},
 };
 
 const FieldTable<SafetyConfig> kSafety{
@@ -98,6 +115,7 @@ void forEachSection(Config& c, Visitor&& visit) {
   visit("probability", c.probability, kProbability);
   visit("grid", c.grid, kGrid);
   visit("candidates", c.candidates, kCandidates);
+  visit("detour", c.detour, kDetour);
   visit("safety", c.safety, kSafety);
   visit("end", c.end, kEnd);
 }

@@ -39,7 +39,8 @@ RepeatLoop::RepeatLoop(KeyframeSource& route, vision::FeatureExtractor& extracto
                        RepeatHooks hooks, bool shadow)
     : route_(route), config_(config), devices_(devices), hooks_(std::move(hooks)), shadow_(shadow),
       localisation_(route, extractor, config.vision.estimator, config.tracking),
-      arrival_(config.end.scale_ratio_reached, config.end.confirm_frames) {
+      arrival_(config.end.scale_ratio_reached, config.end.confirm_frames),
+      detour_(config.detour, config.candidates.max_goal_deviation_deg) {
   validate(config_);
   if (config_.safety.use_lidar && !devices_.lidar) {
     throw std::invalid_argument("no LiDAR: repeating without obstacle avoidance must be chosen explicitly (--no-lidar or repeat.safety.use_lidar: false)");
@@ -102,7 +103,9 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     const vision::ImageFeatures features = localisation_.extract(frame.image);
     r.timings_ms.extract = msSince(t0);
     const auto t1 = Stopwatch::now();
-    const TrackingResult tracking = localisation_.track(features, devices_.base.odometry());
+    const auto odometry = devices_.base.odometry();
+    if (odometry) odometry_ = PlanarPose{odometry->x, odometry->y, odometry->theta};
+    const TrackingResult tracking = localisation_.track(features, odometry);
     r.timings_ms.track = msSince(t1);
     r.timings_ms.match = tracking.match_ms;
     r.timings_ms.verify = tracking.verify_ms;
@@ -137,8 +140,45 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     in.scan_valid_fraction = r.scan_valid_fraction;
     const auto t3 = Stopwatch::now();
     const auto candidates = sampleCandidates(config_.candidates, current_);
-    const CandidateChoice choice =
-        chooseCandidate(candidates, grid, guidance.goal_deg, r.wanted_speed, config_.candidates.max_goal_deviation_deg);
+    CandidateChoice choice = chooseCandidate(candidates, grid, guidance.goal_deg, r.wanted_speed, config_.candidates.max_goal_deviation_deg);
+    // A bounded detour when the way towards the route stays blocked and tracking is confident.
+    DetourInputs detour_in;
+    detour_in.t_s = r.t;
+    detour_in.odometry = odometry_;
+    detour_in.confident = tracking.state == TrackingState::Tracking && tracking.tracked_flow &&
+                          tracking.tracked_flow->flow.inliers >= config_.detour.min_inliers;
+    detour_in.blocked_towards_route = !choice.best;  // nothing usable towards the route, whether or not anything is free
+    detour_in.free_towards_route = choice.best.has_value();
+    const DetourPlan detour = detour_.update(detour_in);
+    if (detour.started && hooks_.log) hooks_.log("detour started at t = " + timeText(now) + " s: the way towards the route stayed blocked");
+    if (detour.ended && hooks_.log) hooks_.log("detour ended at t = " + timeText(now) + " s: back on the route");
+    if (detour.active) {
+      r.goal_deg = guidance.goal_deg + detour.goal_bias_deg;
+      r.wanted_speed = std::min(r.wanted_speed, config_.detour.max_speed);
+      const auto inCorridor = [&](const Candidate& k) { return detour_.withinCorridor(detour, k.points.back()[0], k.points.back()[1]); };
+      choice = chooseCandidate(candidates, grid, r.goal_deg, r.wanted_speed, detour.max_deviation_deg, inCorridor);
+      if (!choice.best) {
+        // Too close to go round moving: turn on the spot towards the free way nearest the goal, at half
+        // the turn rate, until moving candidates on that side come within the allowed deviation.
+        const CandidateChoice any = chooseCandidate(candidates, grid, r.goal_deg, r.wanted_speed, 180.0, inCorridor);
+        if (any.best && !grid.blocked(0.0, 0.0)) {
+          const double side = any.best->end_direction_deg >= 0.0 ? 1.0 : -1.0;
+          const double omega = side * 0.5 * config_.candidates.max_turn_rate;
+          Candidate turn;
+          turn.omega = omega;
+          turn.command = accelerationLimited(current_, {0.0, omega}, config_.candidates.max_accel, config_.candidates.max_turn_accel,
+                                             config_.candidates.control_period_s);
+          turn.points = {{0.0, 0.0}};
+          turn.end_direction_deg = side * 90.0;
+          choice.best = turn;
+          choice.free = any.free;
+          choice.usable = any.usable;
+        }
+      }
+    }
+    r.detouring = detour.active;
+    r.detour_lateral_m = detour.lateral_m;
+    in.detouring = detour.active;
     r.timings_ms.candidates = msSince(t3);
     r.free_candidates = choice.free;
     r.usable_candidates = choice.usable;

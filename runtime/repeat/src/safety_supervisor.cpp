@@ -27,6 +27,7 @@ const char* toString(StopReason reason) {
     case StopReason::LidarStale: return "lidar_stale";
     case StopReason::ScanInvalid: return "scan_invalid";
     case StopReason::TrackingLost: return "tracking_lost";
+    case StopReason::NoPassage: return "no_passage";
     case StopReason::Blocked: return "blocked";
     case StopReason::NoCandidateTowardsRoute: return "no_candidate_towards_route";
   }
@@ -59,6 +60,10 @@ SafetyDecision superviseCycle(const SafetyInputs& in, const SafetyConfig& c) {
     }
   }
   if (in.tracking == TrackingState::Lost) return stop(StopReason::TrackingLost, "no keyframe near the tracked position matches; searching");
+  if (!in.have_candidate && in.detouring) {
+    return stop(StopReason::NoPassage, "no free way round the obstacle within the detour corridor (" + std::to_string(in.free_candidates) +
+                                           " free candidates, none inside it): the passage is too narrow; waiting");
+  }
   if (!in.have_candidate && in.free_candidates == 0) return stop(StopReason::Blocked, "no trajectory candidate is free of obstacles");
   if (!in.have_candidate) {
     return stop(StopReason::NoCandidateTowardsRoute, std::to_string(in.free_candidates) +

@@ -27,13 +27,19 @@ std::vector<Candidate> sampleCandidates(const CandidateConfig& c, Velocity curre
       cand.command = accelerationLimited(current, {v, omega}, c.max_accel, c.max_turn_accel, c.control_period_s);
       double x = 0.0, y = 0.0, th = 0.0;
       Velocity at = current;
-      for (double t = c.step_s; t <= c.horizon_s + 1e-9; t += c.step_s) {
+      // At least horizon_s; slow candidates sweep on until they cover min_lookahead_m (or have turned by
+      // 90 degrees), so that the robot stops at the same distance from an obstacle at any speed and keeps
+      // room to go round it.
+      double swept = 0.0;
+      for (double t = c.step_s; t <= c.horizon_s + 1e-9 || (swept < c.min_lookahead_m && std::abs(th) < M_PI / 2 && t < 60.0);
+           t += c.step_s) {
         const Velocity next = accelerationLimited(at, {v, omega}, c.max_accel, c.max_turn_accel, c.step_s);
         const double mv = 0.5 * (at.v + next.v), mw = 0.5 * (at.omega + next.omega);
         x += mv * c.step_s * std::cos(th + 0.5 * mw * c.step_s);
         y += mv * c.step_s * std::sin(th + 0.5 * mw * c.step_s);
         th += mw * c.step_s;
         at = next;
+        swept += std::abs(mv) * c.step_s;
         cand.points.push_back({x, y});
       }
       cand.end_direction_deg = std::atan2(y, x) * 180.0 / M_PI;
@@ -49,7 +55,7 @@ double candidateScore(double goal_direction_deg, double end_direction_deg) {
 }
 
 CandidateChoice chooseCandidate(const std::vector<Candidate>& candidates, const ObstacleGrid& grid, double goal_direction_deg,
-                                double speed, double max_deviation_deg) {
+                                double speed, double max_deviation_deg, const std::function<bool(const Candidate&)>& allowed) {
   CandidateChoice choice;
   choice.total = static_cast<int>(candidates.size());
   // Best free candidate per speed set.
@@ -70,6 +76,7 @@ CandidateChoice chooseCandidate(const std::vector<Candidate>& candidates, const 
     if (!free) continue;
     ++choice.free;
     if (std::abs(goal_direction_deg - c.end_direction_deg) > max_deviation_deg) continue;
+    if (allowed && !allowed(c)) continue;
     ++choice.usable;
     const auto level = static_cast<std::size_t>(std::find(speeds.begin(), speeds.end(), c.v) - speeds.begin());
     const double s = candidateScore(goal_direction_deg, c.end_direction_deg);

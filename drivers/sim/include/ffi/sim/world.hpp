@@ -35,6 +35,7 @@ struct BoxSpec {
   double yaw = 0.0;
   double height = 1.0;
   std::string texture;
+  bool added_by_scenario = false;  // not there when the route was taught: may stand on the teach path
 };
 
 struct PillarSpec {

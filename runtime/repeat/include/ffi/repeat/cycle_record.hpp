@@ -68,6 +68,8 @@ struct CycleRecord {
   double scan_valid_fraction = 0.0;
   std::optional<double> scan_age_s;
   int free_candidates = 0, usable_candidates = 0, candidates = 0;
+  bool detouring = false;              // the detour planner widened the allowed deviation
+  double detour_lateral_m = 0.0;       // sideways offset from the route during a detour (odometry)
 
   // Decision.
   Decision decision = Decision::Stop;

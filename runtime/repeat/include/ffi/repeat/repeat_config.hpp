@@ -8,6 +8,7 @@
 
 #include <string>
 
+#include "ffi/repeat/detour_planner.hpp"
 #include "ffi/repeat/keyframe_tracker.hpp"
 #include "ffi/repeat/motion_probability.hpp"
 #include "ffi/repeat/obstacle_grid.hpp"
@@ -27,6 +28,7 @@ struct RepeatConfig {
   MotionProbabilityConfig probability;
   ObstacleGridConfig grid;
   CandidateConfig candidates;
+  DetourConfig detour;
   SafetyConfig safety;
   EndOfRouteConfig end;
   vision::VisionConfig vision;

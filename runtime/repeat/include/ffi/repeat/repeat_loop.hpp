@@ -3,7 +3,8 @@
 // step(). step() composes the stages, each its own tested piece:
 //   localisation (features + keyframe tracking with the odometry motion model)
 //   guidance     (flow window -> movement probability -> goal direction, wanted speed, corners)
-//   planning     (LiDAR -> obstacle grid -> trajectory candidates under the acceleration limits)
+//   planning     (LiDAR -> obstacle grid -> trajectory candidates under the acceleration limits; a
+//                 bounded detour round an obstacle that stays in the way, detour_planner.hpp)
 //   arrival      (last keyframe reached and confirmed)
 // and hands what it learnt to the SafetySupervisor, which alone decides drive or stop. Any exception in a
 // stage is a fault: the base is stopped, the record says why, and run() ends with RepeatStatus::Fault.
@@ -17,6 +18,7 @@
 #include "ffi/drivers/sensor_interfaces.hpp"
 #include "ffi/repeat/arrival_detector.hpp"
 #include "ffi/repeat/cycle_record.hpp"
+#include "ffi/repeat/detour_planner.hpp"
 #include "ffi/repeat/keyframe_source.hpp"
 #include "ffi/repeat/localisation.hpp"
 #include "ffi/repeat/repeat_config.hpp"
@@ -86,6 +88,8 @@ class RepeatLoop {
   bool shadow_;
   Localisation localisation_;
   ArrivalDetector arrival_;
+  DetourPlanner detour_;
+  std::optional<PlanarPose> odometry_;  // the newest odometry pose
   std::atomic<bool> paused_{false};
 
   drivers::Nanoseconds start_t_ = 0;

@@ -4,7 +4,7 @@
 // else in the loop decides to stop, so a table-driven test covers every rule and their priority.
 //
 // Priority (the first that applies wins): fault > paused > camera stale > no first scan > LiDAR stale >
-// scan invalid > tracking lost > blocked > no candidate towards the route.
+// scan invalid > tracking lost > no passage (detouring) > blocked > no candidate towards the route.
 
 #include <limits>
 #include <optional>
@@ -33,6 +33,7 @@ enum class StopReason {
   LidarStale,               // the newest scan is older than lidar_timeout_s
   ScanInvalid,              // the newest scan has too few valid returns: the surroundings are unknown
   TrackingLost,             // no keyframe near the tracked position matches
+  NoPassage,                // detouring, and no free way round within detour.max_lateral_m of the route
   Blocked,                  // no trajectory candidate is free of obstacles
   NoCandidateTowardsRoute,  // free candidates exist, but all turn too far from the route
 };
@@ -42,7 +43,7 @@ std::optional<StopReason> stopReasonFromString(const std::string& name);
 inline constexpr StopReason kAllStopReasons[] = {
     StopReason::None,         StopReason::Fault,      StopReason::Paused,       StopReason::CameraStale,
     StopReason::NoFirstScan,  StopReason::LidarStale, StopReason::ScanInvalid,  StopReason::TrackingLost,
-    StopReason::Blocked,      StopReason::NoCandidateTowardsRoute};
+    StopReason::NoPassage,    StopReason::Blocked,    StopReason::NoCandidateTowardsRoute};
 
 struct SafetyInputs {
   std::optional<std::string> fault;        // what went wrong this cycle, if anything
@@ -54,6 +55,7 @@ struct SafetyInputs {
   TrackingState tracking = TrackingState::Tracking;
   int free_candidates = 0, usable_candidates = 0;
   bool have_candidate = false;             // the planner chose one
+  bool detouring = false;                  // the detour planner widened the allowed deviation
 };
 
 struct SafetyDecision {

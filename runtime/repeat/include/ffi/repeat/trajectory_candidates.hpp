@@ -10,6 +10,7 @@
 // degrees (theta_p: direction of the candidate's end point). No free candidate: stop.
 
 #include <array>
+#include <functional>
 #include <optional>
 #include <vector>
 
@@ -23,7 +24,8 @@ struct CandidateConfig {
   int speed_levels = 3;          // number of speed sets from speed down to slow_speed
   double max_turn_rate = 0.8;    // rad/s
   int turn_samples = 21;         // omega values from -max to +max
-  double horizon_s = 2.0;        // how far ahead a candidate is checked
+  double horizon_s = 2.0;        // how far ahead a candidate is checked (time)...
+  double min_lookahead_m = 0.8;  // ...and at least this far along its path (slow candidates; turns up to 90 deg)
   double step_s = 0.1;           // sampling of the swept points
   double min_turn_radius_m = 0.0;  // candidates turning tighter are not generated (0: any)
   double corner_lookahead_m = 0.8; // the taught route turning by more than corner_turn_deg within this
@@ -61,7 +63,9 @@ Velocity accelerationLimited(Velocity current, Velocity target, double max_accel
 double candidateScore(double goal_direction_deg, double end_direction_deg);  // the paper's S
 // The best free candidate at `speed` (m/s) within `max_deviation_deg` of the goal direction, falling back
 // to slower sets when every such candidate at that speed is blocked.
+// `allowed` (optional) removes candidates for other reasons (a detour's corridor); they count as not usable.
 CandidateChoice chooseCandidate(const std::vector<Candidate>& candidates, const ObstacleGrid& grid, double goal_direction_deg,
-                                double speed, double max_deviation_deg = 180.0);
+                                double speed, double max_deviation_deg = 180.0,
+                                const std::function<bool(const Candidate&)>& allowed = {});
 
 }  // namespace ffi::repeat

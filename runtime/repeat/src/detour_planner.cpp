@@ -1,0 +1,53 @@
+#include "ffi/repeat/detour_planner.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ffi::repeat {
+
+DetourPlan DetourPlanner::update(const DetourInputs& in) {
+  DetourPlan plan;
+  plan.max_deviation_deg = normal_deg_;
+  if (!config_.enabled) return plan;
+  if (!route_origin_) {
+    if (!in.blocked_towards_route) {
+      blocked_since_.reset();
+      return plan;
+    }
+    if (!blocked_since_) blocked_since_ = in.t_s;
+    if (in.t_s - *blocked_since_ < config_.wait_s || !in.confident || !in.odometry) return plan;
+    route_origin_ = in.odometry;  // stopped in front of the obstacle, facing along the route
+    plan.started = true;
+  }
+  if (in.odometry) {
+    const PlanarPose& o = *route_origin_;
+    const double dx = in.odometry->x - o.x, dy = in.odometry->y - o.y;
+    plan.lateral_m = -std::sin(o.theta) * dx + std::cos(o.theta) * dy;
+    plan.heading_offset_rad = std::remainder(in.odometry->theta - o.theta, 2.0 * M_PI);
+  }
+  peak_lateral_m_ = std::max(peak_lateral_m_, std::abs(plan.lateral_m));
+  // Over once the robot went round (left the route by more than done_lateral_m) and is back on it with
+  // the way towards the route free.
+  if (peak_lateral_m_ > config_.done_lateral_m && std::abs(plan.lateral_m) <= config_.done_lateral_m && in.free_towards_route) {
+    route_origin_.reset();
+    blocked_since_.reset();
+    peak_lateral_m_ = 0.0;
+    plan.ended = true;
+    return plan;
+  }
+  plan.active = in.confident;  // unsure where the route is: no widened deviation, the robot waits
+  if (plan.active) {
+    plan.max_deviation_deg = config_.max_deviation_deg;
+    plan.goal_bias_deg = std::clamp(-config_.return_gain_deg_per_m * plan.lateral_m, -config_.max_deviation_deg, config_.max_deviation_deg);
+  }
+  return plan;
+}
+
+bool DetourPlanner::withinCorridor(const DetourPlan& plan, double x, double y) const {
+  if (!plan.active) return true;
+  const double c = std::cos(plan.heading_offset_rad), s = std::sin(plan.heading_offset_rad);
+  const double lateral_end = plan.lateral_m + s * x + c * y;
+  return std::abs(lateral_end) <= config_.max_lateral_m || std::abs(lateral_end) < std::abs(plan.lateral_m);
+}
+
+}  // namespace ffi::repeat

@@ -1,0 +1,135 @@
+// The bounded detour: when it starts (blocked long enough, tracking confident), the corridor it keeps
+// to, the bias back to the route, when it ends; and a passage too narrow to go round.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+
+#include "ffi/repeat/detour_planner.hpp"
+#include "ffi/repeat/obstacle_grid.hpp"
+#include "ffi/repeat/safety_supervisor.hpp"
+#include "ffi/repeat/trajectory_candidates.hpp"
+
+using namespace ffi::repeat;
+
+namespace {
+
+DetourInputs blocked(double t, PlanarPose pose = {}) {
+  DetourInputs in;
+  in.t_s = t;
+  in.odometry = pose;
+  in.confident = true;
+  in.blocked_towards_route = true;
+  return in;
+}
+
+}  // namespace
+
+TEST(DetourPlanner, StartsOnlyAfterWaitingWithConfidentTrackingAndWidensTheDeviation) {
+  DetourConfig c;  // wait 5 s, 70 degrees
+  DetourPlanner planner(c, 25.0);
+  EXPECT_FALSE(planner.update(blocked(0.0)).active);
+  EXPECT_FALSE(planner.update(blocked(4.9)).active);
+  auto unsure = blocked(5.1);
+  unsure.confident = false;
+  EXPECT_FALSE(planner.update(unsure).active) << "no detour while tracking is unsure";
+  const auto plan = planner.update(blocked(5.2));
+  EXPECT_TRUE(plan.active);
+  EXPECT_TRUE(plan.started);
+  EXPECT_DOUBLE_EQ(plan.max_deviation_deg, 70.0);
+  EXPECT_DOUBLE_EQ(plan.lateral_m, 0.0);
+  // A way that clears before wait_s starts no detour, and the wait begins again.
+  DetourPlanner patient(c, 25.0);
+  patient.update(blocked(0.0));
+  DetourInputs clear;
+  clear.t_s = 3.0;
+  clear.free_towards_route = true;
+  EXPECT_FALSE(patient.update(clear).active);
+  EXPECT_FALSE(patient.update(blocked(6.0)).active);
+  EXPECT_TRUE(patient.update(blocked(11.1)).active);
+  // Disabled: never.
+  DetourConfig off;
+  off.enabled = false;
+  DetourPlanner never(off, 25.0);
+  never.update(blocked(0.0));
+  EXPECT_FALSE(never.update(blocked(100.0)).active);
+}
+
+TEST(DetourPlanner, MeasuresTheOffsetBiasesBackAndKeepsToTheCorridor) {
+  DetourConfig c;
+  DetourPlanner planner(c, 25.0);
+  planner.update(blocked(0.0, {2.0, 1.0, M_PI / 2}));  // the route runs along +y here
+  ASSERT_TRUE(planner.update(blocked(6.0, {2.0, 1.0, M_PI / 2})).active);
+  // 0.5 m to the right of the route (x grew by 0.5 while facing +y), turned 0.3 rad to the right.
+  auto in = blocked(7.0, {2.5, 2.0, M_PI / 2 - 0.3});
+  const auto plan = planner.update(in);
+  EXPECT_NEAR(plan.lateral_m, -0.5, 1e-12);
+  EXPECT_NEAR(plan.heading_offset_rad, -0.3, 1e-12);
+  EXPECT_NEAR(plan.goal_bias_deg, 40.0 * 0.5, 1e-9);  // back to the left
+  // 1.4 m to the right: a candidate ending 0.5 m further right leaves the 1.5 m corridor, one going left is fine.
+  const auto far = planner.update(blocked(8.0, {3.4, 2.0, M_PI / 2}));
+  EXPECT_NEAR(far.lateral_m, -1.4, 1e-12);
+  EXPECT_FALSE(planner.withinCorridor(far, 1.0, -0.5));
+  EXPECT_TRUE(planner.withinCorridor(far, 1.0, 0.5));
+  EXPECT_TRUE(planner.withinCorridor(far, 1.0, -0.05));
+}
+
+TEST(DetourPlanner, EndsWhenBackOnTheRouteWithTheWayFree) {
+  DetourConfig c;
+  DetourPlanner planner(c, 25.0);
+  planner.update(blocked(0.0));
+  ASSERT_TRUE(planner.update(blocked(5.5)).active);
+  DetourInputs free_way;
+  free_way.confident = true;
+  free_way.free_towards_route = true;
+  free_way.t_s = 6.0;
+  free_way.odometry = PlanarPose{0.3, 0.05, 0.0};  // not round yet: the way ahead looks free for a moment
+  EXPECT_TRUE(planner.update(free_way).active) << "ended before going round";
+  free_way.t_s = 9.0;
+  free_way.odometry = PlanarPose{1.5, 0.8, 0.0};  // beside the obstacle
+  EXPECT_TRUE(planner.update(free_way).active);
+  free_way.t_s = 14.0;
+  free_way.odometry = PlanarPose{3.5, 0.1, 0.0};  // past it, back on the line
+  const auto plan = planner.update(free_way);
+  EXPECT_TRUE(plan.ended);
+  EXPECT_FALSE(plan.active);
+  EXPECT_FALSE(planner.active());
+}
+
+TEST(DetourPlanner, APassageTooNarrowToGoRoundStopsWithItsOwnReason) {
+  // Come up to a box 0.45 m ahead filling the way, walls 0.45 m to each side: nothing fits round it.
+  const auto range = [](double a) {
+    const double c = std::cos(a), s = std::sin(a);
+    double r = std::numeric_limits<double>::infinity();
+    if (c > 0 && std::abs(0.45 * s / c) <= 0.45) r = std::min(r, 0.45 / c);  // the box front
+    if (std::abs(s) > 1e-6) r = std::min(r, 0.45 / std::abs(s));            // the walls
+    return r > 20 ? std::numeric_limits<double>::infinity() : r;
+  };
+  ffi::mapformat::LaserScan scan;
+  scan.angle_min = -M_PI;
+  scan.angle_increment = M_PI / 180.0;
+  scan.range_min = 0.05;
+  scan.range_max = 20.0;
+  for (int i = 0; i < 360; ++i) scan.ranges.push_back(static_cast<float>(range(scan.angle_min + i * scan.angle_increment)));
+  ObstacleGridConfig gc;
+  gc.robot_radius_m = 0.2;  // a small robot: it fits between the walls, not round the box
+  const ObstacleGrid grid = buildObstacleGrid(scan, gc);
+  const auto candidates = sampleCandidates({}, {0.1, 0.0});
+  DetourPlanner planner({}, 25.0);
+  planner.update(blocked(0.0));
+  const auto plan = planner.update(blocked(6.0));
+  ASSERT_TRUE(plan.active);
+  const auto choice = chooseCandidate(candidates, grid, 0.0, 0.2, plan.max_deviation_deg,
+                                      [&](const Candidate& k) { return planner.withinCorridor(plan, k.points.back()[0], k.points.back()[1]); });
+  SafetyInputs in;
+  in.scan_age_s = 0.0;
+  in.free_candidates = choice.free;
+  in.usable_candidates = choice.usable;
+  in.have_candidate = choice.best.has_value();
+  in.detouring = plan.active;
+  const auto decision = superviseCycle(in, {});
+  EXPECT_FALSE(decision.drive);
+  EXPECT_TRUE(decision.reason == StopReason::NoPassage || decision.reason == StopReason::Blocked) << toString(decision.reason);
+  EXPECT_FALSE(decision.detail.empty());
+}
