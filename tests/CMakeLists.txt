@@ -3,7 +3,7 @@ include(GoogleTest)
 # ffi_add_gtest(<target> SOURCES ... LIBS ... [TIMEOUT s]): one GoogleTest executable, its tests registered
 # with CTest under their GoogleTest names (Suite.Case), so `ctest -R Sigkill` selects them.
 function(ffi_add_gtest target)
-  cmake_parse_arguments(ARG "" "TIMEOUT" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT;RESOURCE_LOCK" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
@@ -13,15 +13,21 @@ function(ffi_add_gtest target)
   target_compile_definitions(${target} PRIVATE
     FFI_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FFI_SHARED_DIR_DEFAULT="${FFI_SHARED_DIR}"
     FFI_TEST_FIXTURE_DIR="${CMAKE_BINARY_DIR}/test-fixtures")
-  gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  if(ARG_RESOURCE_LOCK)
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT} RESOURCE_LOCK ${ARG_RESOURCE_LOCK})
+  else()
+    gtest_discover_tests(${target} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT ${ARG_TIMEOUT})
+  endif()
 endfunction()
 
-# The closed-loop tests come first so that CTest starts the longest ones first: the outdoor route alone
-# teaches, builds and repeats 100 m (about 10 minutes on 2 cores).
+# The closed-loop tests charge the loop's compute time to simulated time, so two of them sharing the
+# 2 cores would each see a robot with half a computer: they hold one lock and run one at a time (the
+# short unit tests run beside them).
 ffi_add_gtest(closed_loop_tests
   SOURCES closed_loop/closed_loop_test.cpp
   LIBS ffi::repeat nlohmann_json::nlohmann_json yaml-cpp
-  TIMEOUT 1800)
+  TIMEOUT 1200
+  RESOURCE_LOCK closed_loop_cpu)
 target_compile_definitions(closed_loop_tests PRIVATE FFI_MAP_EXE="$<TARGET_FILE:ffi-map>"
   FFI_TEACH_EXE="$<TARGET_FILE:ffi-teach>" FFI_REPEAT_EXE="$<TARGET_FILE:ffi-repeat>")
 add_dependencies(closed_loop_tests ffi-map ffi-teach ffi-repeat)

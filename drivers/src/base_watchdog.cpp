@@ -19,22 +19,28 @@ BaseWatchdog::~BaseWatchdog() {
 }
 
 void BaseWatchdog::command(double v, double omega) {
-  std::lock_guard lock(mutex_);
-  last_command_ = SteadyClock::now();
-  moving_ = v != 0.0 || omega != 0.0;
-  base_.command(v, omega);
+  std::lock_guard call(call_mutex_);
+  {
+    std::lock_guard lock(mutex_);
+    last_command_ = SteadyClock::now();
+    moving_ = v != 0.0 || omega != 0.0;
+  }
   wake_.notify_all();
+  base_.command(v, omega);
 }
 
 void BaseWatchdog::stop() {
-  std::lock_guard lock(mutex_);
-  last_command_ = SteadyClock::now();
-  moving_ = false;
+  std::lock_guard call(call_mutex_);
+  {
+    std::lock_guard lock(mutex_);
+    last_command_ = SteadyClock::now();
+    moving_ = false;
+  }
   base_.stop();
 }
 
 std::optional<mapformat::OdometrySample> BaseWatchdog::odometry() {
-  std::lock_guard lock(mutex_);
+  std::lock_guard call(call_mutex_);
   return base_.odometry();
 }
 
@@ -61,16 +67,14 @@ void BaseWatchdog::watch() {
     const auto since = std::chrono::duration_cast<std::chrono::milliseconds>(SteadyClock::now() - last_command_);
     moving_ = false;
     ++fired_;
+    lock.unlock();  // neither the base nor the callback runs under the state lock
     try {
       base_.stop();
     } catch (...) {
       // Nothing more this thread can do; the base's own watchdog is the last line.
     }
-    if (on_fire_) {
-      lock.unlock();
-      on_fire_(since);
-      lock.lock();
-    }
+    if (on_fire_) on_fire_(since);
+    lock.lock();
   }
 }
 

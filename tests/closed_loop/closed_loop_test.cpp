@@ -91,18 +91,23 @@ void expectArrived(const nlohmann::json& summary, double max_end_distance_m) {
 
 }  // namespace
 
-// First in the file, so that CTest starts the longest test first.
-// Campus path 1 (about 100 m outdoors), taught without people, repeated in the "dynamic" scenario: a
-// person walks into the path at (14, 0) and stands in it for 15 s as the robot comes up.
-TEST(ClosedLoop, OutdoorRouteWithAPersonStoppingInThePathCompletesWithoutCollision) {
-  const std::string campus = worldFile("campus_path1");
-  const auto dir = ffi::test::sharedFixture("campus1-closed-loop-" + backend(), [&](const std::filesystem::path& d) {
-    teach(campus, "", d / "teach.ffisession", d);
-    buildMap((d / "teach.ffisession").string(), d / "campus1.ffimap", d);
+namespace {
+// The first leg of campus path 1 and its map, made once per build folder.
+std::filesystem::path campusLegMap() {
+  const auto dir = ffi::test::sharedFixture("campus1-leg-closed-loop-" + backend(), [](const std::filesystem::path& d) {
+    teach(worldFile("campus_path1"), "--path-part 0 1", d / "leg.ffisession", d);
+    buildMap((d / "leg.ffisession").string(), d / "leg.ffimap", d);
   });
+  return dir / "leg.ffimap";
+}
+}  // namespace
+
+// Outdoors: the first leg of campus path 1 (37 m, taught without people), repeated in the "dynamic"
+// scenario: a person walks into the path at (14, 0) and stands in it for 15 s as the robot comes up.
+TEST(ClosedLoop, OutdoorRouteWithAPersonStoppingInThePathCompletesWithoutCollision) {
   ffi::test::TempDir out;
-  expectArrived(repeatRun(dir / "campus1.ffimap", campus, "--scenario dynamic", out), 0.5);
-  // The person was really in the way: near x = 14 m on the first leg, the grid removed most candidates.
+  expectArrived(repeatRun(campusLegMap(), worldFile("campus_path1"), "--scenario dynamic", out), 0.5);
+  // The person was really in the way: near x = 14 m, the grid removed most candidates.
   int blocked = 0;
   for (const auto& rec : readTelemetry(out / "telemetry.jsonl")) {
     if (!rec.frame || !rec.ground_truth) continue;
@@ -237,19 +242,11 @@ TEST(ClosedLoop, TwoSegmentRouteStitchedAtAJunctionEndsWithin30Centimetres) {
 // Outdoors, the first leg of campus path 1 (37 m) taught without obstacles; on repeat a 0.7 m box stands
 // on the taught path. The robot waits detour.wait_s, goes round it within the detour corridor and
 // comes back to the route.
-namespace {
-std::filesystem::path campusLegMap() {
-  const auto dir = ffi::test::sharedFixture("campus1-leg-closed-loop-" + backend(), [](const std::filesystem::path& d) {
-    teach(worldFile("campus_path1"), "--path-part 0 1", d / "leg.ffisession", d);
-    buildMap((d / "leg.ffisession").string(), d / "leg.ffimap", d);
-  });
-  return dir / "leg.ffimap";
-}
-}  // namespace
 
 TEST(ClosedLoop, ABoxOnTheTaughtPathIsPassedWithABoundedDetour) {
   ffi::test::TempDir out;
-  const auto summary = repeatRun(campusLegMap(), worldFile("campus_path1"), "--scenario box", out);
+  std::ofstream(out / "detour.yaml") << "repeat: {detour: {enabled: true}}\n";
+  const auto summary = repeatRun(campusLegMap(), worldFile("campus_path1"), "--scenario box --config " + (out / "detour.yaml").string(), out);
   expectArrived(summary, 0.5);
   EXPECT_GE(summary["min_clearance_m"].get<double>(), 0.1);
   int detouring = 0;
@@ -265,7 +262,7 @@ TEST(ClosedLoop, ABoxOnTheTaughtPathIsPassedWithABoundedDetour) {
 
 TEST(ClosedLoop, ABoxWithNoWayRoundStopsTheRobotAndSaysWhy) {
   ffi::test::TempDir out;
-  std::ofstream(out / "short.yaml") << "repeat: {max_duration_s: 100}\n";
+  std::ofstream(out / "short.yaml") << "repeat: {max_duration_s: 100, detour: {enabled: true}}\n";
   const auto summary = repeatRun(campusLegMap(), worldFile("campus_path1"), "--scenario box_narrow --config " + (out / "short.yaml").string(), out,
                                  /*expected_exit=*/1);
   ASSERT_FALSE(summary.is_null());

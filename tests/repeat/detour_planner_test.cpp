@@ -10,6 +10,7 @@
 #include "ffi/repeat/obstacle_grid.hpp"
 #include "ffi/repeat/safety_supervisor.hpp"
 #include "ffi/repeat/trajectory_candidates.hpp"
+#include "laser_scans.hpp"
 
 using namespace ffi::repeat;
 
@@ -24,10 +25,16 @@ DetourInputs blocked(double t, PlanarPose pose = {}) {
   return in;
 }
 
+DetourConfig enabled() {
+  DetourConfig c;
+  c.enabled = true;
+  return c;
+}
+
 }  // namespace
 
 TEST(DetourPlanner, StartsOnlyAfterWaitingWithConfidentTrackingAndWidensTheDeviation) {
-  DetourConfig c;  // wait 5 s, 70 degrees
+  const DetourConfig c = enabled();  // wait 5 s, 70 degrees
   DetourPlanner planner(c, 25.0);
   EXPECT_FALSE(planner.update(blocked(0.0)).active);
   EXPECT_FALSE(planner.update(blocked(4.9)).active);
@@ -57,7 +64,7 @@ TEST(DetourPlanner, StartsOnlyAfterWaitingWithConfidentTrackingAndWidensTheDevia
 }
 
 TEST(DetourPlanner, MeasuresTheOffsetBiasesBackAndKeepsToTheCorridor) {
-  DetourConfig c;
+  const DetourConfig c = enabled();
   DetourPlanner planner(c, 25.0);
   planner.update(blocked(0.0, {2.0, 1.0, M_PI / 2}));  // the route runs along +y here
   ASSERT_TRUE(planner.update(blocked(6.0, {2.0, 1.0, M_PI / 2})).active);
@@ -76,7 +83,7 @@ TEST(DetourPlanner, MeasuresTheOffsetBiasesBackAndKeepsToTheCorridor) {
 }
 
 TEST(DetourPlanner, EndsWhenBackOnTheRouteWithTheWayFree) {
-  DetourConfig c;
+  const DetourConfig c = enabled();
   DetourPlanner planner(c, 25.0);
   planner.update(blocked(0.0));
   ASSERT_TRUE(planner.update(blocked(5.5)).active);
@@ -106,17 +113,12 @@ TEST(DetourPlanner, APassageTooNarrowToGoRoundStopsWithItsOwnReason) {
     if (std::abs(s) > 1e-6) r = std::min(r, 0.45 / std::abs(s));            // the walls
     return r > 20 ? std::numeric_limits<double>::infinity() : r;
   };
-  ffi::mapformat::LaserScan scan;
-  scan.angle_min = -M_PI;
-  scan.angle_increment = M_PI / 180.0;
-  scan.range_min = 0.05;
-  scan.range_max = 20.0;
-  for (int i = 0; i < 360; ++i) scan.ranges.push_back(static_cast<float>(range(scan.angle_min + i * scan.angle_increment)));
+  const auto scan = ffi::test::makeScan(range);
   ObstacleGridConfig gc;
   gc.robot_radius_m = 0.2;  // a small robot: it fits between the walls, not round the box
   const ObstacleGrid grid = buildObstacleGrid(scan, gc);
   const auto candidates = sampleCandidates({}, {0.1, 0.0});
-  DetourPlanner planner({}, 25.0);
+  DetourPlanner planner(enabled(), 25.0);
   planner.update(blocked(0.0));
   const auto plan = planner.update(blocked(6.0));
   ASSERT_TRUE(plan.active);

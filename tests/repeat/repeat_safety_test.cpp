@@ -21,6 +21,7 @@
 #include "ffi/repeat/safety_supervisor.hpp"
 #include "ffi/repeat/trajectory_candidates.hpp"
 #include "ffi/vision/orb_extractor.hpp"
+#include "laser_scans.hpp"
 #include "synthetic_images.hpp"
 
 using namespace ffi::repeat;
@@ -97,18 +98,8 @@ struct FakeClock final : ffi::drivers::Clock {
   void sleepUntil(Nanoseconds until) override { t = std::max(t, until); }
 };
 
-// A 360-beam scan: `range(angle)` per beam (radians, robot frame).
-template <class F>
-ffi::mapformat::LaserScan makeScan(F range) {
-  ffi::mapformat::LaserScan s;
-  s.angle_min = -M_PI;
-  s.angle_increment = M_PI / 180.0;
-  s.range_min = 0.05;
-  s.range_max = 20.0;
-  for (int i = 0; i < 360; ++i) s.ranges.push_back(static_cast<float>(range(s.angle_min + i * s.angle_increment)));
-  return s;
-}
-ffi::mapformat::LaserScan openScan() { return makeScan([](double) { return std::numeric_limits<double>::infinity(); }); }
+using ffi::test::makeScan;
+using ffi::test::openScan;
 ffi::mapformat::LaserScan nanScan() { return makeScan([](double) { return std::nan(""); }); }
 ffi::mapformat::LaserScan wallAhead(double distance) {
   return makeScan([=](double a) { return std::abs(a) < 1.3 ? distance / std::cos(a) : std::numeric_limits<double>::infinity(); });
@@ -274,6 +265,17 @@ TEST(RepeatConfigValidation, EveryParameterIsRangeCheckedNamingKeyValueAndRange)
   RepeatConfig slow_faster;
   slow_faster.candidates.slow_speed = 0.5;
   EXPECT_THROW(validate(slow_faster), ffi::config::ConfigError);
+  // Rules between values: a speed cap below the slowest set, a detour that could never end, a watchdog
+  // shorter than the control cycle.
+  RepeatConfig cap;
+  cap.safety.no_lidar_max_speed = 0.05;
+  EXPECT_THROW(validate(cap), ffi::config::ConfigError);
+  RepeatConfig endless;
+  endless.detour.done_lateral_m = endless.detour.max_lateral_m;
+  EXPECT_THROW(validate(endless), ffi::config::ConfigError);
+  RepeatConfig twitchy;
+  twitchy.safety.command_timeout_s = 0.1;
+  EXPECT_THROW(validate(twitchy), ffi::config::ConfigError);
   // The loop refuses a bad configuration before anything moves.
   ffi::vision::OrbExtractor orb;
   Route route(3);
@@ -335,6 +337,10 @@ TEST(TrajectoryCandidatesAcceleration, EveryCommandIsReachableWithinOneCycleAndP
   };
   EXPECT_FALSE(blockedOf(sampleCandidates(c, {})));
   EXPECT_TRUE(blockedOf(turning));
+  // A speed cap below every set leaves nothing, never a faster set.
+  const ObstacleGrid empty = buildObstacleGrid(openScan(), ObstacleGridConfig{});
+  EXPECT_FALSE(chooseCandidate(sampleCandidates(c, {}), empty, 0.0, 0.05).best.has_value());
+  EXPECT_DOUBLE_EQ(chooseCandidate(sampleCandidates(c, {}), empty, 0.0, 0.1).best->v, c.slow_speed);
 }
 
 // ----------------------------------------------------------------------- fault 8: relocalisation flows

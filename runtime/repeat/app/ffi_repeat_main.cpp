@@ -9,6 +9,7 @@
 #include <csignal>
 #include <fstream>
 #include <iostream>
+#include <mutex>
 
 #include "ffi/config/yaml_section.hpp"
 #include "ffi/drivers/base_watchdog.hpp"
@@ -149,7 +150,9 @@ int main(int argc, char** argv) {
     std::ofstream(path("config.yaml")) << "# effective ffi-repeat configuration (what ran)\n" << yaml.c_str() << "\n";
   }
   std::ofstream telemetry(path("telemetry.jsonl")), log(path("repeat.log"));
+  std::mutex log_mutex;  // the base watchdog logs from its own thread
   const auto logLine = [&](const std::string& line) {
+    std::lock_guard lock(log_mutex);
     log << line << "\n" << std::flush;
     std::cerr << line << "\n";
   };
@@ -162,7 +165,7 @@ int main(int argc, char** argv) {
       r.ground_truth = ffi::repeat::GroundTruthSample{p.x, p.y, p.theta, sim->clearance()};
       min_clearance = std::min(min_clearance, r.ground_truth->clearance_m);
     }
-    telemetry << ffi::repeat::toJson(r).dump() << "\n" << std::flush;
+    telemetry << ffi::repeat::toJson(r).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n" << std::flush;
   };
   hooks.log = logLine;
 

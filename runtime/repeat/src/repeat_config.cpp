@@ -75,7 +75,7 @@ const FieldTable<CandidateConfig> kCandidates{
 
 const FieldTable<DetourConfig> kDetour{
     {"enabled", &DetourConfig::enabled, "", 0, 0,
-     "false: never leave the goal direction by more than candidates.max_goal_deviation_deg (wait instead)"},
+     "true: go round an obstacle that stays in the way; false (default): wait for the way to clear (in the office world's 1.2 m walkway a detour started at a corner and got stuck)"},
     {"wait_s", &DetourConfig::wait_s, "s", 0, 600,
      "the way towards the route blocked this long (people usually step aside first) before a detour starts"},
     {"max_deviation_deg", &DetourConfig::max_deviation_deg, "deg", 1, 180, "allowed deviation from the goal direction while detouring"},
@@ -160,6 +160,24 @@ void validate(const RepeatConfig& c) {
   if (c.candidates.step_s > c.candidates.horizon_s) {
     refuse("repeat.candidates.step_s = " + config::shortDecimal(c.candidates.step_s) + " is longer than repeat.candidates.horizon_s = " +
            config::shortDecimal(c.candidates.horizon_s));
+  }
+  // Speed caps below the slowest candidate set would leave nothing to drive with.
+  const std::pair<const char*, double> caps[] = {{"repeat.safety.no_lidar_max_speed", c.safety.no_lidar_max_speed},
+                                                 {"repeat.safety.searching_max_speed", c.safety.searching_max_speed},
+                                                 {"repeat.detour.max_speed", c.detour.max_speed}};
+  for (const auto& [key, cap] : caps) {
+    if (cap < c.candidates.slow_speed) {
+      refuse(std::string(key) + " = " + config::shortDecimal(cap) + " is below repeat.candidates.slow_speed = " +
+             config::shortDecimal(c.candidates.slow_speed) + ", the slowest candidate set; lower slow_speed or raise the cap");
+    }
+  }
+  if (c.detour.done_lateral_m >= c.detour.max_lateral_m) {
+    refuse("repeat.detour.done_lateral_m = " + config::shortDecimal(c.detour.done_lateral_m) + " is not below repeat.detour.max_lateral_m = " +
+           config::shortDecimal(c.detour.max_lateral_m) + ": a detour could never end");
+  }
+  if (c.safety.command_timeout_s < 2.0 * c.candidates.control_period_s) {
+    refuse("repeat.safety.command_timeout_s = " + config::shortDecimal(c.safety.command_timeout_s) + " is shorter than two control periods (" +
+           "repeat.candidates.control_period_s = " + config::shortDecimal(c.candidates.control_period_s) + "): the watchdog would stop the base between commands");
   }
   if (c.grid.cell_m * 4 > c.grid.size_m) {
     refuse("repeat.grid.cell_m = " + config::shortDecimal(c.grid.cell_m) + " leaves fewer than 4 cells across repeat.grid.size_m = " +

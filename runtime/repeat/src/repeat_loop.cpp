@@ -1,5 +1,6 @@
 #include "ffi/repeat/repeat_loop.hpp"
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
@@ -58,6 +59,13 @@ void RepeatLoop::pollLidar(drivers::Nanoseconds now) {
   }
 }
 
+double RepeatLoop::scanAge(drivers::Nanoseconds now) const {
+  // The older of "since it arrived" and "since it was taken": a backlog of old scans is not fresh.
+  const double since_arrival = seconds(now - *scan_arrival_t_);
+  const double since_stamp = scan_ && scan_->stamp_ns > 0 ? seconds(now - scan_->stamp_ns) : since_arrival;
+  return std::max(since_arrival, since_stamp);
+}
+
 void RepeatLoop::act(CycleRecord& r, const SafetyDecision& decision, Velocity drive) {
   if (decision.drive) {
     if (!shadow_) devices_.base.command(drive.v, drive.omega);
@@ -92,7 +100,7 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
 
   SafetyInputs in;
   in.paused = paused_;
-  in.camera_age_s = 0.0;
+  in.camera_age_s = std::max(0.0, seconds(now - frame.stamp_ns));  // a frame that waited in a buffer is as old as it is
   in.lidar_configured = devices_.lidar != nullptr;
   Velocity drive;
   bool arrived = false;
@@ -103,7 +111,10 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     const vision::ImageFeatures features = localisation_.extract(frame.image);
     r.timings_ms.extract = msSince(t0);
     const auto t1 = Stopwatch::now();
-    const auto odometry = devices_.base.odometry();
+    auto odometry = devices_.base.odometry();
+    if (odometry && !(std::isfinite(odometry->x) && std::isfinite(odometry->y) && std::isfinite(odometry->theta))) {
+      odometry.reset();  // a broken sample is no sample: the tracker predicts no travel
+    }
     if (odometry) odometry_ = PlanarPose{odometry->x, odometry->y, odometry->theta};
     const TrackingResult tracking = localisation_.track(features, odometry);
     r.timings_ms.track = msSince(t1);
@@ -122,6 +133,9 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
 
     // Guidance, capped by the safety rules' speed limit.
     const GuidanceResult guidance = guide(tracking, frame.image.cols, route_, config_.probability, config_.candidates);
+    if (!std::isfinite(guidance.goal_deg) || !std::isfinite(guidance.wanted_speed)) {
+      throw std::runtime_error("guidance gave a non-finite goal direction or speed (a NaN flow?)");
+    }
     r.probability = guidance.decision.probability;
     r.event = static_cast<int>(guidance.decision.event);
     r.goal_deg = guidance.goal_deg;
@@ -135,7 +149,7 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     r.points_in = grid.points_in;
     r.points_kept = grid.points_kept;
     r.scan_valid_fraction = grid.validFraction();
-    if (scan_arrival_t_) r.scan_age_s = seconds(now - *scan_arrival_t_);
+    if (scan_arrival_t_) r.scan_age_s = scanAge(now);
     in.scan_age_s = r.scan_age_s;
     in.scan_valid_fraction = r.scan_valid_fraction;
     const auto t3 = Stopwatch::now();
@@ -166,8 +180,10 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
           const double omega = side * 0.5 * config_.candidates.max_turn_rate;
           Candidate turn;
           turn.omega = omega;
-          turn.command = accelerationLimited(current_, {0.0, omega}, config_.candidates.max_accel, config_.candidates.max_turn_accel,
-                                             config_.candidates.control_period_s);
+          // v = 0 at once (braking): only the robot's own place is checked, so nothing may carry it forward.
+          turn.command = {0.0, accelerationLimited(current_, {0.0, omega}, config_.candidates.max_accel, config_.candidates.max_turn_accel,
+                                                   config_.candidates.control_period_s)
+                                   .omega};
           turn.points = {{0.0, 0.0}};
           turn.end_direction_deg = side * 90.0;
           choice.best = turn;
@@ -187,6 +203,7 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     in.usable_candidates = choice.usable;
     in.have_candidate = choice.best.has_value();
     if (choice.best) drive = choice.best->command;
+    if (!std::isfinite(drive.v) || !std::isfinite(drive.omega)) throw std::runtime_error("the planner produced a non-finite command");
 
     arrived = arrival_.update(tracking, route_.size());
   } catch (const std::exception& e) {
@@ -220,7 +237,7 @@ CycleRecord RepeatLoop::stepWithoutFrame(drivers::Nanoseconds now) {
   } catch (const std::exception& e) {
     in.fault = std::string(e.what());
   }
-  if (scan_arrival_t_) in.scan_age_s = seconds(now - *scan_arrival_t_);
+  if (scan_arrival_t_) in.scan_age_s = scanAge(now);
   r.scan_age_s = in.scan_age_s;
   SafetyDecision decision = superviseCycle(in, config_.safety);
   if (decision.drive) decision = {false, StopReason::CameraStale, "no camera frame this cycle"};  // never drive blind

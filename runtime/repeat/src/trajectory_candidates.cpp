@@ -82,9 +82,10 @@ CandidateChoice chooseCandidate(const std::vector<Candidate>& candidates, const 
     const double s = candidateScore(goal_direction_deg, c.end_direction_deg);
     if (!best[level] || s > best[level]->first) best[level] = std::pair{s, &c};
   }
-  // The fastest set not faster than `speed`, then slower ones.
+  // The fastest set not faster than `speed`, then slower ones; never a set faster than `speed` (a speed
+  // cap below every set means no candidate).
   std::size_t start = 0;
-  while (start + 1 < speeds.size() && speeds[start] > speed + 1e-9) ++start;
+  while (start < speeds.size() && speeds[start] > speed + 1e-9) ++start;
   for (std::size_t level = start; level < speeds.size(); ++level) {
     if (best[level]) {
       choice.best = *best[level]->second;

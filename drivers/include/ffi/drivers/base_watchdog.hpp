@@ -4,7 +4,10 @@
 // the robot driving on its last command. It watches real (steady) time, because a hung loop is a
 // real-time event. After it fired, the next command drives again; stop() is always passed on at once.
 //
-// Calls into the wrapped base are serialised by a mutex (the watchdog thread calls stop()).
+// The loop's calls into the wrapped base are serialised among themselves; the watchdog thread calls the
+// base's stop() without waiting for them, so a command() that hangs inside the driver cannot hold the
+// watchdog back. The wrapped base's stop() must therefore be safe to call from another thread while a
+// command() is in progress (sensor_interfaces.hpp).
 
 #include <chrono>
 #include <condition_variable>
@@ -37,7 +40,8 @@ class BaseWatchdog final : public Base {
   Base& base_;
   const std::chrono::milliseconds timeout_;
   std::function<void(std::chrono::milliseconds)> on_fire_;
-  mutable std::mutex mutex_;
+  mutable std::mutex mutex_;       // the watchdog's state below
+  std::mutex call_mutex_;          // the loop's calls into the base
   std::condition_variable wake_;
   std::chrono::steady_clock::time_point last_command_;
   bool moving_ = false;  // the last command was not a stop, and the watchdog has not fired since

@@ -53,7 +53,8 @@ class Base {
  public:
   virtual ~Base() = default;
   // Velocity command in the robot frame (m/s forward, rad/s counter-clockwise). Bases stop by themselves
-  // when commands stop arriving (their own watchdog); stop() stops at once.
+  // when commands stop arriving (their own watchdog); stop() stops at once. A real-time base must allow
+  // stop() from another thread (BaseWatchdog's) while a command() is in progress.
   virtual void command(double v, double omega) = 0;
   virtual void stop() { command(0.0, 0.0); }
   // The newest wheel odometry, if any arrived since the last call.

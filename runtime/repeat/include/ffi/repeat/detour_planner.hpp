@@ -18,7 +18,7 @@
 namespace ffi::repeat {
 
 struct DetourConfig {
-  bool enabled = true;
+  bool enabled = false;                 // opt-in: see docs/telemetry.md for where it fails
   double wait_s = 5.0;                  // blocked towards the route this long before a detour starts
   double max_deviation_deg = 70.0;      // allowed deviation from the goal while detouring
   double max_lateral_m = 1.5;           // never further than this from the route, sideways

@@ -79,6 +79,7 @@ class RepeatLoop {
 
  private:
   void pollLidar(drivers::Nanoseconds now);
+  double scanAge(drivers::Nanoseconds now) const;
   void act(CycleRecord& record, const SafetyDecision& decision, Velocity drive);
 
   KeyframeSource& route_;
