@@ -245,7 +245,7 @@ TEST(ClosedLoop, TwoSegmentRouteStitchedAtAJunctionEndsWithin30Centimetres) {
 
 TEST(ClosedLoop, ABoxOnTheTaughtPathIsPassedWithABoundedDetour) {
   ffi::test::TempDir out;
-  std::ofstream(out / "detour.yaml") << "repeat: {detour: {enabled: true}}\n";
+  std::ofstream(out / "detour.yaml") << "repeat: {detour: {enabled: true}, candidates: {min_lookahead_m: 0.8}}\n";
   const auto summary = repeatRun(campusLegMap(), worldFile("campus_path1"), "--scenario box --config " + (out / "detour.yaml").string(), out);
   expectArrived(summary, 0.5);
   EXPECT_GE(summary["min_clearance_m"].get<double>(), 0.1);
@@ -262,7 +262,7 @@ TEST(ClosedLoop, ABoxOnTheTaughtPathIsPassedWithABoundedDetour) {
 
 TEST(ClosedLoop, ABoxWithNoWayRoundStopsTheRobotAndSaysWhy) {
   ffi::test::TempDir out;
-  std::ofstream(out / "short.yaml") << "repeat: {max_duration_s: 100, detour: {enabled: true}}\n";
+  std::ofstream(out / "short.yaml") << "repeat: {max_duration_s: 100, detour: {enabled: true}, candidates: {min_lookahead_m: 0.8}}\n";
   const auto summary = repeatRun(campusLegMap(), worldFile("campus_path1"), "--scenario box_narrow --config " + (out / "short.yaml").string(), out,
                                  /*expected_exit=*/1);
   ASSERT_FALSE(summary.is_null());

@@ -60,6 +60,13 @@ TEST(TrajectoryCandidates, PaperScoreAndObstacleRemoval) {
   choice = chooseCandidate(candidates, empty, 45.0, 0.1);
   EXPECT_GT(choice.best->omega, 0.5);
   EXPECT_NEAR(choice.best->end_direction_deg, 45.0, 5.0);  // its end point lies in the goal direction
+  // With a minimum look-ahead the slow candidates sweep further: a gentler turn meets the same goal.
+  CandidateConfig far;
+  far.min_lookahead_m = 0.8;
+  const auto longer = chooseCandidate(sampleCandidates(far), empty, 45.0, 0.1);
+  ASSERT_TRUE(longer.best);
+  EXPECT_LT(std::abs(longer.best->omega), std::abs(choice.best->omega));
+  EXPECT_NEAR(longer.best->end_direction_deg, 45.0, 5.0);
   EXPECT_DOUBLE_EQ(choice.best->v, 0.1);
   // A wall 0.45 m ahead across the whole front: inflated by 0.4 m it leaves nothing free ahead.
   ffi::mapformat::LaserScan wall;

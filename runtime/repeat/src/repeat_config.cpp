@@ -59,7 +59,7 @@ const FieldTable<CandidateConfig> kCandidates{
     {"turn_samples", &CandidateConfig::turn_samples, "", 1, 201, "turn rates per speed set, from -max to +max"},
     {"horizon_s", &CandidateConfig::horizon_s, "s", 0.1, 20, "how far ahead a candidate's swept points are checked"},
     {"min_lookahead_m", &CandidateConfig::min_lookahead_m, "m", 0, 10,
-     "slower candidates are checked on until they cover this distance (or turned 90 deg): the robot stops as far from an obstacle at any speed"},
+     "slower candidates are checked on until they cover this distance (or turned 90 deg), so the robot stops as far from an obstacle at any speed; 0 (default): off, because 0.8 m made the office's 1.2 m walkway look blocked; open outdoor routes with detours want about 0.8"},
     {"step_s", &CandidateConfig::step_s, "s", 0.01, 1, "sampling of the swept points"},
     {"min_turn_radius_m", &CandidateConfig::min_turn_radius_m, "m", 0, 100, "candidates turning tighter are not generated (0: any)"},
     {"corner_lookahead_m", &CandidateConfig::corner_lookahead_m, "m", 0, 20, "look this far ahead on the taught route (odometry)..."},

@@ -25,7 +25,7 @@ struct CandidateConfig {
   double max_turn_rate = 0.8;    // rad/s
   int turn_samples = 21;         // omega values from -max to +max
   double horizon_s = 2.0;        // how far ahead a candidate is checked (time)...
-  double min_lookahead_m = 0.8;  // ...and at least this far along its path (slow candidates; turns up to 90 deg)
+  double min_lookahead_m = 0.0;  // ...and at least this far along its path (slow candidates; turns up to 90 deg); 0: off
   double step_s = 0.1;           // sampling of the swept points
   double min_turn_radius_m = 0.0;  // candidates turning tighter are not generated (0: any)
   double corner_lookahead_m = 0.8; // the taught route turning by more than corner_turn_deg within this
