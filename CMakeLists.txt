@@ -50,6 +50,7 @@ install(TARGETS ffi_warnings EXPORT ffi_vtrTargets)
 configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/include/ffi/version.hpp @ONLY)
 install(FILES ${CMAKE_BINARY_DIR}/generated/include/ffi/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ffi)
 
+add_subdirectory(drivers/messages)  # header-only, below everything
 add_subdirectory(mapformat)
 add_subdirectory(runtime)
 add_subdirectory(drivers)

@@ -1,4 +1,5 @@
-# mapformat: the SQLite session and map stores. Depends on SQLite and nlohmann-json only.
+# mapformat: the SQLite session and map stores. Depends on SQLite, nlohmann-json and the header-only
+# message types only.
 ffi_library(mapformat SOURCES
   src/errors.cpp
   src/sqlite_database.cpp
@@ -14,5 +15,5 @@ ffi_library(mapformat SOURCES
 # ffi/version.hpp is generated into the build tree.
 target_include_directories(ffi_mapformat PUBLIC $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated/include> PRIVATE src)
 find_package(Threads REQUIRED)
-target_link_libraries(ffi_mapformat PUBLIC Threads::Threads PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json)
+target_link_libraries(ffi_mapformat PUBLIC ffi::messages Threads::Threads PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json)
 

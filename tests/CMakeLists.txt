@@ -39,6 +39,7 @@ ffi_add_gtest(mapformat_tests
           mapformat/bad_input_test.cpp
           mapformat/sigkill_test.cpp
           mapformat/schema_doc_test.cpp
+          mapformat/message_rows_test.cpp
   LIBS ffi::mapformat SQLite::SQLite3)
 
 add_subdirectory(install)
@@ -98,6 +99,7 @@ ffi_add_gtest(repeat_tests
           repeat/repeat_safety_test.cpp
           repeat/cycle_record_test.cpp
           repeat/detour_planner_test.cpp
+          repeat/odometry_travel_test.cpp
   LIBS ffi::repeat ffi::vision)
 
 if(FFI_BUILD_BENCHMARKS)

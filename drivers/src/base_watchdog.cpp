@@ -39,7 +39,7 @@ void BaseWatchdog::stop() {
   base_.stop();
 }
 
-std::optional<mapformat::OdometrySample> BaseWatchdog::odometry() {
+std::optional<msg::Odometry> BaseWatchdog::odometry() {
   std::lock_guard call(call_mutex_);
   return base_.odometry();
 }

@@ -76,7 +76,6 @@ CarmenLog readCarmenLog(const std::filesystem::path& path, const CarmenConfig& c
       CarmenScan scan;
       std::string why;
       if (parseFlaser(in, config, scan, why)) {
-        scan.scan.id = static_cast<std::int64_t>(log.scans.size()) + 1;
         log.scans.push_back(std::move(scan));
       } else {
         skip("FLASER line: " + why);
@@ -84,7 +83,7 @@ CarmenLog readCarmenLog(const std::filesystem::path& path, const CarmenConfig& c
     } else if (tag == "ODOM") {
       double x, y, th, tv, rv, accel, stamp;
       if (in >> x >> y >> th >> tv >> rv >> accel >> stamp && std::isfinite(x) && std::isfinite(y) && std::isfinite(th)) {
-        log.odometry.push_back({static_cast<std::int64_t>(log.odometry.size()) + 1, toNs(stamp), x, y, th, tv, rv});
+        log.odometry.push_back({toNs(stamp), x, y, th, tv, rv});
       } else {
         skip("ODOM line: missing or non-finite fields");
       }
@@ -96,20 +95,20 @@ CarmenLog readCarmenLog(const std::filesystem::path& path, const CarmenConfig& c
 CarmenReplay::CarmenReplay(CarmenLog log) : log_(std::move(log)) {
   if (log_.odometry.empty()) {
     for (const auto& s : log_.scans) {
-      log_.odometry.push_back({s.scan.id, s.scan.stamp_ns, s.odom_pose.x, s.odom_pose.y, s.odom_pose.theta, 0.0, 0.0});
+      log_.odometry.push_back({s.scan.stamp_ns, s.odom_pose.x, s.odom_pose.y, s.odom_pose.theta, 0.0, 0.0});
     }
   }
 }
 
-ReadStatus CarmenReplay::read(mapformat::LaserScan& scan, std::chrono::milliseconds) {
+ReadStatus CarmenReplay::read(msg::LaserScan& scan, std::chrono::milliseconds) {
   if (next_scan_ >= log_.scans.size()) return ReadStatus::EndOfStream;
   scan = log_.scans[next_scan_++].scan;
   time_ = scan.stamp_ns;
   return ReadStatus::Ok;
 }
 
-std::optional<mapformat::OdometrySample> CarmenReplay::odometry() {
-  std::optional<mapformat::OdometrySample> newest;
+std::optional<msg::Odometry> CarmenReplay::odometry() {
+  std::optional<msg::Odometry> newest;
   while (next_odom_ < log_.odometry.size() && log_.odometry[next_odom_].stamp_ns <= time_) newest = log_.odometry[next_odom_++];
   return newest;
 }

@@ -58,7 +58,7 @@ class ImageFolderCamera final : public Camera {
     }
     return ReadStatus::EndOfStream;
   }
-  std::optional<mapformat::CameraIntrinsics> intrinsics() const override { return config_.intrinsics; }
+  std::optional<msg::CameraIntrinsics> intrinsics() const override { return config_.intrinsics; }
   std::string describe() const override { return "image folder " + config_.source + " (" + std::to_string(files_.size()) + " images)"; }
   std::string lastError() const override { return error_; }
 
@@ -88,7 +88,7 @@ class VideoFileCamera final : public Camera {
     frame.image = image;
     return ReadStatus::Ok;
   }
-  std::optional<mapformat::CameraIntrinsics> intrinsics() const override { return config_.intrinsics; }
+  std::optional<msg::CameraIntrinsics> intrinsics() const override { return config_.intrinsics; }
   std::string describe() const override { return "video file " + config_.source; }
 
  private:
@@ -103,10 +103,10 @@ class DeviceCamera final : public ThreadedCamera {
       : ThreadedCamera([capture](cv::Mat& image) { return capture->read(image); }, "V4L2 device " + config.source,
                        std::move(clock)),
         intrinsics_(config.intrinsics) {}
-  std::optional<mapformat::CameraIntrinsics> intrinsics() const override { return intrinsics_; }
+  std::optional<msg::CameraIntrinsics> intrinsics() const override { return intrinsics_; }
 
  private:
-  std::optional<mapformat::CameraIntrinsics> intrinsics_;
+  std::optional<msg::CameraIntrinsics> intrinsics_;
 };
 
 bool isDeviceIndex(const std::string& s) {

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 
+#include "ffi/mapformat/message_rows.hpp"
 #include "ffi/mapformat/session_store.hpp"
 
 namespace ffi::drivers {
@@ -51,7 +52,7 @@ struct SessionReplay::Impl {
       }
       return ReadStatus::EndOfStream;
     }
-    std::optional<mapformat::CameraIntrinsics> intrinsics() const override { return impl.reader.info().camera; }
+    std::optional<msg::CameraIntrinsics> intrinsics() const override { return impl.reader.info().camera; }
     std::string describe() const override { return "replay of " + impl.reader.path().string() + " (camera)"; }
     std::string lastError() const override { return error; }
     Impl& impl;
@@ -60,10 +61,10 @@ struct SessionReplay::Impl {
 
   struct ReplayLidar final : Lidar {
     explicit ReplayLidar(Impl& i) : impl(i) {}
-    ReadStatus read(mapformat::LaserScan& scan, std::chrono::milliseconds timeout) override {
+    ReadStatus read(msg::LaserScan& scan, std::chrono::milliseconds timeout) override {
       if (impl.scan_it == impl.scans.end()) return ReadStatus::EndOfStream;
       if (!impl.waitFor(impl.scan_it->stamp_ns, timeout)) return ReadStatus::Timeout;
-      scan = *impl.scan_it;
+      scan = mapformat::toMessage(*impl.scan_it);
       ++impl.scan_it;
       impl.advance(scan.stamp_ns);
       return ReadStatus::Ok;
@@ -75,10 +76,10 @@ struct SessionReplay::Impl {
   struct ReplayBase final : Base {
     explicit ReplayBase(Impl& i) : impl(i) {}
     void command(double, double) override { ++impl.ignored; }
-    std::optional<mapformat::OdometrySample> odometry() override {
-      std::optional<mapformat::OdometrySample> newest;
+    std::optional<msg::Odometry> odometry() override {
+      std::optional<msg::Odometry> newest;
       while (impl.odom_it != impl.odometry.end() && impl.odom_it->stamp_ns <= impl.replay_time) {
-        newest = *impl.odom_it;
+        newest = mapformat::toMessage(*impl.odom_it);
         ++impl.odom_it;
       }
       return newest;
@@ -118,7 +119,7 @@ Camera& SessionReplay::camera() { return impl_->camera; }
 Lidar& SessionReplay::lidar() { return impl_->lidar; }
 Base& SessionReplay::base() { return impl_->base; }
 Clock& SessionReplay::clock() { return impl_->replay_clock; }
-std::optional<mapformat::CameraIntrinsics> SessionReplay::intrinsics() const { return impl_->reader.info().camera; }
+std::optional<msg::CameraIntrinsics> SessionReplay::intrinsics() const { return impl_->reader.info().camera; }
 Nanoseconds SessionReplay::replayTime() const { return impl_->replay_time; }
 std::int64_t SessionReplay::commandsIgnored() const { return impl_->ignored; }
 

@@ -251,12 +251,10 @@ TEST(ClosedLoop, TwoSegmentRouteStitchedAtAJunctionEndsWithin30Centimetres) {
 // Outdoors, the first leg of campus path 1 (37 m) taught without obstacles; on repeat a 0.7 m box stands
 // on the taught path. The robot waits detour.wait_s, goes round it within the detour corridor and
 // comes back to the route.
-
-// Not in CI: it passed once on the idle machine (11.2 decisions/s: arrived 0.09 m off, 0.17 m clearance)
-// and failed in the CI run of 2026-12-15 (7.1 decisions/s, 3429 frames dropped: tracking jumped to the
-// last keyframe 9 m early and the arrival was confirmed there; the detour went 1.71 m wide). Run it with
-// --gtest_also_run_disabled_tests --gtest_filter='*Box*' (docs/telemetry.md).
-TEST(ClosedLoop, DISABLED_ABoxOnTheTaughtPathIsPassedWithABoundedDetour) {
+// Disabled in CI until 2026-12-15 (a false arrival 9 m early at 7.1 decisions/s): the tracker's motion
+// model counted heading corrections as travel, and a search while the camera looked 60 degrees off the
+// route took keyframes at the noise floor. See docs/telemetry.md.
+TEST(ClosedLoop, ABoxOnTheTaughtPathIsPassedWithABoundedDetour) {
   ffi::test::TempDir out;
   std::ofstream(out / "detour.yaml") << "repeat: {detour: {enabled: true}, candidates: {min_lookahead_m: 0.8}}\n";
   const auto summary = repeatRun(campusLegMap(), worldFile("campus_path1"), "--scenario box --config " + (out / "detour.yaml").string(), out);

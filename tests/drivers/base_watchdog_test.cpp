@@ -25,7 +25,7 @@ struct RecordingBase final : ffi::drivers::Base {
     std::lock_guard lock(mutex);
     stops.push_back(SteadyClock::now());
   }
-  std::optional<ffi::mapformat::OdometrySample> odometry() override { return std::nullopt; }
+  std::optional<ffi::msg::Odometry> odometry() override { return std::nullopt; }
   std::string describe() const override { return "recording base"; }
   std::size_t stopCount() {
     std::lock_guard lock(mutex);

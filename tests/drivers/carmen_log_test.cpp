@@ -54,7 +54,7 @@ TEST(CarmenLog, ParsesEveryScanOfTheIntelLog) {
   EXPECT_FLOAT_EQ(first.ranges[0], 1.07f);
 
   CarmenReplay replay(log);
-  ffi::mapformat::LaserScan scan;
+  ffi::msg::LaserScan scan;
   int n = 0;
   while (replay.read(scan, std::chrono::milliseconds(0)) == ReadStatus::Ok) ++n;
   EXPECT_EQ(n, 13631);

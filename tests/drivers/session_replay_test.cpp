@@ -38,9 +38,9 @@ TEST(SessionReplay, DeliversEverythingInOrderAndIgnoresCommands) {
   SessionReplay replay(recordSession(dir), {0.0});
   EXPECT_TRUE(replay.intrinsics().has_value());
   TimedImage frame;
-  ffi::mapformat::LaserScan scan;
+  ffi::msg::LaserScan scan;
   int frames = 0, scans = 0;
-  std::optional<ffi::mapformat::OdometrySample> odom;
+  std::optional<ffi::msg::Odometry> odom;
   while (replay.camera().read(frame, 10ms) == ReadStatus::Ok) {
     EXPECT_EQ(frame.stamp_ns, 1'000'000'000 + frames * 100'000'000LL);
     ++frames;

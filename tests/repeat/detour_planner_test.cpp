@@ -16,7 +16,7 @@ using namespace ffi::repeat;
 
 namespace {
 
-DetourInputs blocked(double t, PlanarPose pose = {}) {
+DetourInputs blocked(double t, ffi::msg::Pose2D pose = {}) {
   DetourInputs in;
   in.t_s = t;
   in.odometry = pose;
@@ -91,13 +91,13 @@ TEST(DetourPlanner, EndsWhenBackOnTheRouteWithTheWayFree) {
   free_way.confident = true;
   free_way.free_towards_route = true;
   free_way.t_s = 6.0;
-  free_way.odometry = PlanarPose{0.3, 0.05, 0.0};  // not round yet: the way ahead looks free for a moment
+  free_way.odometry = ffi::msg::Pose2D{0.3, 0.05, 0.0};  // not round yet: the way ahead looks free for a moment
   EXPECT_TRUE(planner.update(free_way).active) << "ended before going round";
   free_way.t_s = 9.0;
-  free_way.odometry = PlanarPose{1.5, 0.8, 0.0};  // beside the obstacle
+  free_way.odometry = ffi::msg::Pose2D{1.5, 0.8, 0.0};  // beside the obstacle
   EXPECT_TRUE(planner.update(free_way).active);
   free_way.t_s = 14.0;
-  free_way.odometry = PlanarPose{3.5, 0.1, 0.0};  // past it, back on the line
+  free_way.odometry = ffi::msg::Pose2D{3.5, 0.1, 0.0};  // past it, back on the line
   const auto plan = planner.update(free_way);
   EXPECT_TRUE(plan.ended);
   EXPECT_FALSE(plan.active);

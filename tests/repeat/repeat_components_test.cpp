@@ -69,7 +69,7 @@ TEST(TrajectoryCandidates, PaperScoreAndObstacleRemoval) {
   EXPECT_NEAR(longer.best->end_direction_deg, 45.0, 5.0);
   EXPECT_DOUBLE_EQ(choice.best->v, 0.1);
   // A wall 0.45 m ahead across the whole front: inflated by 0.4 m it leaves nothing free ahead.
-  ffi::mapformat::LaserScan wall;
+  ffi::msg::LaserScan wall;
   wall.angle_min = -M_PI / 2;
   wall.angle_increment = M_PI / 180;
   wall.range_min = 0.05;
@@ -90,7 +90,7 @@ TEST(TrajectoryCandidates, DetoursFurtherThanTheDeviationLimitAreNotTaken) {
   const auto candidates = sampleCandidates({}, {0.4, 0.0});  // cruising at 0.4 m/s
   // A person 1.2 m straight ahead: the straight and gently turning candidates are blocked, the sharp
   // left and right turns stay free.
-  ffi::mapformat::LaserScan person;
+  ffi::msg::LaserScan person;
   person.angle_min = -M_PI;
   person.angle_increment = M_PI / 180;
   person.range_min = 0.05;
@@ -119,7 +119,7 @@ TEST(TrajectoryCandidates, DetoursFurtherThanTheDeviationLimitAreNotTaken) {
 }
 
 TEST(ObstacleGrid, FiltersNaNSelfHitsAndIsolatedReturns) {
-  ffi::mapformat::LaserScan scan;
+  ffi::msg::LaserScan scan;
   scan.angle_min = 0.0;
   scan.angle_increment = 2 * M_PI / 360;
   scan.range_min = 0.05;
@@ -179,7 +179,7 @@ TEST(KeyframeTracker, FollowsASyntheticRouteAndRelocalisesInAWindow) {
   ffi::vision::FlowEstimatorConfig estimator;
   KeyframeTracker tracker(route, estimator);
   for (int step = 0; step <= 22; ++step) {  // half a keyframe per step, odometry agrees
-    const auto r = tracker.update(orb.detectAndCompute(ffi::test::window(scene, 15 * step)), step ? 0.1 : 0.0);
+    const auto r = tracker.update(orb.detectAndCompute(ffi::test::window(scene, 15 * step)), BodyMotion{step ? 0.1 : 0.0, 0.0, 0.0});
     EXPECT_EQ(r.state, TrackingState::Tracking) << step;
     EXPECT_NEAR(static_cast<double>(r.tracked), step / 2.0, 0.6) << step;
     ASSERT_EQ(r.flows.size(), r.tracked + 1 < route.size() ? 2u : r.flows.size());
@@ -197,14 +197,14 @@ TEST(KeyframeTracker, FollowsASyntheticRouteAndRelocalisesInAWindow) {
   const auto two_map = ffi::mapformat::MapStore::open(dir / "two.ffimap");
   RouteKeyframes two_route(two_map, "");
   KeyframeTracker jumpy(two_route, estimator, {}, 7.0);
-  EXPECT_EQ(jumpy.update(orb.detectAndCompute(two[7]), 0.0).tracked, 7u);
-  const auto r = jumpy.update(orb.detectAndCompute(two[4]), 0.0);
+  EXPECT_EQ(jumpy.update(orb.detectAndCompute(two[7]), {}).tracked, 7u);
+  const auto r = jumpy.update(orb.detectAndCompute(two[4]), {});
   EXPECT_TRUE(r.relocalised);
   EXPECT_EQ(r.tracked, 4u);
   // Images that match nothing: searching, then lost.
   TrackingResult last;
   const cv::Mat other = ffi::test::texturedScene({640, 480}, 999);
-  for (int i = 0; i < 12; ++i) last = jumpy.update(orb.detectAndCompute(other), 0.0);
+  for (int i = 0; i < 12; ++i) last = jumpy.update(orb.detectAndCompute(other), {});
   EXPECT_EQ(last.state, TrackingState::Lost);
 }
 

@@ -66,8 +66,8 @@ struct FakeCamera final : ffi::drivers::Camera {
 };
 
 struct FakeLidar final : ffi::drivers::Lidar {
-  std::deque<ffi::mapformat::LaserScan> scans;
-  ReadStatus read(ffi::mapformat::LaserScan& scan, std::chrono::milliseconds) override {
+  std::deque<ffi::msg::LaserScan> scans;
+  ReadStatus read(ffi::msg::LaserScan& scan, std::chrono::milliseconds) override {
     if (scans.empty()) return ReadStatus::Timeout;
     scan = scans.front();
     scans.pop_front();
@@ -88,7 +88,7 @@ struct FakeBase final : ffi::drivers::Base {
     ++stops;
     last = {};
   }
-  std::optional<ffi::mapformat::OdometrySample> odometry() override { return std::nullopt; }
+  std::optional<ffi::msg::Odometry> odometry() override { return std::nullopt; }
   std::string describe() const override { return "fake base"; }
 };
 
@@ -100,8 +100,8 @@ struct FakeClock final : ffi::drivers::Clock {
 
 using ffi::test::makeScan;
 using ffi::test::openScan;
-ffi::mapformat::LaserScan nanScan() { return makeScan([](double) { return std::nan(""); }); }
-ffi::mapformat::LaserScan wallAhead(double distance) {
+ffi::msg::LaserScan nanScan() { return makeScan([](double) { return std::nan(""); }); }
+ffi::msg::LaserScan wallAhead(double distance) {
   return makeScan([=](double a) { return std::abs(a) < 1.3 ? distance / std::cos(a) : std::numeric_limits<double>::infinity(); });
 }
 
@@ -353,8 +353,8 @@ TEST(KeyframeTrackerRelocalisation, SteersByTheKeyframesFoundNotByThoseThatFaile
   for (int i = 0; i < 6; ++i) images.push_back(ffi::test::window(place_b, 30 * i));
   MemoryKeyframes route(images, orb);
   KeyframeTracker tracker(route, {}, {}, 7.0);
-  tracker.update(orb.detectAndCompute(images[7]), 0.0);
-  const auto r = tracker.update(orb.detectAndCompute(images[4]), 0.0);  // the view jumps back to place A
+  tracker.update(orb.detectAndCompute(images[7]), {});
+  const auto r = tracker.update(orb.detectAndCompute(images[4]), {});  // the view jumps back to place A
   ASSERT_TRUE(r.relocalised);
   ASSERT_EQ(r.tracked, 4u);
   ASSERT_EQ(r.flows.size(), 2u);
@@ -364,6 +364,87 @@ TEST(KeyframeTrackerRelocalisation, SteersByTheKeyframesFoundNotByThoseThatFaile
   ASSERT_TRUE(r.flows[1].has_value());
   EXPECT_LT(std::abs(*r.flows[0]), 3.0);
   EXPECT_NEAR(*r.flows[1], -30.0, 5.0);
+}
+
+// ----------------------------------------------------- steering on the spot is no travel along the route
+// Found in CI: outdoors, where the route curves and keyframes are 0.1 to 0.3 m apart, the tracker ran
+// 22 keyframes (6 m) ahead of the robot and arrival was declared early; the motion model counted every
+// radian of heading correction as 0.5 m of travel, whichever way the robot turned.
+TEST(KeyframeTrackerPrediction, SteeringBackAndForthOnTheSpotDoesNotMoveThePosition) {
+  ffi::vision::OrbExtractor orb;
+  const cv::Mat scene = ffi::test::texturedScene({640 + 12 * 30 + 40, 500}, 21);
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < 12; ++i) images.push_back(ffi::test::window(scene, 30 * i));
+  MemoryKeyframes route(images, orb);  // straight, 0.2 m apart
+  KeyframeTracker tracker(route, {}, {}, 3.0);
+  // A black view matches nothing, so only the prediction moves the position: 0.15 rad left, then right.
+  const auto unrelated = orb.detectAndCompute(cv::Mat::zeros(480, 640, CV_8UC1));
+  TrackingResult r;
+  for (int i = 0; i < 8; ++i) r = tracker.update(unrelated, BodyMotion{0.0, 0.0, i % 2 ? -0.15 : 0.15});
+  EXPECT_NE(r.state, TrackingState::Tracking);
+  EXPECT_NEAR(r.position, 3.0, 0.05);
+  // Driving forward 0.1 m per frame does move it: half a keyframe each.
+  for (int i = 0; i < 4; ++i) r = tracker.update(unrelated, BodyMotion{0.1, 0.0, 0.0});
+  EXPECT_NEAR(r.position, 5.0, 0.05);
+}
+
+// Found in the box detour run: after a relocalisation behind the robot, K_l kept beating K_l+1 (neither
+// near) and the tracked keyframe stayed 5 m behind for 40 s. When odometry has moved on by
+// stall_probe_keyframes with no advance, the keyframes ahead are matched once.
+TEST(KeyframeTrackerPrediction, AStalledTrackerLooksAheadWhenOdometryHasMovedOn) {
+  ffi::vision::OrbExtractor orb;
+  const cv::Mat scene = ffi::test::texturedScene({640 + 12 * 30 + 40, 500}, 21);
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < 12; ++i) images.push_back(ffi::test::window(scene, 30 * i));
+  images[5] = ffi::test::texturedScene({640, 480}, 77);  // K5 matches nothing: K4 keeps winning
+  MemoryKeyframes route(images, orb);
+  const auto view = orb.detectAndCompute(images[8]);
+  const auto drive = [&](double probe_keyframes) {
+    TrackingConfig c;
+    c.stall_probe_keyframes = probe_keyframes;
+    KeyframeTracker tracker(route, {}, c, 4.0);
+    std::vector<TrackingResult> out;
+    for (int i = 0; i < 6; ++i) out.push_back(tracker.update(view, BodyMotion{0.1, 0.0, 0.0}));  // half a keyframe each
+    return out;
+  };
+  const auto probing = drive(2.0);
+  EXPECT_EQ(probing[2].tracked, 4u);  // 1.5 keyframes of odometry: not yet
+  EXPECT_EQ(probing[3].tracked, 8u);  // 2.0: the look-ahead finds K8
+  EXPECT_TRUE(probing[3].relocalised);
+  EXPECT_EQ(probing.back().tracked, 8u);
+  EXPECT_EQ(probing.back().state, TrackingState::Tracking);
+  const auto never = drive(1000.0);  // what the tracker did before
+  EXPECT_EQ(never.back().tracked, 4u);
+}
+
+// Found in the box detour run: with the camera turned 60 degrees off the route, every keyframe matched
+// with 20 to 30 inliers and the widening search took whichever came out best, 17 keyframes (6 m) away.
+// A place found by search must stand out from the others matched.
+TEST(KeyframeTrackerPrediction, ARelocalisationNeedsAPlaceThatStandsOut) {
+  ffi::vision::OrbExtractor orb;
+  const cv::Mat same = ffi::test::texturedScene({640, 480}, 5);
+  std::vector<cv::Mat> images(12, same);  // a route whose keyframes all look alike ...
+  images[6] = ffi::test::texturedScene({640, 480}, 61);  // ... except K6 and K7, where the tracker is
+  images[7] = ffi::test::texturedScene({640, 480}, 62);
+  MemoryKeyframes route(images, orb);
+  KeyframeTracker alike(route, {}, {}, 6.0);
+  const TrackingResult r = alike.update(orb.detectAndCompute(same), {});
+  EXPECT_FALSE(r.relocalised);
+  EXPECT_EQ(r.state, TrackingState::Searching);
+  EXPECT_EQ(r.tracked, 6u);
+  // One keyframe that stands out is found.
+  std::vector<cv::Mat> distinct(12, ffi::test::texturedScene({640, 480}, 5));
+  for (int i = 0; i < 12; ++i) distinct[static_cast<std::size_t>(i)] = ffi::test::texturedScene({640, 480}, 100 + i);
+  MemoryKeyframes distinct_route(distinct, orb);
+  KeyframeTracker finds(distinct_route, {}, {}, 6.0);
+  const TrackingResult f = finds.update(orb.detectAndCompute(distinct[3]), {});
+  EXPECT_TRUE(f.relocalised);
+  EXPECT_EQ(f.tracked, 3u);
+  // With no margin asked for, the look-alikes are taken (what the tracker did before).
+  TrackingConfig any;
+  any.relocalise_margin = 1.0;
+  KeyframeTracker takes(route, {}, any, 6.0);
+  EXPECT_TRUE(takes.update(orb.detectAndCompute(same), {}).relocalised);
 }
 
 // -------------------------------------------------------------------------- RepeatLoop::step on fakes

@@ -126,7 +126,7 @@ TEST(SimDeterminism, SameSeedSameImagesAndScans) {
     Simulation sim(world, config);
     ScriptedOperator op(world.teach_path);
     ffi::drivers::TimedImage frame;
-    ffi::mapformat::LaserScan scan;
+    ffi::msg::LaserScan scan;
     std::vector<cv::Mat> frames;
     std::vector<float> ranges;
     for (int i = 0; i < 10; ++i) {

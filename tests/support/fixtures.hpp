@@ -14,7 +14,7 @@ inline mapformat::SessionInfo sampleSessionInfo() {
   mapformat::SessionInfo info;
   info.robot = "test-robot";
   info.driver = "test";
-  info.camera = mapformat::CameraIntrinsics{640, 480, 500.0, 500.0, 320.0, 240.0, {0.01, -0.02, 0.0, 0.0}};
+  info.camera = msg::CameraIntrinsics{640, 480, 500.0, 500.0, 320.0, 240.0, {0.01, -0.02, 0.0, 0.0}};
   info.config_yaml = "teach:\n  rate_hz: 15\n";
   return info;
 }
@@ -50,7 +50,7 @@ inline mapformat::FeatureSet sampleFeatures(int count, unsigned seed, int dim = 
 inline mapformat::MapInfo sampleMapInfo() {
   mapformat::MapInfo info;
   info.features = {"xfeat", "004805831a50b73bd6c2605913508d65b938a690160e1ff7f3a2f7ede8e4428c", 640, 480, 1000};
-  info.camera = mapformat::CameraIntrinsics{640, 480, 500.0, 500.0, 320.0, 240.0, {}};
+  info.camera = msg::CameraIntrinsics{640, 480, 500.0, 500.0, 320.0, 240.0, {}};
   info.build_parameters_yaml = "keyframes:\n  min_displacement_px: 20\n";
   info.source_sessions = {"abc123"};
   return info;

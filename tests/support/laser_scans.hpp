@@ -4,14 +4,14 @@
 #include <cmath>
 #include <limits>
 
-#include "ffi/mapformat/session_records.hpp"
+#include "ffi/messages/laser_scan.hpp"
 
 namespace ffi::test {
 
 // `range(angle)` per beam (radians, robot frame); +inf is "nothing within range" (REP-117).
 template <class F>
-mapformat::LaserScan makeScan(F range) {
-  mapformat::LaserScan s;
+msg::LaserScan makeScan(F range) {
+  msg::LaserScan s;
   s.angle_min = -M_PI;
   s.angle_increment = M_PI / 180.0;
   s.range_min = 0.05;
@@ -20,6 +20,6 @@ mapformat::LaserScan makeScan(F range) {
   return s;
 }
 
-inline mapformat::LaserScan openScan() { return makeScan([](double) { return std::numeric_limits<double>::infinity(); }); }
+inline msg::LaserScan openScan() { return makeScan([](double) { return std::numeric_limits<double>::infinity(); }); }
 
 }  // namespace ffi::test

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <string>
 
+#include "ffi/mapformat/message_rows.hpp"
 #include "ffi/mapformat/session_store.hpp"
 #include "ffi/sim/scripted_operator.hpp"
 #include "ffi/sim/simulation.hpp"
@@ -38,7 +39,7 @@ inline int recordSimSession(const SimSessionRequest& request, const std::filesys
   info.camera = simulation.camera().intrinsics();
   mapformat::SessionWriter writer(output, info);
   drivers::TimedImage frame;
-  mapformat::LaserScan scan;
+  msg::LaserScan scan;
   int frames = 0;
   for (int i = 0; i < 100000; ++i) {
     const auto cmd = op.next(simulation.truePose());
@@ -50,9 +51,9 @@ inline int recordSimSession(const SimSessionRequest& request, const std::filesys
     cv::imencode(".png", frame.image, png);
     writer.addFrame({0, frame.stamp_ns, frame.image.cols, frame.image.rows, "png", png});
     ++frames;
-    if (auto odom = simulation.base().odometry()) writer.addOdometry(*odom);
+    if (auto odom = simulation.base().odometry()) writer.addOdometry(mapformat::toRow(*odom));
     writer.addGroundTruth(simulation.groundTruth());
-    while (simulation.lidar().read(scan, std::chrono::milliseconds(0)) == drivers::ReadStatus::Ok) writer.addScan(scan);
+    while (simulation.lidar().read(scan, std::chrono::milliseconds(0)) == drivers::ReadStatus::Ok) writer.addScan(mapformat::toRow(scan));
   }
   return frames;
 }

@@ -47,8 +47,8 @@ void BaseSimulator::integrate(double dt, Pose& next) {
   odom_.theta = std::remainder(odom_.theta + odom_w * dt, 2.0 * M_PI);
 }
 
-mapformat::OdometrySample BaseSimulator::odometry() const {
-  return {0, static_cast<mapformat::Nanoseconds>(std::llround(t_ * 1e9)), odom_.x, odom_.y, odom_.theta, v_, omega_};
+msg::Odometry BaseSimulator::odometry() const {
+  return {static_cast<msg::Nanoseconds>(std::llround(t_ * 1e9)), odom_.x, odom_.y, odom_.theta, v_, omega_};
 }
 
 }  // namespace ffi::sim

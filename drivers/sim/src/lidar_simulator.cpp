@@ -5,8 +5,8 @@
 
 namespace ffi::sim {
 
-mapformat::LaserScan LidarSimulator::scan(const Scene& scene, const LidarPose& pose, std::mt19937& rng) const {
-  mapformat::LaserScan out;
+msg::LaserScan LidarSimulator::scan(const Scene& scene, const LidarPose& pose, std::mt19937& rng) const {
+  msg::LaserScan out;
   const bool full_circle = spec_.fov >= 2.0 * M_PI - 1e-9;
   out.angle_min = -spec_.fov / 2.0;
   out.angle_increment = spec_.beams > 1 ? spec_.fov / (full_circle ? spec_.beams : spec_.beams - 1) : 0.0;

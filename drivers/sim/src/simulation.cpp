@@ -10,7 +10,7 @@ namespace ffi::sim {
 using drivers::ReadStatus;
 
 namespace {
-mapformat::Nanoseconds toNs(double s) { return static_cast<mapformat::Nanoseconds>(std::llround(s * 1e9)); }
+msg::Nanoseconds toNs(double s) { return static_cast<msg::Nanoseconds>(std::llround(s * 1e9)); }
 }  // namespace
 
 struct Simulation::Impl {
@@ -95,7 +95,6 @@ struct Simulation::Impl {
         if (!config.lidar_stops_at_s || base_sim.time() < *config.lidar_stops_at_s) {
           pending_scan = scanAt(base_sim.truePose());
           pending_scan->stamp_ns = toNs(base_sim.time());
-          pending_scan->id = ++scan_count;
         }
         next_scan_t += lidar_period;
       }
@@ -125,7 +124,7 @@ struct Simulation::Impl {
     return renderer.render(scene, cameraPose(p), e);
   }
 
-  mapformat::LaserScan scanAt(const Pose& p) const {
+  msg::LaserScan scanAt(const Pose& p) const {
     const LidarSpec& l = world.lidar;
     const LidarPose pose{p.x + std::cos(p.theta) * l.mount_x - std::sin(p.theta) * l.mount_y,
                          p.y + std::sin(p.theta) * l.mount_x + std::cos(p.theta) * l.mount_y, l.mount_z, p.theta};
@@ -151,9 +150,9 @@ struct Simulation::Impl {
       impl.mark();
       return ReadStatus::Ok;
     }
-    std::optional<mapformat::CameraIntrinsics> intrinsics() const override {
+    std::optional<msg::CameraIntrinsics> intrinsics() const override {
       const CameraSpec& c = impl.world.camera;
-      return mapformat::CameraIntrinsics{c.width, c.height, c.fx, c.fy, c.cx, c.cy, {}};
+      return msg::CameraIntrinsics{c.width, c.height, c.fx, c.fy, c.cx, c.cy, {}};
     }
     std::string describe() const override { return "simulated camera in world '" + impl.world.name + "'"; }
     std::int64_t framesDropped() const override { return impl.frames_dropped; }
@@ -162,7 +161,7 @@ struct Simulation::Impl {
 
   struct SimLidar final : drivers::Lidar {
     explicit SimLidar(Impl& i) : impl(i) {}
-    ReadStatus read(mapformat::LaserScan& scan, std::chrono::milliseconds timeout) override {
+    ReadStatus read(msg::LaserScan& scan, std::chrono::milliseconds timeout) override {
       impl.charge();
       if (!impl.pending_scan) {
         const double limit = impl.base_sim.time() + timeout.count() / 1000.0;
@@ -190,7 +189,7 @@ struct Simulation::Impl {
       impl.base_sim.command(impl.base_sim.time(), v, omega);
       impl.mark();
     }
-    std::optional<mapformat::OdometrySample> odometry() override {
+    std::optional<msg::Odometry> odometry() override {
       impl.charge();
       auto sample = impl.base_sim.odometry();
       impl.mark();
@@ -202,13 +201,13 @@ struct Simulation::Impl {
 
   struct SimClock final : drivers::Clock {
     explicit SimClock(Impl& i) : impl(i) {}
-    mapformat::Nanoseconds now() const override {
+    msg::Nanoseconds now() const override {
       impl.charge();
       const auto t = toNs(impl.base_sim.time());
       impl.mark();
       return t;
     }
-    void sleepUntil(mapformat::Nanoseconds t) override {
+    void sleepUntil(msg::Nanoseconds t) override {
       impl.charge();
       impl.advanceTo(static_cast<double>(t) / 1e9);
       impl.mark();
@@ -225,14 +224,13 @@ struct Simulation::Impl {
   BaseSimulator base_sim;
   mutable std::mt19937 rng;
   std::vector<AgentMotion> agents;
-  std::optional<mapformat::LaserScan> pending_scan;
+  std::optional<msg::LaserScan> pending_scan;
   double next_scan_t = 0.0;
   std::optional<Capture> pending_frame;
   double next_frame_t = 0.0;
   unsigned frame_count = 0;
   std::int64_t frames_dropped = 0;
   std::optional<std::chrono::steady_clock::time_point> wall_mark;
-  std::int64_t scan_count = 0;
   SimCamera camera;
   SimLidar lidar;
   SimBase base;
@@ -260,7 +258,7 @@ double Simulation::clearance() const { return impl_->clearanceAt(truePose()); }
 const World& Simulation::world() const { return impl_->world; }
 const Scene& Simulation::scene() const { return impl_->scene; }
 cv::Mat Simulation::renderAt(const Pose& p, bool effects) const { return impl_->renderAt(p, effects, 0.0, 0); }
-mapformat::LaserScan Simulation::scanAt(const Pose& p) const { return impl_->scanAt(p); }
+msg::LaserScan Simulation::scanAt(const Pose& p) const { return impl_->scanAt(p); }
 std::vector<AgentState> Simulation::agentStates() const { return impl_->agentStates(); }
 
 Pose Simulation::defaultStart(const World& world) {

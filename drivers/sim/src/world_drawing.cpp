@@ -69,7 +69,7 @@ void drawPath(TopDownView& view, const std::vector<Vec2>& path, const cv::Scalar
   }
 }
 
-cv::Mat drawScan(const mapformat::LaserScan& scan, int size) {
+cv::Mat drawScan(const msg::LaserScan& scan, int size) {
   cv::Mat img(size, size, CV_8UC3, cv::Scalar(255, 255, 255));
   const double scale = (size / 2.0 - 10) / std::max(scan.range_max, 1.0);
   const cv::Point c(size / 2, size / 2);

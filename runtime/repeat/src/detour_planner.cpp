@@ -20,7 +20,7 @@ DetourPlan DetourPlanner::update(const DetourInputs& in) {
     plan.started = true;
   }
   if (in.odometry) {
-    const PlanarPose& o = *route_origin_;
+    const msg::Pose2D& o = *route_origin_;
     const double dx = in.odometry->x - o.x, dy = in.odometry->y - o.y;
     plan.lateral_m = -std::sin(o.theta) * dx + std::cos(o.theta) * dy;
     plan.heading_offset_rad = std::remainder(in.odometry->theta - o.theta, 2.0 * M_PI);

@@ -3,7 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
-#include "ffi/repeat/odometry_travel.hpp"
+#include "ffi/messages/angles.hpp"
 
 namespace ffi::repeat {
 
@@ -15,7 +15,7 @@ double upcomingTurnDeg(const KeyframeSource& route, std::size_t from, double loo
     const TaughtPose a = route.taughtPose(i), b = route.taughtPose(i + 1);
     if (b.segment_id != start.segment_id) break;
     travelled += std::hypot(b.x - a.x, b.y - a.y);
-    largest = std::max(largest, std::abs(wrapAngle(b.theta - start.theta)) * 180.0 / M_PI);
+    largest = std::max(largest, std::abs(msg::wrapAngle(b.theta - start.theta)) * 180.0 / M_PI);
   }
   return largest;
 }

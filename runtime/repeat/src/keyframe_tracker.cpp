@@ -18,19 +18,21 @@ const char* toString(TrackingState state) {
 
 KeyframeTracker::KeyframeTracker(KeyframeSource& route, vision::FlowEstimatorConfig estimator, TrackingConfig config,
                                  double start_position)
-    : route_(route), estimator_(estimator), config_(config), s_(start_position) {}
+    : route_(route), estimator_(estimator), config_(config), s_(start_position),
+      furthest_(static_cast<std::size_t>(std::max(0.0, std::floor(start_position)))) {}
 
 vision::PairFlow KeyframeTracker::matchKeyframe(const vision::ImageFeatures& live, std::size_t index) {
   return estimator_.estimate(live, route_.features(index));  // f(I_t | K_index)
 }
 
-TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, double travelled_m) {
+TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const BodyMotion& move) {
   const double last = static_cast<double>(route_.size() - 1);
-  // Predict: odometry travel in keyframes.
+  // Predict: the odometry move projected on the taught edge, in keyframes (odometry_travel.hpp).
   const auto here = static_cast<std::size_t>(std::clamp(std::floor(s_), 0.0, last));
-  const double ds = travelled_m / keyframeSpacing(route_, here);
-  s_ = std::min(s_ + ds, last);
+  const double ds = routeProgress(route_, here, move);
+  s_ = std::clamp(s_ + ds, 0.0, last);
   p_ += config_.process_noise * std::abs(ds) + 0.01;
+  since_advance_ += std::max(0.0, ds);
 
   TrackingResult r;
   const auto l = static_cast<std::size_t>(std::clamp(std::floor(s_), 0.0, last));
@@ -38,7 +40,7 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, double
   std::vector<std::pair<std::size_t, vision::PairFlow>> matches;
   matches.emplace_back(l, matchKeyframe(live, l));
   if (next != l) matches.emplace_back(next, matchKeyframe(live, next));
-  for (const auto& [index, m] : matches) {
+  for (const auto& [index, m] : matches) {  // the flow window: K_l, K_l+1
     r.flows.push_back(m.flow.valid ? std::optional<double>(m.value) : std::nullopt);
   }
 
@@ -51,8 +53,41 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, double
   };
   std::size_t best = bestOf(matches);
   const auto good = [&](const vision::PairFlow& m) { return m.flow.valid && m.flow.inliers >= config_.min_inliers; };
+  // A place found by search must stand out: relocalise_margin x the median inliers of the other keyframes
+  // matched (its neighbours excepted, they look alike). At the noise floor (outdoors 20 to 30 inliers
+  // with any keyframe) every keyframe looks the same and none is taken.
+  const auto distinct = [&](std::size_t i) {
+    std::vector<int> others;
+    for (const auto& [index, m] : matches) {
+      const auto gap = index > matches[i].first ? index - matches[i].first : matches[i].first - index;
+      if (gap >= 2) others.push_back(m.flow.inliers);
+    }
+    if (others.size() < 2) return true;
+    std::nth_element(others.begin(), others.begin() + static_cast<std::ptrdiff_t>(others.size() / 2), others.end());
+    return matches[i].second.flow.inliers >= config_.relocalise_margin * others[others.size() / 2];
+  };
+  bool found = good(matches[best].second);
 
-  if (!good(matches[best].second)) {
+  // Relocalise at matches[i]: the position jumps there and steering uses the keyframes found, not those
+  // that failed (the flow window restarts at the match).
+  const auto relocaliseAt = [&](std::size_t i) {
+    r.relocalised = true;
+    const std::size_t at = matches[i].first, after = std::min<std::size_t>(at + 1, route_.size() - 1);
+    s_ = static_cast<double>(at);
+    p_ = 1.0;
+    const auto flowOf = [&](std::size_t k) -> std::optional<double> {
+      for (const auto& [index, m] : matches) {
+        if (index == k) return m.flow.valid ? std::optional<double>(m.value) : std::nullopt;
+      }
+      matches.emplace_back(k, matchKeyframe(live, k));
+      const auto& m = matches.back().second;
+      return m.flow.valid ? std::optional<double>(m.value) : std::nullopt;
+    };
+    r.flows = {flowOf(at)};
+    if (after != at) r.flows.push_back(flowOf(after));
+  };
+
+  if (!found) {
     // Local loop detection in a window around l, widening while lost.
     const int widen = failures_ >= config_.lost_after_frames ? std::min(3, 1 + failures_ / config_.lost_after_frames) : 1;
     const int w = config_.search_window * widen;
@@ -63,22 +98,20 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, double
       matches.emplace_back(k, matchKeyframe(live, k));
     }
     best = bestOf(matches);
-    if (good(matches[best].second)) {
-      r.relocalised = true;
-      s_ = static_cast<double>(matches[best].first);
-      p_ = 1.0;
-      // Steer by the keyframes found, not by those that failed: the flow window restarts at the match.
-      const std::size_t found = matches[best].first, after = std::min<std::size_t>(found + 1, route_.size() - 1);
-      const auto flowOf = [&](std::size_t k) -> std::optional<double> {
-        for (const auto& [index, m] : matches) {
-          if (index == k) return m.flow.valid ? std::optional<double>(m.value) : std::nullopt;
-        }
-        matches.emplace_back(k, matchKeyframe(live, k));
-        const auto& m = matches.back().second;
-        return m.flow.valid ? std::optional<double>(m.value) : std::nullopt;
-      };
-      r.flows = {flowOf(found)};
-      if (after != found) r.flows.push_back(flowOf(after));
+    found = good(matches[best].second) && distinct(best);
+    if (found) relocaliseAt(best);
+  } else if (since_advance_ >= config_.stall_probe_keyframes && next + 1 < route_.size()) {
+    // Stalled: odometry has moved on by stall_probe_keyframes while the tracked keyframe did not advance
+    // (K_l keeps winning a comparison in which neither keyframe is near). Look ahead once; move on only to
+    // a keyframe that matches better than K_l and K_l+1.
+    since_advance_ = 0.0;
+    const std::size_t before = matches.size();
+    const auto hi = std::min(route_.size() - 1, next + static_cast<std::size_t>(config_.search_window));
+    for (std::size_t k = next + 1; k <= hi; ++k) matches.emplace_back(k, matchKeyframe(live, k));
+    const std::size_t ahead = bestOf(matches);
+    if (ahead >= before && good(matches[ahead].second) && distinct(ahead)) {
+      best = ahead;
+      relocaliseAt(best);
     }
   }
 
@@ -88,7 +121,7 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, double
     r.match_ms += m.match_ms;
     r.verify_ms += m.verify_ms;
   }
-  if (good(matches[best].second)) {
+  if (found) {
     failures_ = 0;
     const auto z = static_cast<double>(matches[best].first);
     const double R = config_.measurement_noise * 100.0 / std::max(1, matches[best].second.flow.inliers);
@@ -98,6 +131,10 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, double
     r.state = TrackingState::Tracking;
     r.tracked = matches[best].first;
     r.tracked_flow = matches[best].second;
+    if (r.relocalised || r.tracked > furthest_) {
+      furthest_ = r.tracked;
+      since_advance_ = 0.0;
+    }
   } else {
     ++failures_;
     r.state = failures_ >= config_.lost_after_frames ? TrackingState::Lost : TrackingState::Searching;

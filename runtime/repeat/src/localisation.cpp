@@ -10,15 +10,15 @@ Localisation::Localisation(KeyframeSource& route, vision::FeatureExtractor& extr
 
 vision::ImageFeatures Localisation::extract(const cv::Mat& image) { return extractor_.detectAndCompute(image); }
 
-TrackingResult Localisation::track(const vision::ImageFeatures& live, const std::optional<mapformat::OdometrySample>& odometry) {
-  double travelled = 0.0;
+TrackingResult Localisation::track(const vision::ImageFeatures& live, const std::optional<msg::Odometry>& odometry) {
+  BodyMotion move;
   if (odometry) {
     if (last_odometry_) {
-      travelled = travelMetres(odometry->x - last_odometry_->x, odometry->y - last_odometry_->y, odometry->theta - last_odometry_->theta);
+      move = bodyMotion(last_odometry_->x, last_odometry_->y, last_odometry_->theta, odometry->x, odometry->y, odometry->theta);
     }
     last_odometry_ = odometry;
   }
-  return tracker_.update(live, travelled);
+  return tracker_.update(live, move);
 }
 
 }  // namespace ffi::repeat

@@ -22,7 +22,7 @@ bool ObstacleGrid::blocked(double x, double y) const {
   return inflated.at<uchar>(c) != 0;
 }
 
-ObstacleGrid buildObstacleGrid(const mapformat::LaserScan& scan, const ObstacleGridConfig& config) {
+ObstacleGrid buildObstacleGrid(const msg::LaserScan& scan, const ObstacleGridConfig& config) {
   ObstacleGrid grid;
   grid.cell_m = config.cell_m;
   const int cells = static_cast<int>(std::lround(config.size_m / config.cell_m)) | 1;

@@ -1,19 +1,30 @@
 #include "ffi/repeat/odometry_travel.hpp"
 
-#include <algorithm>
 #include <cmath>
+
+#include "ffi/messages/angles.hpp"
 
 namespace ffi::repeat {
 
-double wrapAngle(double radians) { return std::remainder(radians, 2.0 * M_PI); }
+BodyMotion bodyMotion(double ax, double ay, double atheta, double bx, double by, double btheta) {
+  const double dx = bx - ax, dy = by - ay, c = std::cos(atheta), s = std::sin(atheta);
+  return {c * dx + s * dy, -s * dx + c * dy, msg::wrapAngle(btheta - atheta)};
+}
 
-double travelMetres(double dx, double dy, double dtheta) { return std::hypot(dx, dy) + kTurnMetresPerRadian * std::abs(wrapAngle(dtheta)); }
-
-double keyframeSpacing(const KeyframeSource& route, std::size_t i) {
-  if (i + 1 >= route.size()) return kJunctionSpacingM;
-  const TaughtPose a = route.taughtPose(i), b = route.taughtPose(i + 1);
-  const double d = a.segment_id == b.segment_id ? travelMetres(b.x - a.x, b.y - a.y, b.theta - a.theta) : kJunctionSpacingM;
-  return std::max(d, kMinSpacingM);
+double routeProgress(const KeyframeSource& route, std::size_t i, const BodyMotion& move) {
+  BodyMotion edge{kJunctionSpacingM, 0.0, 0.0};
+  if (i + 1 < route.size()) {
+    const TaughtPose a = route.taughtPose(i), b = route.taughtPose(i + 1);
+    if (a.segment_id == b.segment_id) edge = bodyMotion(a.x, a.y, a.theta, b.x, b.y, b.theta);
+  }
+  const double k = kTurnMetresPerRadian;
+  double ee = edge.forward_m * edge.forward_m + edge.left_m * edge.left_m + k * k * edge.turn_rad * edge.turn_rad;
+  if (ee < kMinSpacingM * kMinSpacingM) {
+    edge = {kMinSpacingM, 0.0, 0.0};
+    ee = kMinSpacingM * kMinSpacingM;
+  }
+  const double de = move.forward_m * edge.forward_m + move.left_m * edge.left_m + k * k * move.turn_rad * edge.turn_rad;
+  return de / ee;
 }
 
 }  // namespace ffi::repeat

@@ -52,7 +52,7 @@ RepeatLoop::RepeatLoop(KeyframeSource& route, vision::FeatureExtractor& extracto
 
 void RepeatLoop::pollLidar(drivers::Nanoseconds now) {
   if (!devices_.lidar) return;
-  mapformat::LaserScan s;
+  msg::LaserScan s;
   while (devices_.lidar->read(s, std::chrono::milliseconds(0)) == drivers::ReadStatus::Ok) {
     scan_ = std::move(s);
     scan_arrival_t_ = now;
@@ -115,7 +115,7 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     if (odometry && !(std::isfinite(odometry->x) && std::isfinite(odometry->y) && std::isfinite(odometry->theta))) {
       odometry.reset();  // a broken sample is no sample: the tracker predicts no travel
     }
-    if (odometry) odometry_ = PlanarPose{odometry->x, odometry->y, odometry->theta};
+    if (odometry) odometry_ = msg::Pose2D{odometry->x, odometry->y, odometry->theta};
     const TrackingResult tracking = localisation_.track(features, odometry);
     r.timings_ms.track = msSince(t1);
     r.timings_ms.match = tracking.match_ms;
@@ -144,7 +144,7 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     // Local planning: the newest scan -> grid -> candidates reachable from the current velocity.
     const auto t2 = Stopwatch::now();
     pollLidar(now);
-    const ObstacleGrid grid = buildObstacleGrid(scan_ && in.lidar_configured ? *scan_ : mapformat::LaserScan{}, config_.grid);
+    const ObstacleGrid grid = buildObstacleGrid(scan_ && in.lidar_configured ? *scan_ : msg::LaserScan{}, config_.grid);
     r.timings_ms.grid = msSince(t2);
     r.points_in = grid.points_in;
     r.points_kept = grid.points_kept;

@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "ffi/mapformat/message_rows.hpp"
+
 namespace ffi::teach {
 
 TeachRecorder::TeachRecorder(mapformat::SessionWriter& writer, drivers::Camera& camera, drivers::Lidar* lidar,
@@ -23,7 +25,7 @@ TeachStatus TeachRecorder::run(const CommandSource& commands, const GroundTruthS
   TeachStatus s;
   const auto t0 = clock_.now();
   auto last_status = t0;
-  std::optional<mapformat::OdometrySample> last_odom;
+  std::optional<msg::Odometry> last_odom;
   bool camera_silent = false;
   writer_.addEvent({0, t0, mapformat::EventLevel::Info, "start", "teach started: " + camera_.describe()});
   while (!(stop && *stop) && (clock_.now() - t0) / 1e9 < config_.max_duration_s) {
@@ -61,9 +63,9 @@ TeachStatus TeachRecorder::run(const CommandSource& commands, const GroundTruthS
       }
     }
     if (lidar_) {
-      mapformat::LaserScan scan;
+      msg::LaserScan scan;
       while (lidar_->read(scan, std::chrono::milliseconds(0)) == drivers::ReadStatus::Ok) {
-        writer_.addScan(scan);
+        writer_.addScan(mapformat::toRow(scan));
         ++s.scans;
       }
     }
@@ -72,7 +74,7 @@ TeachStatus TeachRecorder::run(const CommandSource& commands, const GroundTruthS
         if (last_odom) s.distance_m += std::hypot(odom->x - last_odom->x, odom->y - last_odom->y);
         if (std::abs(odom->v) > config_.max_speed_mps) warn(s, "too_fast", "driving at " + std::to_string(odom->v) + " m/s: too fast for the keyframe budget");
         last_odom = odom;
-        writer_.addOdometry(*odom);
+        writer_.addOdometry(mapformat::toRow(*odom));
         ++s.odometry;
       }
     }

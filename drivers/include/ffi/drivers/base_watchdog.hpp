@@ -29,7 +29,7 @@ class BaseWatchdog final : public Base {
 
   void command(double v, double omega) override;
   void stop() override;
-  std::optional<mapformat::OdometrySample> odometry() override;
+  std::optional<msg::Odometry> odometry() override;
   std::string describe() const override;
 
   int timesFired() const;

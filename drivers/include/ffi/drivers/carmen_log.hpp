@@ -10,19 +10,19 @@
 #include <vector>
 
 #include "ffi/drivers/sensor_interfaces.hpp"
-#include "ffi/mapformat/map_records.hpp"
+#include "ffi/messages/pose.hpp"
 
 namespace ffi::drivers {
 
 struct CarmenScan {
-  mapformat::LaserScan scan;   // stamp from the log's timestamp field
-  mapformat::Pose2D laser_pose;  // x y theta of the line (corrected in "-corrected" logs)
-  mapformat::Pose2D odom_pose;   // odom_x odom_y odom_theta of the line
+  msg::LaserScan scan;        // stamp from the log's timestamp field
+  msg::Pose2D laser_pose;  // x y theta of the line (corrected in "-corrected" logs)
+  msg::Pose2D odom_pose;   // odom_x odom_y odom_theta of the line
 };
 
 struct CarmenLog {
   std::vector<CarmenScan> scans;
-  std::vector<mapformat::OdometrySample> odometry;  // from ODOM lines
+  std::vector<msg::Odometry> odometry;  // from ODOM lines
   int skipped_lines = 0;                            // malformed FLASER / ODOM lines
   std::vector<std::string> problems;                // the first few, with line numbers
 };
@@ -40,9 +40,9 @@ CarmenLog readCarmenLog(const std::filesystem::path& path, const CarmenConfig& c
 class CarmenReplay final : public Lidar, public Base {
  public:
   explicit CarmenReplay(CarmenLog log);
-  ReadStatus read(mapformat::LaserScan& scan, std::chrono::milliseconds timeout) override;
+  ReadStatus read(msg::LaserScan& scan, std::chrono::milliseconds timeout) override;
   void command(double, double) override {}
-  std::optional<mapformat::OdometrySample> odometry() override;
+  std::optional<msg::Odometry> odometry() override;
   std::string describe() const override;
 
  private:

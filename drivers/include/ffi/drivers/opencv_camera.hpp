@@ -21,7 +21,7 @@ struct OpenCvCameraConfig {
   double folder_rate_hz = 10.0; // image folders without timestamps: frames this far apart (Hz)
   int width = 0, height = 0;    // devices: requested capture size (0 = the driver's default)
   double fps = 0.0;             // devices: requested rate (0 = the driver's default)
-  std::optional<mapformat::CameraIntrinsics> intrinsics;  // from calibration, when known
+  std::optional<msg::CameraIntrinsics> intrinsics;  // from calibration, when known
 };
 
 // Throws DriverError naming the source when it cannot be opened (missing file, busy device, empty folder,

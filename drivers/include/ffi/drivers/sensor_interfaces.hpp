@@ -1,6 +1,7 @@
 #pragma once
 // What the runtime sees of the robot: a camera, a 2D LiDAR, a base and a clock. Real hardware, log
-// replay and the simulator all implement these; the teach and repeat runtimes use nothing else.
+// replay and the simulator all implement these; the teach and repeat runtimes use nothing else. They speak
+// the robot's message types (ffi/messages/), never storage rows.
 
 #include <opencv2/core.hpp>
 
@@ -9,11 +10,16 @@
 #include <optional>
 #include <string>
 
-#include "ffi/mapformat/session_records.hpp"
+#include "ffi/messages/camera_intrinsics.hpp"
+#include "ffi/messages/laser_scan.hpp"
+#include "ffi/messages/odometry.hpp"
+#include "ffi/messages/time.hpp"
+#include "ffi/messages/timed_image.hpp"
 
 namespace ffi::drivers {
 
-using mapformat::Nanoseconds;
+using msg::Nanoseconds;
+using msg::TimedImage;
 
 enum class ReadStatus {
   Ok,          // a new sample was delivered
@@ -24,17 +30,12 @@ enum class ReadStatus {
 
 const char* toString(ReadStatus status);
 
-struct TimedImage {
-  Nanoseconds stamp_ns = 0;  // capture time on the driver's clock
-  cv::Mat image;             // 8-bit BGR or grey
-};
-
 class Camera {
  public:
   virtual ~Camera() = default;
   // Waits at most `timeout` for the next frame.
   virtual ReadStatus read(TimedImage& frame, std::chrono::milliseconds timeout) = 0;
-  virtual std::optional<mapformat::CameraIntrinsics> intrinsics() const { return std::nullopt; }
+  virtual std::optional<msg::CameraIntrinsics> intrinsics() const { return std::nullopt; }
   virtual std::string describe() const = 0;
   virtual std::string lastError() const { return {}; }
   // Frames that arrived but were replaced by a newer one before anyone read them (the reader was busy);
@@ -45,7 +46,7 @@ class Camera {
 class Lidar {
  public:
   virtual ~Lidar() = default;
-  virtual ReadStatus read(mapformat::LaserScan& scan, std::chrono::milliseconds timeout) = 0;
+  virtual ReadStatus read(msg::LaserScan& scan, std::chrono::milliseconds timeout) = 0;
   virtual std::string describe() const = 0;
 };
 
@@ -58,7 +59,7 @@ class Base {
   virtual void command(double v, double omega) = 0;
   virtual void stop() { command(0.0, 0.0); }
   // The newest wheel odometry, if any arrived since the last call.
-  virtual std::optional<mapformat::OdometrySample> odometry() = 0;
+  virtual std::optional<msg::Odometry> odometry() = 0;
   virtual std::string describe() const = 0;
 };
 

@@ -26,7 +26,7 @@ class SessionReplay {
   Base& base();
   // The replay's time: the newest stamp delivered (what timeouts are measured against in shadow mode).
   Clock& clock();
-  std::optional<mapformat::CameraIntrinsics> intrinsics() const;
+  std::optional<msg::CameraIntrinsics> intrinsics() const;
   // The newest stamp delivered by the camera or the LiDAR so far.
   Nanoseconds replayTime() const;
   // Commands the runtime sent to the (ignored) base.

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ffi/mapformat/session_records.hpp"
+#include "ffi/messages/pose.hpp"
 
 namespace ffi::mapformat {
 
@@ -33,9 +34,7 @@ struct FeatureSet {
   std::vector<std::uint8_t> descriptors;
 };
 
-struct Pose2D {
-  double x = 0.0, y = 0.0, theta = 0.0;  // m, m, rad
-};
+using msg::Pose2D;  // m, m, rad
 
 struct Segment {
   std::int64_t id = 0;

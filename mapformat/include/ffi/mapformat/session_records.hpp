@@ -1,15 +1,20 @@
 #pragma once
 // Typed records of a raw teach session (DESIGN.md section 4). Times are integer nanoseconds on the
 // recorder's clock; poses are metres and radians in the odometry (or world) frame, x forward, y left.
+// The rows carry what storage needs (ids, sources); the robot's own messages are ffi/messages/, and
+// message_rows.hpp converts between the two.
 
 #include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
 
+#include "ffi/messages/camera_intrinsics.hpp"
+#include "ffi/messages/time.hpp"
+
 namespace ffi::mapformat {
 
-using Nanoseconds = std::int64_t;
+using msg::Nanoseconds;
 
 // One encoded camera image. `data` holds the file bytes (PNG or JPEG), not raw pixels.
 struct CameraFrame {
@@ -21,9 +26,7 @@ struct CameraFrame {
   std::vector<std::uint8_t> data;
 };
 
-// One 2D LiDAR sweep. Beam i points at angle_min + i * angle_increment (radians, robot frame,
-// counter-clockwise from x). Non-finite ranges follow REP-117: +inf (or above range_max) is no return
-// within range, NaN a failed measurement, -inf (or below range_min) too close to measure.
+// One stored 2D LiDAR sweep: msg::LaserScan (angles, REP-117 ranges) with its row id.
 struct LaserScan {
   std::int64_t id = 0;
   Nanoseconds stamp_ns = 0;
@@ -67,12 +70,8 @@ struct SessionEvent {
   std::string message;  // free text for people
 };
 
-// Pinhole intrinsics with OpenCV's distortion vector (k1, k2, p1, p2[, k3 ...]).
-struct CameraIntrinsics {
-  int width = 640, height = 480;         // pixels
-  double fx = 0, fy = 0, cx = 0, cy = 0; // pixels
-  std::vector<double> distortion;
-};
+// Stored as they came from the camera driver.
+using msg::CameraIntrinsics;
 
 // Everything about a session that is not a time series.
 struct SessionInfo {

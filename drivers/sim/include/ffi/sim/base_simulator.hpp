@@ -6,14 +6,13 @@
 #include <deque>
 #include <random>
 
-#include "ffi/mapformat/session_records.hpp"
+#include "ffi/messages/odometry.hpp"
+#include "ffi/messages/pose.hpp"
 #include "ffi/sim/world.hpp"
 
 namespace ffi::sim {
 
-struct Pose {
-  double x = 0.0, y = 0.0, theta = 0.0;
-};
+using Pose = msg::Pose2D;  // the simulator's poses are the robot's message type
 
 class BaseSimulator {
  public:
@@ -28,7 +27,7 @@ class BaseSimulator {
   const Pose& truePose() const { return pose_; }
   double trueSpeed() const { return v_; }
   double trueTurnRate() const { return omega_; }
-  mapformat::OdometrySample odometry() const;
+  msg::Odometry odometry() const;
   double time() const { return t_; }
   int collisions() const { return collisions_; }
   double distanceTravelled() const { return travelled_; }

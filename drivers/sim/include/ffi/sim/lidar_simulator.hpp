@@ -3,7 +3,7 @@
 
 #include <random>
 
-#include "ffi/mapformat/session_records.hpp"
+#include "ffi/messages/laser_scan.hpp"
 #include "ffi/sim/scene.hpp"
 
 namespace ffi::sim {
@@ -16,7 +16,7 @@ class LidarSimulator {
  public:
   explicit LidarSimulator(const LidarSpec& spec) : spec_(spec) {}
   // Beam i points at angle_min + i * increment in the sensor frame; ranges in metres, NaN = no return.
-  mapformat::LaserScan scan(const Scene& scene, const LidarPose& pose, std::mt19937& rng) const;
+  msg::LaserScan scan(const Scene& scene, const LidarPose& pose, std::mt19937& rng) const;
 
  private:
   LidarSpec spec_;

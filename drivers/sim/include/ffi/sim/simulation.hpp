@@ -16,6 +16,7 @@
 #include <random>
 
 #include "ffi/drivers/sensor_interfaces.hpp"
+#include "ffi/mapformat/session_records.hpp"
 #include "ffi/sim/agent_motion.hpp"
 #include "ffi/sim/base_simulator.hpp"
 #include "ffi/sim/camera_renderer.hpp"
@@ -57,7 +58,7 @@ class Simulation {
   const Scene& scene() const;
   // Sensors at an arbitrary pose (for ffi-sim render and tests); agents where they are now.
   cv::Mat renderAt(const Pose& robot_pose, bool effects = true) const;
-  mapformat::LaserScan scanAt(const Pose& robot_pose) const;
+  msg::LaserScan scanAt(const Pose& robot_pose) const;
   std::vector<AgentState> agentStates() const;
 
   static Pose defaultStart(const World& world);

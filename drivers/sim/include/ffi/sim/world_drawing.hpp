@@ -6,7 +6,7 @@
 
 #include <vector>
 
-#include "ffi/mapformat/session_records.hpp"
+#include "ffi/messages/laser_scan.hpp"
 #include "ffi/sim/base_simulator.hpp"
 #include "ffi/sim/scene.hpp"
 
@@ -24,6 +24,6 @@ TopDownView drawTopDown(const World& world, const std::vector<AgentState>& agent
 // Adds a path (e.g. a taught or repeated trajectory) in `colour` (BGR).
 void drawPath(TopDownView& view, const std::vector<Vec2>& path, const cv::Scalar& colour, int thickness = 2);
 // A scan's end points around the robot, in the robot's frame (x up), with range rings.
-cv::Mat drawScan(const mapformat::LaserScan& scan, int size = 600);
+cv::Mat drawScan(const msg::LaserScan& scan, int size = 600);
 
 }  // namespace ffi::sim

@@ -15,6 +15,8 @@
 
 #include <optional>
 
+#include "ffi/messages/pose.hpp"
+
 namespace ffi::repeat {
 
 struct DetourConfig {
@@ -28,13 +30,9 @@ struct DetourConfig {
   double max_speed = 0.2;               // m/s while detouring
 };
 
-struct PlanarPose {
-  double x = 0.0, y = 0.0, theta = 0.0;  // odometry frame
-};
-
 struct DetourInputs {
   double t_s = 0.0;                      // robot clock
-  std::optional<PlanarPose> odometry;    // the newest odometry pose (none: no detour can be measured)
+  std::optional<msg::Pose2D> odometry;    // the newest odometry pose (none: no detour can be measured)
   bool confident = false;                // tracking state Tracking with at least min_inliers
   bool blocked_towards_route = false;    // no usable candidate at the normal deviation
   bool free_towards_route = false;       // a usable candidate at the normal deviation exists
@@ -62,7 +60,7 @@ class DetourPlanner {
   DetourConfig config_;
   double normal_deg_;
   std::optional<double> blocked_since_;
-  std::optional<PlanarPose> route_origin_;  // pose where the detour began; its heading is the route's
+  std::optional<msg::Pose2D> route_origin_;  // pose where the detour began; its heading is the route's
   double peak_lateral_m_ = 0.0;             // furthest from the route during this detour
 };
 

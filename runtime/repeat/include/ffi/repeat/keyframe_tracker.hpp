@@ -1,15 +1,19 @@
 #pragma once
 // Keyframe tracking (DESIGN.md section 8, step 2): the along-route position s (in keyframes) is the
-// state of a one-dimensional Kalman filter, predicted from odometry travel and corrected by matching the
+// state of a one-dimensional Kalman filter, predicted from the odometry move projected on the taught
+// edge (odometry_travel.hpp) and corrected by matching the
 // live image with K_l and K_{l+1}; the one with more inliers becomes the tracked keyframe. When the
 // inliers fall below a threshold, local loop detection matches a window of keyframes around l (never the
 // whole map); when that keeps failing the tracker is lost (the robot must stop) and keeps searching with
-// a widening window until it finds the route again.
+// a widening window until it finds the route again. When odometry has moved on by stall_probe_keyframes
+// while the tracked keyframe did not advance (outdoors K_l can keep beating K_l+1 with neither near), the
+// keyframes ahead are matched once, and the best of them is taken if it beats K_l and K_l+1.
 
 #include <optional>
 #include <vector>
 
 #include "ffi/repeat/keyframe_source.hpp"
+#include "ffi/repeat/odometry_travel.hpp"
 #include "ffi/vision/flow_estimator.hpp"
 
 namespace ffi::repeat {
@@ -18,6 +22,8 @@ struct TrackingConfig {
   int min_inliers = 30;            // fewer verified matches with K_l and K_{l+1}: local loop detection
   int search_window = 4;           // local loop detection: keyframes on each side of l
   int lost_after_frames = 10;      // consecutive failed frames before the tracker is lost
+  double relocalise_margin = 1.5;  // a place found by search: this x the median inliers of the others matched
+  double stall_probe_keyframes = 2.0;  // odometry moved this far (keyframes) with no advance: match ahead once
   double process_noise = 0.3;      // Kalman: keyframes^2 per keyframe of odometry travel
   double measurement_noise = 0.25; // Kalman: keyframes^2 of a match with 100 inliers (scales 100 / inliers)
 };
@@ -45,8 +51,8 @@ class KeyframeTracker {
  public:
   KeyframeTracker(KeyframeSource& route, vision::FlowEstimatorConfig estimator, TrackingConfig config = {},
                   double start_position = 0.0);
-  // `travelled_m`: odometry distance since the previous frame.
-  TrackingResult update(const vision::ImageFeatures& live, double travelled_m);
+  // `move`: the odometry change of pose since the previous frame, in the body frame.
+  TrackingResult update(const vision::ImageFeatures& live, const BodyMotion& move);
   double position() const { return s_; }
 
  private:
@@ -57,6 +63,8 @@ class KeyframeTracker {
   TrackingConfig config_;
   double s_, p_ = 1.0;
   int failures_ = 0;
+  std::size_t furthest_ = 0;    // the furthest keyframe tracked since the last relocalisation
+  double since_advance_ = 0.0;  // odometry progress (keyframes) since furthest_ last advanced
 };
 
 }  // namespace ffi::repeat

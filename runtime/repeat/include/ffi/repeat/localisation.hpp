@@ -4,7 +4,7 @@
 
 #include <optional>
 
-#include "ffi/mapformat/session_records.hpp"
+#include "ffi/messages/odometry.hpp"
 #include "ffi/repeat/keyframe_tracker.hpp"
 #include "ffi/vision/feature_extractor.hpp"
 
@@ -18,12 +18,12 @@ class Localisation {
   vision::ImageFeatures extract(const cv::Mat& image);
   // `odometry`: the newest sample, if one arrived since the previous frame (travel is measured between
   // consecutive samples; without a new one the robot is taken not to have moved).
-  TrackingResult track(const vision::ImageFeatures& live, const std::optional<mapformat::OdometrySample>& odometry);
+  TrackingResult track(const vision::ImageFeatures& live, const std::optional<msg::Odometry>& odometry);
 
  private:
   vision::FeatureExtractor& extractor_;
   KeyframeTracker tracker_;
-  std::optional<mapformat::OdometrySample> last_odometry_;
+  std::optional<msg::Odometry> last_odometry_;
 };
 
 }  // namespace ffi::repeat

@@ -12,7 +12,7 @@
 
 #include <opencv2/core.hpp>
 
-#include "ffi/mapformat/session_records.hpp"
+#include "ffi/messages/laser_scan.hpp"
 
 namespace ffi::repeat {
 
@@ -41,6 +41,6 @@ struct ObstacleGrid {
   bool blocked(double x, double y) const;  // inflated; outside the grid counts as free
 };
 
-ObstacleGrid buildObstacleGrid(const mapformat::LaserScan& scan, const ObstacleGridConfig& config);
+ObstacleGrid buildObstacleGrid(const msg::LaserScan& scan, const ObstacleGridConfig& config);
 
 }  // namespace ffi::repeat

@@ -1,8 +1,16 @@
 #pragma once
 // The one odometry motion model of the repeat runtime: how far along the route a change of pose moves
-// the robot. Turning on the spot also moves along the route (teaching turns make keyframes too), so a
-// radian of turn counts as kTurnMetresPerRadian metres, in the tracker's prediction and in the keyframe
-// spacing alike.
+// the robot, in keyframes.
+//
+// A move is measured in the robot's body frame at the previous pose, as the 3-vector
+//     d = (forward m, left m, kTurnMetresPerRadian * turn rad)
+// and the taught edge from keyframe i to i + 1 as the same 3-vector e (keyframe i+1's pose in keyframe
+// i's frame). The progress along the edge is the projection
+//     ds = (d . e) / (e . e)            keyframes, signed
+// so driving the taught edge once gives ds = 1, a turn in the taught direction on a taught turn counts,
+// and steering back and forth on a straight edge cancels out (it moved nothing along the route; counting
+// |turn| as travel made the tracker run ahead of the robot wherever the route turns and keyframes are
+// dense). Across a junction, or for the last keyframe, e is kJunctionSpacingM straight ahead.
 
 #include <cstddef>
 
@@ -12,13 +20,18 @@ namespace ffi::repeat {
 
 inline constexpr double kTurnMetresPerRadian = 0.5;
 inline constexpr double kJunctionSpacingM = 0.3;  // across a junction the odometry frames differ: a typical spacing
-inline constexpr double kMinSpacingM = 0.05;
+inline constexpr double kMinSpacingM = 0.05;      // an edge shorter than this (in |e|) counts as kMinSpacingM straight ahead
 
-// hypot(dx, dy) + kTurnMetresPerRadian * |wrapped dtheta|
-double travelMetres(double dx, double dy, double dtheta);
-// Travel from keyframe i to i + 1 (at least kMinSpacingM; the last keyframe: kJunctionSpacingM).
-double keyframeSpacing(const KeyframeSource& route, std::size_t i);
-// Angle wrapped to [-pi, pi].
-double wrapAngle(double radians);
+// A change of pose in the robot's body frame at the earlier pose (REP-103: x forward, y left).
+struct BodyMotion {
+  double forward_m = 0.0;
+  double left_m = 0.0;
+  double turn_rad = 0.0;  // wrapped to [-pi, pi]
+};
+
+// The move from pose a to pose b (odometry x, y, theta), in a's body frame.
+BodyMotion bodyMotion(double ax, double ay, double atheta, double bx, double by, double btheta);
+// ds = (d . e) / (e . e): keyframes travelled along the edge from keyframe i to i + 1 (signed).
+double routeProgress(const KeyframeSource& route, std::size_t i, const BodyMotion& move);
 
 }  // namespace ffi::repeat

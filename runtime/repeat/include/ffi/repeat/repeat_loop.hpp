@@ -90,12 +90,12 @@ class RepeatLoop {
   Localisation localisation_;
   ArrivalDetector arrival_;
   DetourPlanner detour_;
-  std::optional<PlanarPose> odometry_;  // the newest odometry pose
+  std::optional<msg::Pose2D> odometry_;  // the newest odometry pose
   std::atomic<bool> paused_{false};
 
   drivers::Nanoseconds start_t_ = 0;
   std::optional<drivers::Nanoseconds> last_frame_t_;
-  std::optional<mapformat::LaserScan> scan_;
+  std::optional<msg::LaserScan> scan_;
   std::optional<drivers::Nanoseconds> scan_arrival_t_;
   Velocity current_;  // what the base was last told
   int frames_ = 0;

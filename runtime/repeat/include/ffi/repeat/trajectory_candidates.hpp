@@ -14,6 +14,7 @@
 #include <optional>
 #include <vector>
 
+#include "ffi/messages/velocity.hpp"
 #include "ffi/repeat/obstacle_grid.hpp"
 
 namespace ffi::repeat {
@@ -38,9 +39,7 @@ struct CandidateConfig {
   double control_period_s = 0.0667;  // one control cycle: how far a command may move per cycle
 };
 
-struct Velocity {
-  double v = 0.0, omega = 0.0;  // m/s, rad/s
-};
+using msg::Velocity;  // m/s, rad/s
 
 struct Candidate {
   double v = 0.0, omega = 0.0;                 // target

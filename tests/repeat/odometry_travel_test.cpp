@@ -1,0 +1,64 @@
+// The repeat runtime's odometry motion model (odometry_travel.hpp) against hand computation: a move is
+// projected on the taught edge, ds = (d . e) / (e . e) with d, e = (forward, left, 0.5 m/rad * turn).
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <stdexcept>
+#include <vector>
+
+#include "ffi/repeat/odometry_travel.hpp"
+
+using namespace ffi::repeat;
+
+namespace {
+
+class PoseOnlyKeyframes final : public KeyframeSource {
+ public:
+  explicit PoseOnlyKeyframes(std::vector<TaughtPose> poses) : poses_(std::move(poses)) {}
+  std::size_t size() const override { return poses_.size(); }
+  TaughtPose taughtPose(std::size_t i) const override { return poses_.at(i); }
+  const ffi::vision::ImageFeatures& features(std::size_t) override { throw std::logic_error("no features in this test"); }
+
+ private:
+  std::vector<TaughtPose> poses_;
+};
+
+}  // namespace
+
+TEST(OdometryTravel, BodyMotionIsTheMoveInTheEarlierPosesFrame) {
+  // Facing +y (theta = 90 deg), moving +y by 0.3 m is 0.3 m forward; moving -x is to the left.
+  const BodyMotion a = bodyMotion(1.0, 2.0, M_PI / 2, 1.0, 2.3, M_PI / 2 + 0.1);
+  EXPECT_NEAR(a.forward_m, 0.3, 1e-12);
+  EXPECT_NEAR(a.left_m, 0.0, 1e-12);
+  EXPECT_NEAR(a.turn_rad, 0.1, 1e-12);
+  const BodyMotion b = bodyMotion(1.0, 2.0, M_PI / 2, 0.8, 2.0, M_PI / 2);
+  EXPECT_NEAR(b.forward_m, 0.0, 1e-12);
+  EXPECT_NEAR(b.left_m, 0.2, 1e-12);
+  // The turn is wrapped: from 179 deg to -179 deg is +2 deg.
+  EXPECT_NEAR(bodyMotion(0, 0, M_PI - 0.01745, 0, 0, -M_PI + 0.01745).turn_rad, 0.0349, 1e-4);
+}
+
+TEST(OdometryTravel, ProgressIsTheMoveProjectedOnTheTaughtEdge) {
+  // Edge 0 -> 1: 0.2 m straight; edge 1 -> 2: a turn on the spot of 0.4 rad (0.2 m equivalent);
+  // keyframe 3 is in another segment (a junction).
+  const PoseOnlyKeyframes route({{1, 0.0, 0.0, 0.0}, {1, 0.2, 0.0, 0.0}, {1, 0.2, 0.0, 0.4}, {2, 5.0, 5.0, 1.0}});
+  // Driving the straight edge: ds = 0.1 * 0.2 / 0.04 = 0.5.
+  EXPECT_NEAR(routeProgress(route, 0, {0.1, 0.0, 0.0}), 0.5, 1e-12);
+  // Backwards counts negative; sideways counts nothing.
+  EXPECT_NEAR(routeProgress(route, 0, {-0.05, 0.0, 0.0}), -0.25, 1e-12);
+  EXPECT_NEAR(routeProgress(route, 0, {0.0, 0.1, 0.0}), 0.0, 1e-12);
+  // Steering back and forth on the straight edge moves nothing along it (the old model counted
+  // 0.5 m per radian of |turn|: 0.2 rad left and right was 0.2 m, a whole keyframe).
+  EXPECT_NEAR(routeProgress(route, 0, {0.0, 0.0, 0.2}) + routeProgress(route, 0, {0.0, 0.0, -0.2}), 0.0, 1e-12);
+  // On the taught turn, turning its way counts: 0.2 rad of 0.4 is half the edge; the other way is negative.
+  EXPECT_NEAR(routeProgress(route, 1, {0.0, 0.0, 0.2}), 0.5, 1e-12);
+  EXPECT_NEAR(routeProgress(route, 1, {0.0, 0.0, -0.1}), -0.25, 1e-12);
+  // Across the junction and from the last keyframe: kJunctionSpacingM straight ahead.
+  EXPECT_NEAR(routeProgress(route, 2, {0.15, 0.0, 0.0}), 0.15 / kJunctionSpacingM, 1e-12);
+  EXPECT_NEAR(routeProgress(route, 3, {0.15, 0.0, 0.0}), 0.15 / kJunctionSpacingM, 1e-12);
+  // A degenerate edge (two keyframes at one pose) counts as kMinSpacingM straight ahead, never 0 / 0.
+  const PoseOnlyKeyframes same({{1, 1.0, 1.0, 0.0}, {1, 1.0, 1.0, 0.0}});
+  EXPECT_NEAR(routeProgress(same, 0, {0.01, 0.0, 0.0}), 0.01 / kMinSpacingM, 1e-12);
+  EXPECT_TRUE(std::isfinite(routeProgress(same, 0, {0.0, 0.0, 1.0})));
+}
