@@ -68,7 +68,7 @@ ffi_add_gtest(toolkit_tests
           toolkit/map_edit_test.cpp
           toolkit/map_report_test.cpp
           toolkit/telemetry_log_test.cpp
-  LIBS ffi::toolkit ffi::mapformat ffi::sim ffi::repeat opencv_imgcodecs nlohmann_json::nlohmann_json)
+  LIBS ffi::toolkit ffi::mapformat ffi::robot ffi::teach ffi::repeat opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_compile_definitions(toolkit_tests PRIVATE
   FFI_MAP_EXE="$<TARGET_FILE:ffi-map>" FFI_SAMPLE_SESSION_EXE="$<TARGET_FILE:ffi-sample-session>")
 add_dependencies(toolkit_tests ffi-map ffi-sample-session)
@@ -104,7 +104,7 @@ ffi_add_gtest(repeat_tests
 
 if(FFI_BUILD_BENCHMARKS)
   add_executable(repeat_benchmark benchmarks/repeat_benchmark.cpp)
-  target_link_libraries(repeat_benchmark PRIVATE ffi::repeat ffi::robot ffi::toolkit CLI11::CLI11 ffi_warnings)
+  target_link_libraries(repeat_benchmark PRIVATE ffi::repeat ffi::robot ffi::teach ffi::toolkit CLI11::CLI11 ffi_warnings)
   target_include_directories(repeat_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(repeat_benchmark PRIVATE FFI_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FFI_SHARED_DIR_DEFAULT="${FFI_SHARED_DIR}")
 endif()

@@ -1,18 +1,19 @@
 #pragma once
-// Records a session in the simulator: the scripted operator drives part of a world's teach path while
-// camera frames (PNG), scans, odometry, commands and ground truth are written. (ffi-teach does the same
-// with any driver; this is the minimal loop tests need for fixtures.)
+// Records a session in the simulator for test fixtures: the robot is opened through the driver factory
+// (as ffi-teach opens it) and the teach recorder writes camera frames (PNG), scans, odometry, commands
+// and ground truth while the scripted operator drives the given waypoints.
 
-#include <opencv2/imgcodecs.hpp>
-
+#include <cmath>
 #include <filesystem>
 #include <string>
+#include <vector>
 
-#include "ffi/mapformat/message_rows.hpp"
 #include "ffi/mapformat/session_store.hpp"
+#include "ffi/robot/robot_factory.hpp"
 #include "ffi/sim/scripted_operator.hpp"
 #include "ffi/sim/simulation.hpp"
 #include "ffi/sim/world_loader.hpp"
+#include "ffi/teach/teach_recorder.hpp"
 
 namespace ffi::test {
 
@@ -24,38 +25,33 @@ struct SimSessionRequest {
   unsigned seed = 1;
 };
 
+// Returns the number of frames recorded.
 inline int recordSimSession(const SimSessionRequest& request, const std::filesystem::path& output) {
-  sim::World world = sim::loadWorld(request.world_file, request.scenario);
-  world.camera.rate_hz = request.camera_rate_hz;
-  const std::vector<sim::Vec2> path = request.path.empty() ? world.teach_path : request.path;
-  sim::SimulationConfig config;
-  config.seed = request.seed;
-  config.start = sim::Pose{path[0].x, path[0].y, std::atan2(path[1].y - path[0].y, path[1].x - path[0].x)};
-  sim::Simulation simulation(world, config);
-  sim::ScriptedOperator op(path);
+  robot::SimulatorRobot spec;
+  spec.world = request.world_file;
+  spec.scenario = request.scenario;
+  spec.seed = request.seed;
+  spec.camera_rate_hz = request.camera_rate_hz;
+  std::vector<sim::Vec2> path = request.path;
+  if (path.empty()) path = sim::loadWorld(request.world_file, request.scenario).teach_path;
+  spec.start = sim::Pose{path[0].x, path[0].y, std::atan2(path[1].y - path[0].y, path[1].x - path[0].x)};
+  const auto robot = robot::openRobot(spec);
+  sim::Simulation& simulation = *robot->simulation();
   mapformat::SessionInfo info;
-  info.driver = "sim";
-  info.robot = "simulated " + world.name;
-  info.camera = simulation.camera().intrinsics();
+  info.driver = robot->describe();
+  info.robot = robot->robotName();
+  info.camera = robot->camera().intrinsics();
   mapformat::SessionWriter writer(output, info);
-  drivers::TimedImage frame;
-  msg::LaserScan scan;
-  int frames = 0;
-  for (int i = 0; i < 100000; ++i) {
-    const auto cmd = op.next(simulation.truePose());
-    if (cmd.done) break;
-    simulation.base().command(cmd.v, cmd.omega);
-    writer.addCommand({0, simulation.clock().now(), cmd.v, cmd.omega, "scripted"});
-    if (simulation.camera().read(frame, std::chrono::milliseconds(1000)) != drivers::ReadStatus::Ok) break;
-    std::vector<std::uint8_t> png;
-    cv::imencode(".png", frame.image, png);
-    writer.addFrame({0, frame.stamp_ns, frame.image.cols, frame.image.rows, "png", png});
-    ++frames;
-    if (auto odom = simulation.base().odometry()) writer.addOdometry(mapformat::toRow(*odom));
-    writer.addGroundTruth(simulation.groundTruth());
-    while (simulation.lidar().read(scan, std::chrono::milliseconds(0)) == drivers::ReadStatus::Ok) writer.addScan(mapformat::toRow(scan));
-  }
-  return frames;
+  sim::ScriptedOperator op(path);
+  teach::TeachRecorder recorder(writer, robot->camera(), robot->lidar(), robot->base(), robot->clock(), nullptr, {});
+  const teach::TeachStatus status = recorder.run(
+      [&]() -> std::optional<teach::OperatorInput> {
+        const auto cmd = op.next(simulation.truePose());
+        if (cmd.done) return std::nullopt;
+        return teach::OperatorInput{cmd.v, cmd.omega, "scripted"};
+      },
+      [&] { return std::optional(simulation.groundTruth()); }, nullptr);
+  return status.frames;
 }
 
 }  // namespace ffi::test

@@ -43,4 +43,21 @@ TEST(VisionConfig, UnknownKeysAndBadValuesAreErrorsNamingTheKey) {
   expectError("backend: sift", "vision.backend: 'sift' is not one of");
   expectError("xfeat: {top_k: many}", "vision.xfeat.top_k");
   expectError("verifier: 3", "vision.verifier: expected a mapping");
+  // Ranges, from the field tables: zero would divide by zero in the flow histogram, NaN is in no range.
+  expectError("flow: {histogram_bin_px: 0}", "vision.flow.histogram_bin_px = 0 is outside [0.1, 100] px");
+  expectError("verifier: {ransac_threshold_px: .nan}", "vision.verifier.ransac_threshold_px = nan is outside");
+  expectError("xfeat: {top_k: 0}", "vision.xfeat.top_k = 0 is outside [1, 20000] keypoints");
+  expectError("orb: {scale_factor: 1.0}", "vision.orb.scale_factor = 1 is outside [1.01, 4]");
+  expectError("xfeat: {nms_size: 4}", "vision.xfeat.nms_size = 4 is even");
+  expectError("flow: {statistic: average}", "vision.flow.statistic: 'average' is not one of");
+  // flow's two tables (FlowConfig and the estimator's statistic) are one section: unknown keys still refused.
+  expectError("flow: {min_inliers: 9, statistc: mean}", "vision.flow: unknown key(s): statistc");
+}
+
+TEST(VisionConfig, TheFlowSectionReadsBothItsTables) {
+  const auto c = visionConfigFromYaml(YamlSection(YAML::Load("flow: {min_inliers: 9, statistic: mean}"), "test"));
+  EXPECT_EQ(c.estimator.flow.min_inliers, 9);
+  EXPECT_EQ(c.estimator.statistic, FlowStatistic::Mean);
+  EXPECT_EQ(toYaml(c)["flow"]["statistic"].as<std::string>(), "mean");
+  EXPECT_EQ(toYaml(c)["flow"]["min_inliers"].as<int>(), 9);
 }

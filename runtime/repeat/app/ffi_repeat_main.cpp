@@ -64,11 +64,11 @@ int main(int argc, char** argv) {
   app.add_option("--replay-rate", replay_rate, "replay speed: 1 recorded rate, 0 as fast as possible")->capture_default_str();
   app.add_option("--features", features, "check the feature backend (must match the map's)");
   app.add_flag("--no-lidar", no_lidar, "repeat without a LiDAR: no obstacle avoidance, speed capped at repeat.safety.no_lidar_max_speed");
-  app.add_flag("--config-reference", config_reference, "print every repeat parameter (default, unit, range, meaning) as Markdown and exit");
+  app.add_flag("--config-reference", config_reference, "print every vision and repeat parameter (default, unit, range, meaning) as Markdown and exit");
   app.add_option("-o,--out", out_dir, "folder for telemetry.jsonl, config.yaml, repeat.log, summary.json")->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   if (config_reference) {
-    std::cout << "| key | default | unit | range | meaning |\n|---|---|---|---|---|\n" << ffi::repeat::repeatConfigMarkdown();
+    std::cout << "| key | default | unit | range | meaning |\n|---|---|---|---|---|\n" << ffi::vision::visionConfigMarkdown() << ffi::repeat::repeatConfigMarkdown();
     return 0;
   }
   if (map_file.empty()) {

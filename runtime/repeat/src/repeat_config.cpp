@@ -155,6 +155,7 @@ YAML::Node toYaml(const RepeatConfig& c) {
 }
 
 void validate(const RepeatConfig& c) {
+  vision::validate(c.vision);
   forEachSection(c, [&](const std::string& name, const auto& part, const auto& table) { config::validateFields(part, table, prefixed(name)); });
   const auto refuse = [](const std::string& what) { throw config::ConfigError(what); };
   if (c.candidates.slow_speed > c.candidates.speed) {

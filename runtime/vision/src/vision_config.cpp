@@ -1,6 +1,9 @@
 #include "ffi/vision/vision_config.hpp"
 
 #include <map>
+#include <sstream>
+
+#include "ffi/config/field_table.hpp"
 
 #include "ffi/vision/vision_error.hpp"
 
@@ -16,75 +19,111 @@ const std::map<std::string, RansacMethod> kMethods{{"ransac", RansacMethod::Rans
 const std::map<std::string, FlowStatistic> kStatistics{
     {"mean", FlowStatistic::Mean}, {"median", FlowStatistic::Median}, {"mode", FlowStatistic::Mode}};
 
+using config::enumMember;
+using config::FieldTable;
+
+const FieldTable<VisionConfig> kTop{
+    {"backend", enumMember(&VisionConfig::backend, kBackends), "", 0, 0, "XFeat, ORB, or auto (XFeat when its model file is found, else ORB)"},
+};
+const FieldTable<XFeatConfig> kXFeat{
+    {"model_path", &XFeatConfig::model_path, "path", 0, 0,
+     "ONNX model; empty: `$FFI_XFEAT_MODEL`, then `$FFI_SHARED_DIR/models/xfeat_480x640.onnx`, then the configured shared folder"},
+    {"top_k", &XFeatConfig::top_k, "keypoints", 1, 20000, "keypoint budget per image"},
+    {"detection_threshold", &XFeatConfig::detection_threshold, "probability", 0, 1, "minimum keypoint probability after the softmax (reference value)"},
+    {"nms_size", &XFeatConfig::nms_size, "px", 1, 31, "side of the non-maximum-suppression window (odd)"},
+    {"threads", &XFeatConfig::threads, "threads", 1, 256, "OpenCV threads for the network (divided among `build.workers` when building)"},
+    {"fit", enumMember(&XFeatConfig::fit, kFits), "", 0, 0,
+     "how images other than 640x480 reach the network: `letterbox` (keep aspect ratio, pad), `stretch`, `tiles` (wide images as overlapping "
+     "full-resolution tiles, one network run each)"},
+    {"padding_margin_px", &XFeatConfig::padding_margin_px, "px", 0, 100,
+     "keypoints this close to letterbox padding are dropped (they would sit at the same place in every image)"},
+};
+const FieldTable<OrbConfig> kOrb{
+    {"max_features", &OrbConfig::max_features, "keypoints", 1, 100000, "ORB keypoint budget"},
+    {"scale_factor", &OrbConfig::scale_factor, "", 1.01, 4, "pyramid decimation ratio"},
+    {"levels", &OrbConfig::levels, "", 1, 32, "pyramid levels"},
+    {"edge_threshold", &OrbConfig::edge_threshold, "px", 1, 200, "border without features"},
+    {"fast_threshold", &OrbConfig::fast_threshold, "grey levels", 1, 255, "FAST corner threshold"},
+};
+const FieldTable<MatcherConfig> kMatcher{
+    {"min_cosine", &MatcherConfig::min_cosine, "", -1, 1,
+     "float descriptors: mutual nearest neighbours must be more similar than this (XFeat's reference: 0.82; 0.75 keeps more true matches "
+     "across seasons, see docs/vision.md)"},
+    {"max_hamming", &MatcherConfig::max_hamming, "bits", 0, 512, "binary descriptors: largest Hamming distance of a match"},
+};
+const FieldTable<VerifierConfig> kVerifier{
+    {"model", enumMember(&VerifierConfig::model, kModels), "", 0, 0, "RANSAC model; `none` keeps all mutual matches"},
+    {"method", enumMember(&VerifierConfig::method, kMethods), "", 0, 0,
+     "`ransac`: OpenCV's classic RANSAC; `usac`: OpenCV's USAC_FAST, 4.2 ms instead of 43 ms at 40 % inliers but about a third more "
+     "inliers on wrong pairs too (docs/vision.md)"},
+    {"ransac_threshold_px", &VerifierConfig::ransac_threshold_px, "px", 0.1, 100, "largest epipolar / reprojection distance of an inlier"},
+    {"confidence", &VerifierConfig::confidence, "", 0.5, 0.999999, "RANSAC confidence"},
+    {"max_iterations", &VerifierConfig::max_iterations, "", 1, 1000000, "RANSAC iteration cap"},
+};
+const FieldTable<FlowConfig> kFlow{
+    {"histogram_bin_px", &FlowConfig::histogram_bin_px, "px", 0.1, 100, "bin width of the displacement histogram (mode)"},
+    {"mode_window_px", &FlowConfig::mode_window_px, "px", 0.1, 200,
+     "the mode is the mean of the displacements within this distance of the peak bin's centre"},
+    {"min_inliers", &FlowConfig::min_inliers, "matches", 1, 10000, "fewer verified matches: no flow"},
+};
+// `flow.statistic` lives in the estimator's config, next to the flow's.
+const FieldTable<FlowEstimatorConfig> kFlowStatistic{
+    {"statistic", enumMember(&FlowEstimatorConfig::statistic, kStatistics), "", 0, 0,
+     "what is reported as \"the\" flow: `mean` (the paper's definition), `median` or `mode` (default: most robust, see docs/vision.md)"},
+};
+
+// Every section of `vision:` with its struct and table, in file order.
+template <class Config, class Visitor>
+void forEachSection(Config& c, Visitor&& visit) {
+  visit("", c, kTop);
+  visit("xfeat", c.xfeat, kXFeat);
+  visit("orb", c.orb, kOrb);
+  visit("matcher", c.estimator.matcher, kMatcher);
+  visit("verifier", c.estimator.verifier, kVerifier);
+  visit("flow", c.estimator.flow, kFlow);
+  visit("flow", c.estimator, kFlowStatistic);
+}
+
+std::string prefixed(const std::string& section) { return section.empty() ? "vision" : "vision." + section; }
+
 }  // namespace
 
 VisionConfig visionConfigFromYaml(config::YamlSection s) {
   VisionConfig c;
-  s.readEnum("backend", c.backend, kBackends);
-  {
-    auto x = s.child("xfeat");
-    x.read("model_path", c.xfeat.model_path).read("top_k", c.xfeat.top_k);
-    x.read("detection_threshold", c.xfeat.detection_threshold).read("nms_size", c.xfeat.nms_size);
-    x.read("threads", c.xfeat.threads).readEnum("fit", c.xfeat.fit, kFits);
-    x.read("padding_margin_px", c.xfeat.padding_margin_px);
-    x.finish();
-  }
-  {
-    auto o = s.child("orb");
-    o.read("max_features", c.orb.max_features).read("scale_factor", c.orb.scale_factor).read("levels", c.orb.levels);
-    o.read("edge_threshold", c.orb.edge_threshold).read("fast_threshold", c.orb.fast_threshold);
-    o.finish();
-  }
-  {
-    auto m = s.child("matcher");
-    m.read("min_cosine", c.estimator.matcher.min_cosine).read("max_hamming", c.estimator.matcher.max_hamming);
-    m.finish();
-  }
-  {
-    auto v = s.child("verifier");
-    v.readEnum("model", c.estimator.verifier.model, kModels);
-    v.readEnum("method", c.estimator.verifier.method, kMethods);
-    v.read("ransac_threshold_px", c.estimator.verifier.ransac_threshold_px);
-    v.read("confidence", c.estimator.verifier.confidence).read("max_iterations", c.estimator.verifier.max_iterations);
-    v.finish();
-  }
-  {
-    auto f = s.child("flow");
-    f.read("histogram_bin_px", c.estimator.flow.histogram_bin_px).read("mode_window_px", c.estimator.flow.mode_window_px);
-    f.read("min_inliers", c.estimator.flow.min_inliers).readEnum("statistic", c.estimator.statistic, kStatistics);
-    f.finish();
-  }
+  std::map<std::string, config::YamlSection> children;  // a section read by two tables is finished once
+  forEachSection(c, [&](const std::string& name, auto& part, const auto& table) {
+    if (name.empty()) {
+      config::readFields(s, part, table);
+      return;
+    }
+    auto it = children.find(name);
+    if (it == children.end()) it = children.emplace(name, s.child(name)).first;
+    config::readFields(it->second, part, table);
+  });
+  for (auto& [name, child] : children) child.finish();
   s.finish();
+  validate(c);  // a value outside its range is refused where it is read
   return c;
 }
 
 YAML::Node toYaml(const VisionConfig& c) {
-  YAML::Node n;
-  n["backend"] = config::enumName(c.backend, kBackends);
-  n["xfeat"]["model_path"] = c.xfeat.model_path;
-  n["xfeat"]["top_k"] = c.xfeat.top_k;
-  n["xfeat"]["detection_threshold"] = config::shortDecimal(c.xfeat.detection_threshold);
-  n["xfeat"]["nms_size"] = c.xfeat.nms_size;
-  n["xfeat"]["threads"] = c.xfeat.threads;
-  n["xfeat"]["fit"] = config::enumName(c.xfeat.fit, kFits);
-  n["xfeat"]["padding_margin_px"] = c.xfeat.padding_margin_px;
-  n["orb"]["max_features"] = c.orb.max_features;
-  n["orb"]["scale_factor"] = config::shortDecimal(c.orb.scale_factor);
-  n["orb"]["levels"] = c.orb.levels;
-  n["orb"]["edge_threshold"] = c.orb.edge_threshold;
-  n["orb"]["fast_threshold"] = c.orb.fast_threshold;
-  n["matcher"]["min_cosine"] = config::shortDecimal(c.estimator.matcher.min_cosine);
-  n["matcher"]["max_hamming"] = c.estimator.matcher.max_hamming;
-  n["verifier"]["model"] = config::enumName(c.estimator.verifier.model, kModels);
-  n["verifier"]["method"] = config::enumName(c.estimator.verifier.method, kMethods);
-  n["verifier"]["ransac_threshold_px"] = c.estimator.verifier.ransac_threshold_px;
-  n["verifier"]["confidence"] = c.estimator.verifier.confidence;
-  n["verifier"]["max_iterations"] = c.estimator.verifier.max_iterations;
-  n["flow"]["histogram_bin_px"] = c.estimator.flow.histogram_bin_px;
-  n["flow"]["mode_window_px"] = c.estimator.flow.mode_window_px;
-  n["flow"]["min_inliers"] = c.estimator.flow.min_inliers;
-  n["flow"]["statistic"] = config::enumName(c.estimator.statistic, kStatistics);
+  YAML::Node n(YAML::NodeType::Map);  // a map from the start, so that the copies writeFields gets share it
+  forEachSection(c, [&](const std::string& name, const auto& part, const auto& table) { config::writeFields(name.empty() ? n : n[name], part, table); });
   return n;
+}
+
+void validate(const VisionConfig& c) {
+  forEachSection(c, [&](const std::string& name, const auto& part, const auto& table) { config::validateFields(part, table, prefixed(name)); });
+  if (c.xfeat.nms_size % 2 == 0) {
+    throw config::ConfigError("vision.xfeat.nms_size = " + std::to_string(c.xfeat.nms_size) + " is even; the window needs a centre: use an odd size");
+  }
+}
+
+std::string visionConfigMarkdown() {
+  const VisionConfig defaults;
+  std::ostringstream out;
+  forEachSection(defaults, [&](const std::string& name, const auto& part, const auto& table) { out << config::markdownRows(part, table, prefixed(name)); });
+  return out.str();
 }
 
 Backend resolvedBackend(const VisionConfig& config) {

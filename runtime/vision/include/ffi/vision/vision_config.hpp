@@ -1,6 +1,7 @@
 #pragma once
-// Every vision parameter in one struct, loadable from and writable to YAML (section `vision:`).
-// docs/configuration.md lists each key with its default, unit and meaning.
+// Every vision parameter in one struct, loadable from and writable to YAML (section `vision:`). One field
+// table per struct (vision_config.cpp) gives the reader, the writer, the range check and the rows of
+// docs/configuration.md.
 
 #include <yaml-cpp/yaml.h>
 
@@ -30,6 +31,10 @@ struct VisionConfig {
 
 VisionConfig visionConfigFromYaml(config::YamlSection section);  // throws config::ConfigError
 YAML::Node toYaml(const VisionConfig& config);
+// Throws config::ConfigError naming the first key outside its range (NaN is outside every range).
+void validate(const VisionConfig& config);
+// The rows of docs/configuration.md for `vision.*`, from the field tables.
+std::string visionConfigMarkdown();
 
 // The extractor the configuration asks for. Backend::Auto falls back to ORB when no model is found;
 // an explicit XFeat backend with a missing or bad model throws VisionError.
