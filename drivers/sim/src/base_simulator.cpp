@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ffi/messages/angles.hpp"
+
 namespace ffi::sim {
 
 BaseSimulator::BaseSimulator(const RobotSpec& robot, const BaseSpec& base, Pose start, unsigned seed)
@@ -33,7 +35,7 @@ void BaseSimulator::integrate(double dt, Pose& next) {
   const double mid = next.theta + 0.5 * w_real * dt;
   next.x += v_real * dt * std::cos(mid);
   next.y += v_real * dt * std::sin(mid);
-  next.theta = std::remainder(next.theta + w_real * dt, 2.0 * M_PI);
+  next.theta = msg::wrapAngle(next.theta + w_real * dt);
 
   // Odometry integrates what the wheels report: the commanded-and-limited speeds, with its own errors.
   const double ds = std::abs(v_) * dt;
@@ -44,7 +46,7 @@ void BaseSimulator::integrate(double dt, Pose& next) {
   const double omid = odom_.theta + 0.5 * odom_w * dt;
   odom_.x += odom_v * dt * std::cos(omid);
   odom_.y += odom_v * dt * std::sin(omid);
-  odom_.theta = std::remainder(odom_.theta + odom_w * dt, 2.0 * M_PI);
+  odom_.theta = msg::wrapAngle(odom_.theta + odom_w * dt);
 }
 
 msg::Odometry BaseSimulator::odometry() const {

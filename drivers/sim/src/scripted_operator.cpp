@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ffi/messages/angles.hpp"
 #include "ffi/sim/geometry.hpp"
 
 namespace ffi::sim {
@@ -40,7 +41,7 @@ OperatorCommand ScriptedOperator::next(const Pose& pose) {
   while (k + 2 < cumulative_.size() && cumulative_[k + 1] < target_s) ++k;
   const double len = cumulative_[k + 1] - cumulative_[k];
   const Vec2 target = path_[k] + (len > 0 ? (target_s - cumulative_[k]) / len : 0.0) * (path_[k + 1] - path_[k]);
-  const double bearing = std::remainder(std::atan2(target.y - p.y, target.x - p.x) - pose.theta, 2.0 * M_PI);
+  const double bearing = msg::wrapAngle(std::atan2(target.y - p.y, target.x - p.x) - pose.theta);
   const double dist = std::max(norm(target - p), 1e-3);
   const double curvature = 2.0 * std::sin(bearing) / dist;
   double v = config_.cruise_speed * std::clamp(1.0 - std::abs(bearing) / 1.2, 0.15, 1.0);

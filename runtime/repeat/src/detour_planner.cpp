@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 
+#include "ffi/repeat/odometry_travel.hpp"
+
 namespace ffi::repeat {
 
 DetourPlan DetourPlanner::update(const DetourInputs& in) {
@@ -21,9 +23,9 @@ DetourPlan DetourPlanner::update(const DetourInputs& in) {
   }
   if (in.odometry) {
     const msg::Pose2D& o = *route_origin_;
-    const double dx = in.odometry->x - o.x, dy = in.odometry->y - o.y;
-    plan.lateral_m = -std::sin(o.theta) * dx + std::cos(o.theta) * dy;
-    plan.heading_offset_rad = std::remainder(in.odometry->theta - o.theta, 2.0 * M_PI);
+    const BodyMotion since_origin = bodyMotion(o.x, o.y, o.theta, in.odometry->x, in.odometry->y, in.odometry->theta);
+    plan.lateral_m = since_origin.left_m;
+    plan.heading_offset_rad = since_origin.turn_rad;
   }
   peak_lateral_m_ = std::max(peak_lateral_m_, std::abs(plan.lateral_m));
   // Over once the robot went round (left the route by more than done_lateral_m) and is back on it with

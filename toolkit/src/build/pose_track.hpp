@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "ffi/mapformat/map_records.hpp"
+#include "ffi/messages/angles.hpp"
 
 namespace ffi::toolkit {
 
@@ -28,9 +29,9 @@ class PoseTrack {
     const Sample& a = *(after - 1);
     const Sample& b = *after;
     const double u = static_cast<double>(stamp - a.stamp) / static_cast<double>(std::max<mapformat::Nanoseconds>(b.stamp - a.stamp, 1));
-    const double dtheta = std::remainder(b.pose.theta - a.pose.theta, 2.0 * M_PI);
+    const double dtheta = msg::wrapAngle(b.pose.theta - a.pose.theta);
     return mapformat::Pose2D{a.pose.x + u * (b.pose.x - a.pose.x), a.pose.y + u * (b.pose.y - a.pose.y),
-                             std::remainder(a.pose.theta + u * dtheta, 2.0 * M_PI)};
+                             msg::wrapAngle(a.pose.theta + u * dtheta)};
   }
 
  private:
