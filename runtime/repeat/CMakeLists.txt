@@ -11,6 +11,7 @@ ffi_library(repeat SOURCES
   src/localisation.cpp
   src/guidance.cpp
   src/detour_planner.cpp
+  src/detour_motion.cpp
   src/arrival_detector.cpp
   src/safety_supervisor.cpp
   src/cycle_record.cpp

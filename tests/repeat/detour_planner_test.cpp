@@ -6,6 +6,7 @@
 #include <cmath>
 #include <limits>
 
+#include "ffi/repeat/detour_motion.hpp"
 #include "ffi/repeat/detour_planner.hpp"
 #include "ffi/repeat/obstacle_grid.hpp"
 #include "ffi/repeat/safety_supervisor.hpp"
@@ -73,13 +74,31 @@ TEST(DetourPlanner, MeasuresTheOffsetBiasesBackAndKeepsToTheCorridor) {
   const auto plan = planner.update(in);
   EXPECT_NEAR(plan.lateral_m, -0.5, 1e-12);
   EXPECT_NEAR(plan.heading_offset_rad, -0.3, 1e-12);
-  EXPECT_NEAR(plan.goal_bias_deg, 40.0 * 0.5, 1e-9);  // back to the left
+  // The goal is the route's direction in the robot frame (0.3 rad to the left of the heading) plus
+  // 40 deg/m x 0.5 m back to the left; the camera's goal direction plays no part.
+  EXPECT_NEAR(plan.route_direction_deg, 0.3 * 180.0 / M_PI, 1e-9);
+  EXPECT_NEAR(plan.goal_deg, 0.3 * 180.0 / M_PI + 40.0 * 0.5, 1e-9);
+  // The window is around the route's direction, not the goal: ending 60 deg right of the heading is
+  // 77 deg from the route (refused), 60 deg left is 43 deg from it (allowed).
+  EXPECT_FALSE(planner.allows(plan, 1.0, 0.0, -60.0));
+  EXPECT_TRUE(planner.allows(plan, 1.0, 0.0, 60.0));
   // 1.4 m to the right: a candidate ending 0.5 m further right leaves the 1.5 m corridor, one going left is fine.
   const auto far = planner.update(blocked(8.0, {3.4, 2.0, M_PI / 2}));
   EXPECT_NEAR(far.lateral_m, -1.4, 1e-12);
   EXPECT_FALSE(planner.withinCorridor(far, 1.0, -0.5));
   EXPECT_TRUE(planner.withinCorridor(far, 1.0, 0.5));
   EXPECT_TRUE(planner.withinCorridor(far, 1.0, -0.05));
+  // A lost tracker suspends the detour (the robot stops); found again, it goes on where it was.
+  auto lost = blocked(9.0, {3.4, 2.0, M_PI / 2});
+  lost.lost = true;
+  lost.confident = false;
+  EXPECT_FALSE(planner.update(lost).active);
+  EXPECT_TRUE(planner.active());
+  auto found = blocked(10.0, {3.4, 2.0, M_PI / 2});
+  found.confident = false;  // not yet confident again: a detour under way goes on
+  const auto again = planner.update(found);
+  EXPECT_TRUE(again.active);
+  EXPECT_NEAR(again.lateral_m, -1.4, 1e-12);
 }
 
 TEST(DetourPlanner, EndsWhenBackOnTheRouteWithTheWayFree) {
@@ -122,8 +141,17 @@ TEST(DetourPlanner, APassageTooNarrowToGoRoundStopsWithItsOwnReason) {
   planner.update(blocked(0.0));
   const auto plan = planner.update(blocked(6.0));
   ASSERT_TRUE(plan.active);
-  const auto choice = chooseCandidate(candidates, grid, 0.0, 0.2, plan.max_deviation_deg,
-                                      [&](const Candidate& k) { return planner.withinCorridor(plan, k.points.back()[0], k.points.back()[1]); });
+  const CandidateConfig cc;
+  const DetourConfig dc = enabled();
+  // Nothing round it: the robot backs off (the way behind is free), then, max_backoff_m behind where the
+  // detour began, it stops.
+  const auto first = chooseDetourMotion(candidates, grid, planner, plan, 0.2, cc, dc, {});
+  EXPECT_EQ(first.motion, DetourMotion::BackOff) << toString(first.motion);
+  auto backed = plan;
+  backed.forward_m = -dc.max_backoff_m;
+  const auto detour = chooseDetourMotion(candidates, grid, planner, backed, 0.2, cc, dc, {});
+  EXPECT_EQ(detour.motion, DetourMotion::None) << toString(detour.motion);
+  const auto& choice = detour.choice;
   SafetyInputs in;
   in.scan_age_s = 0.0;
   in.free_candidates = choice.free;
@@ -134,4 +162,55 @@ TEST(DetourPlanner, APassageTooNarrowToGoRoundStopsWithItsOwnReason) {
   EXPECT_FALSE(decision.drive);
   EXPECT_TRUE(decision.reason == StopReason::NoPassage || decision.reason == StopReason::Blocked) << toString(decision.reason);
   EXPECT_FALSE(decision.detail.empty());
+}
+
+// Found in the box detour run: the robot stopped 0.6 m from the box, where nothing within the window of
+// the route's direction gets round it; what it may do instead, in order.
+TEST(DetourMotion, TooCloseToGoRoundItBacksOffAndNeverDrivesIntoTheBox) {
+  // A box 0.7 m wide whose front is 0.6 m ahead of the robot's centre.
+  const auto boxAhead = [](double a) {
+    const double c = std::cos(a), s = std::sin(a);
+    if (c <= 0) return std::numeric_limits<double>::infinity();
+    const double r = 0.6 / c;
+    return std::abs(r * s) <= 0.35 ? r : std::numeric_limits<double>::infinity();
+  };
+  ObstacleGridConfig gc;
+  gc.robot_radius_m = 0.35;
+  const ObstacleGrid grid = buildObstacleGrid(ffi::test::makeScan(boxAhead), gc);
+  ASSERT_FALSE(grid.blocked(0.0, 0.0));
+  CandidateConfig cc;
+  cc.min_lookahead_m = 0.8;
+  const auto candidates = sampleCandidates(cc, {});
+  const DetourConfig dc = enabled();  // window 70 deg, back off at most 1 m
+  DetourPlanner planner(dc, 25.0);
+  planner.update(blocked(0.0));
+  DetourPlan plan = planner.update(blocked(6.0));
+  ASSERT_TRUE(plan.active);
+  const auto motion = chooseDetourMotion(candidates, grid, planner, plan, 0.2, cc, dc, {});
+  std::printf("[ info ] facing the box: %s\n", toString(motion.motion));
+  ASSERT_TRUE(motion.choice.best.has_value());
+  EXPECT_NE(motion.motion, DetourMotion::Candidate) << "a moving candidate was free 0.25 m from the box";
+  EXPECT_LE(motion.choice.best->command.v, 0.0);  // nothing carries it forward into the box
+  // Turned right as far as the window allows (the route 70 deg to its left): it turns no further, it
+  // backs off, straight, braking within one cycle of the acceleration limit.
+  plan.heading_offset_rad = -69.0 * M_PI / 180.0;
+  plan.route_direction_deg = 69.0;
+  plan.goal_deg = 69.0;
+  const auto turned = chooseDetourMotion(candidates, grid, planner, plan, 0.2, cc, dc, {});
+  std::printf("[ info ] turned 69 deg: %s\n", toString(turned.motion));
+  if (turned.motion == DetourMotion::TurnOnTheSpot) {
+    EXPECT_GT(turned.choice.best->command.omega, 0.0) << "turning further from the route";
+  }
+  const auto back = chooseDetourMotion(candidates, grid, planner, [&] { auto p = plan; p.route_direction_deg = 70.0; p.heading_offset_rad = -70.0 * M_PI / 180.0; return p; }(), 0.2, cc, dc, {});
+  // A wall behind as well: no back-off; backed off max_backoff_m already: none either.
+  const auto boxed = [&](double a) { return std::cos(a) < -0.5 ? 0.4 / std::abs(std::cos(a)) : boxAhead(a); };
+  const ObstacleGrid cornered = buildObstacleGrid(ffi::test::makeScan(boxed), gc);
+  EXPECT_NE(chooseDetourMotion(candidates, cornered, planner, plan, 0.2, cc, dc, {}).motion, DetourMotion::BackOff);
+  plan.forward_m = -1.0;
+  EXPECT_NE(chooseDetourMotion(candidates, grid, planner, plan, 0.2, cc, dc, {}).motion, DetourMotion::BackOff);
+  std::printf("[ info ] at 70 deg: %s\n", toString(back.motion));
+  ASSERT_EQ(back.motion, DetourMotion::BackOff);
+  EXPECT_LT(back.choice.best->command.v, 0.0);
+  EXPECT_GE(back.choice.best->command.v, -cc.max_accel * cc.control_period_s - 1e-12);
+  EXPECT_DOUBLE_EQ(back.choice.best->command.omega, 0.0);
 }

@@ -11,6 +11,7 @@
 #include <functional>
 #include <set>
 #include <limits>
+#include <memory>
 
 #include "ffi/config/yaml_section.hpp"
 #include "ffi/repeat/cycle_record.hpp"
@@ -445,6 +446,56 @@ TEST(KeyframeTrackerPrediction, ARelocalisationNeedsAPlaceThatStandsOut) {
   any.relocalise_margin = 1.0;
   KeyframeTracker takes(route, {}, any, 6.0);
   EXPECT_TRUE(takes.update(orb.detectAndCompute(same), {}).relocalised);
+}
+
+// Found in the CI run of the box detour: lost with the camera turned away from the route, the widened
+// search took a keyframe at 29 to 37 inliers (the outdoor noise floor is 20 to 30) 12 keyframes ahead,
+// and arrival was declared 11.9 m early. Once lost, a place must be found on consecutive frames.
+TEST(KeyframeTrackerPrediction, ALostTrackerTakesAPlaceOnlyWhenConsecutiveFramesFindIt) {
+  ffi::vision::OrbExtractor orb;
+  std::vector<cv::Mat> distinct;
+  for (int i = 0; i < 12; ++i) distinct.push_back(ffi::test::texturedScene({640, 480}, 200 + i));
+  MemoryKeyframes route(distinct, orb);
+  const auto black = orb.detectAndCompute(cv::Mat::zeros(480, 640, CV_8UC1));
+  const auto view = [&](int k) { return orb.detectAndCompute(distinct[static_cast<std::size_t>(k)]); };
+  TrackingConfig c;
+  c.lost_after_frames = 2;
+  const auto lostTracker = [&](TrackingConfig config) {
+    auto tracker = std::make_unique<KeyframeTracker>(route, ffi::vision::FlowEstimatorConfig{}, config, 6.0);
+    for (int i = 0; i < 3; ++i) EXPECT_NE(tracker->update(black, {}).state, TrackingState::Tracking);
+    return tracker;
+  };
+  {
+    auto tracker = lostTracker(c);
+    const TrackingResult once = tracker->update(view(3), {});
+    EXPECT_FALSE(once.relocalised);
+    EXPECT_EQ(once.state, TrackingState::Lost);
+    const TrackingResult twice = tracker->update(view(3), {});
+    EXPECT_TRUE(twice.relocalised);
+    EXPECT_EQ(twice.state, TrackingState::Tracking);
+    EXPECT_EQ(twice.tracked, 3u);
+  }
+  {
+    // Two frames that find different places (a look-alike, then another): neither is taken.
+    auto tracker = lostTracker(c);
+    EXPECT_FALSE(tracker->update(view(3), {}).relocalised);
+    EXPECT_FALSE(tracker->update(view(9), {}).relocalised);
+    EXPECT_TRUE(tracker->update(view(9), {}).relocalised);  // 9 again: confirmed
+  }
+  {
+    // Not yet lost (searching), the local window's find is taken at once, as before.
+    TrackingConfig patient = c;
+    patient.lost_after_frames = 10;
+    KeyframeTracker tracker(route, {}, patient, 6.0);
+    tracker.update(black, {});
+    EXPECT_TRUE(tracker.update(view(4), {}).relocalised);
+  }
+  {
+    TrackingConfig first = c;
+    first.relocalise_confirm_frames = 1;  // what the tracker did before
+    auto tracker = lostTracker(first);
+    EXPECT_TRUE(tracker->update(view(3), {}).relocalised);
+  }
 }
 
 // -------------------------------------------------------------------------- RepeatLoop::step on fakes

@@ -25,6 +25,7 @@ DetourPlan DetourPlanner::update(const DetourInputs& in) {
     const msg::Pose2D& o = *route_origin_;
     const BodyMotion since_origin = bodyMotion(o.x, o.y, o.theta, in.odometry->x, in.odometry->y, in.odometry->theta);
     plan.lateral_m = since_origin.left_m;
+    plan.forward_m = since_origin.forward_m;
     plan.heading_offset_rad = since_origin.turn_rad;
   }
   peak_lateral_m_ = std::max(peak_lateral_m_, std::abs(plan.lateral_m));
@@ -34,15 +35,25 @@ DetourPlan DetourPlanner::update(const DetourInputs& in) {
     route_origin_.reset();
     blocked_since_.reset();
     peak_lateral_m_ = 0.0;
+    side_ = 0;
     plan.ended = true;
     return plan;
   }
-  plan.active = in.confident;  // unsure where the route is: no widened deviation, the robot waits
+  plan.side = side_;
+  plan.active = !in.lost;
   if (plan.active) {
+    constexpr double kDeg = 180.0 / M_PI;
     plan.max_deviation_deg = config_.max_deviation_deg;
-    plan.goal_bias_deg = std::clamp(-config_.return_gain_deg_per_m * plan.lateral_m, -config_.max_deviation_deg, config_.max_deviation_deg);
+    plan.route_direction_deg = -plan.heading_offset_rad * kDeg;
+    const double bias = std::clamp(-config_.return_gain_deg_per_m * plan.lateral_m, -config_.max_deviation_deg, config_.max_deviation_deg);
+    plan.goal_deg = plan.route_direction_deg + bias;
   }
   return plan;
+}
+
+bool DetourPlanner::allows(const DetourPlan& plan, double x, double y, double end_direction_deg) const {
+  if (!plan.active) return true;
+  return std::abs(end_direction_deg - plan.route_direction_deg) <= config_.max_deviation_deg && withinCorridor(plan, x, y);
 }
 
 bool DetourPlanner::withinCorridor(const DetourPlan& plan, double x, double y) const {

@@ -99,7 +99,24 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     }
     best = bestOf(matches);
     found = good(matches[best].second) && distinct(best);
-    if (found) relocaliseAt(best);
+    if (failures_ >= config_.lost_after_frames) {
+      // Lost: take the place only when consecutive frames find it (the same keyframe or the next).
+      if (!found) {
+        pending_.reset();
+        pending_frames_ = 0;
+      } else {
+        const std::size_t at = matches[best].first;
+        const bool again = pending_ && at >= *pending_ && at <= *pending_ + 1;
+        pending_frames_ = again ? pending_frames_ + 1 : 1;
+        pending_ = at;
+        found = pending_frames_ >= config_.relocalise_confirm_frames;
+      }
+    }
+    if (found) {
+      pending_.reset();
+      pending_frames_ = 0;
+      relocaliseAt(best);
+    }
   } else if (since_advance_ >= config_.stall_probe_keyframes && next + 1 < route_.size()) {
     // Stalled: odometry has moved on by stall_probe_keyframes while the tracked keyframe did not advance
     // (K_l keeps winning a comparison in which neither keyframe is near). Look ahead once; move on only to

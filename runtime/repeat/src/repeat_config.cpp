@@ -23,6 +23,8 @@ const FieldTable<TrackingConfig> kTracking{
      "consecutive failed frames before tracking counts as lost (the robot stops)"},
     {"relocalise_margin", &TrackingConfig::relocalise_margin, "", 1, 100,
      "a keyframe found by search needs this many times the median inliers of the other keyframes matched (its neighbours excepted)"},
+    {"relocalise_confirm_frames", &TrackingConfig::relocalise_confirm_frames, "frames", 1, 100,
+     "once lost, the widened search must find the same place (or the keyframe after it) on this many frames in a row; 1: the first find is taken"},
     {"stall_probe_keyframes", &TrackingConfig::stall_probe_keyframes, "keyframes", 0.5, 1000,
      "odometry moved this far with no advance of the tracked keyframe: the search_window keyframes ahead are matched once"},
     {"process_noise", &TrackingConfig::process_noise, "keyframes^2 per keyframe", 0.001, 100, "Kalman prediction noise of the odometry travel"},
@@ -82,14 +84,16 @@ const FieldTable<DetourConfig> kDetour{
      "true: go round an obstacle that stays in the way; false (default): wait for the way to clear (in the office world's 1.2 m walkway a detour started at a corner and got stuck)"},
     {"wait_s", &DetourConfig::wait_s, "s", 0, 600,
      "the way towards the route blocked this long (people usually step aside first) before a detour starts"},
-    {"max_deviation_deg", &DetourConfig::max_deviation_deg, "deg", 1, 180, "allowed deviation from the goal direction while detouring"},
+    {"max_deviation_deg", &DetourConfig::max_deviation_deg, "deg", 1, 180, "while detouring, candidates end at most this far from the route's direction (measured by odometry from where the detour began)"},
     {"max_lateral_m", &DetourConfig::max_lateral_m, "m", 0.1, 20,
      "a detour never takes the robot further than this sideways from the route (odometry from where it began); no way round within it: `no_passage`"},
     {"min_inliers", &DetourConfig::min_inliers, "matches", 5, 10000,
-     "tracking counts as confident (a detour may start or go on) with at least this many inliers on the tracked keyframe"},
-    {"return_gain_deg_per_m", &DetourConfig::return_gain_deg_per_m, "deg/m", 0, 180, "while detouring, the goal turns back towards the route by this much per metre of offset"},
+     "tracking counts as confident (a detour may start) with at least this many inliers on the tracked keyframe; a lost tracker suspends a detour under way"},
+    {"return_gain_deg_per_m", &DetourConfig::return_gain_deg_per_m, "deg/m", 0, 180, "while detouring, the goal is the route's direction (by odometry) turned back towards the route by this much per metre of offset"},
     {"done_lateral_m", &DetourConfig::done_lateral_m, "m", 0.01, 5, "back within this of the route with the way free: the detour is over"},
     {"max_speed", &DetourConfig::max_speed, "m/s", 0.01, 5, "speed cap while detouring"},
+    {"max_backoff_m", &DetourConfig::max_backoff_m, "m", 0, 5,
+     "stopped too close to go round within max_deviation_deg: back off straight (the way behind checked free by the LiDAR) at most this far; 0: never (a LiDAR that does not see behind)"},
 };
 
 const FieldTable<SafetyConfig> kSafety{

@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <stdexcept>
 
+#include "ffi/repeat/detour_motion.hpp"
 #include "ffi/repeat/guidance.hpp"
 #include "ffi/repeat/obstacle_grid.hpp"
 #include "ffi/repeat/trajectory_candidates.hpp"
@@ -163,34 +164,16 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
                           tracking.tracked_flow->flow.inliers >= config_.detour.min_inliers;
     detour_in.blocked_towards_route = !choice.best;  // nothing usable towards the route, whether or not anything is free
     detour_in.free_towards_route = choice.best.has_value();
+    detour_in.lost = tracking.state == TrackingState::Lost;
     const DetourPlan detour = detour_.update(detour_in);
     if (detour.started && hooks_.log) hooks_.log("detour started at t = " + timeText(now) + " s: the way towards the route stayed blocked");
     if (detour.ended && hooks_.log) hooks_.log("detour ended at t = " + timeText(now) + " s: back on the route");
     if (detour.active) {
-      r.goal_deg = guidance.goal_deg + detour.goal_bias_deg;
+      r.goal_deg = detour.goal_deg;
       r.wanted_speed = std::min(r.wanted_speed, config_.detour.max_speed);
-      const auto inCorridor = [&](const Candidate& k) { return detour_.withinCorridor(detour, k.points.back()[0], k.points.back()[1]); };
-      choice = chooseCandidate(candidates, grid, r.goal_deg, r.wanted_speed, detour.max_deviation_deg, inCorridor);
-      if (!choice.best) {
-        // Too close to go round moving: turn on the spot towards the free way nearest the goal, at half
-        // the turn rate, until moving candidates on that side come within the allowed deviation.
-        const CandidateChoice any = chooseCandidate(candidates, grid, r.goal_deg, r.wanted_speed, 180.0, inCorridor);
-        if (any.best && !grid.blocked(0.0, 0.0)) {
-          const double side = any.best->end_direction_deg >= 0.0 ? 1.0 : -1.0;
-          const double omega = side * 0.5 * config_.candidates.max_turn_rate;
-          Candidate turn;
-          turn.omega = omega;
-          // v = 0 at once (braking): only the robot's own place is checked, so nothing may carry it forward.
-          turn.command = {0.0, accelerationLimited(current_, {0.0, omega}, config_.candidates.max_accel, config_.candidates.max_turn_accel,
-                                                   config_.candidates.control_period_s)
-                                   .omega};
-          turn.points = {{0.0, 0.0}};
-          turn.end_direction_deg = side * 90.0;
-          choice.best = turn;
-          choice.free = any.free;
-          choice.usable = any.usable;
-        }
-      }
+      const DetourChoice motion = chooseDetourMotion(candidates, grid, detour_, detour, r.wanted_speed, config_.candidates, config_.detour, current_);
+      if (motion.side != 0) detour_.chooseSide(motion.side);
+      choice = motion.choice;
     }
     r.detouring = detour.active;
     r.detour_lateral_m = detour.lateral_m;

@@ -3,12 +3,14 @@
 // only takes candidates within candidates.max_goal_deviation_deg of the goal direction and waits when
 // none is free: a detour that turns the camera far from the route loses the keyframes. When the way
 // towards the route has stayed blocked for wait_s (a person who steps aside has had the time to) while
-// tracking is confident, the detour planner widens the allowed deviation to max_deviation_deg, keeps the
-// robot within max_lateral_m of the route (sideways, by odometry from where the detour began), biases the
-// goal back towards the route by return_gain_deg_per_m per metre of offset, and ends the detour once the
-// robot went round (further than done_lateral_m from the route) and is back within done_lateral_m with
-// the way towards the route free. Tracking that stops being
-// confident suspends the widened deviation (the robot waits again).
+// tracking is confident, the detour planner steers in the route's frame, measured by odometry from where
+// the detour began (the camera's goal direction means little while it looks past an obstacle): the goal
+// is the route's direction plus a bias back towards the route of return_gain_deg_per_m per metre of
+// sideways offset; candidates may end up to max_deviation_deg from the route's direction (not from the
+// goal: a goal that swings with the offset would let the heading run away), and must keep the robot within
+// max_lateral_m of the route. The detour ends once the robot went round (further than done_lateral_m from
+// the route) and is back within done_lateral_m with the way towards the route free. A lost tracker
+// suspends it (the safety rules stop the robot until tracking finds the route again).
 //
 // Pure: odometry, tracking confidence and the candidate situation in; the deviation and goal to plan
 // with out.
@@ -22,27 +24,32 @@ namespace ffi::repeat {
 struct DetourConfig {
   bool enabled = false;                 // opt-in: see docs/telemetry.md for where it fails
   double wait_s = 5.0;                  // blocked towards the route this long before a detour starts
-  double max_deviation_deg = 70.0;      // allowed deviation from the goal while detouring
+  double max_deviation_deg = 70.0;      // candidates end at most this far from the route's direction
   double max_lateral_m = 1.5;           // never further than this from the route, sideways
   int min_inliers = 40;                 // the tracked keyframe's inliers for tracking to count as confident
   double return_gain_deg_per_m = 40.0;  // goal bias back towards the route per metre of offset
   double done_lateral_m = 0.2;          // back within this, and the way is free: the detour is over
   double max_speed = 0.2;               // m/s while detouring
+  double max_backoff_m = 1.0;           // too close to go round: back off at most this far (0: never)
 };
 
 struct DetourInputs {
   double t_s = 0.0;                      // robot clock
   std::optional<msg::Pose2D> odometry;    // the newest odometry pose (none: no detour can be measured)
-  bool confident = false;                // tracking state Tracking with at least min_inliers
+  bool confident = false;                // tracking state Tracking with at least min_inliers (to start)
+  bool lost = false;                     // the tracker is lost (suspends a detour under way)
   bool blocked_towards_route = false;    // no usable candidate at the normal deviation
   bool free_towards_route = false;       // a usable candidate at the normal deviation exists
 };
 
 struct DetourPlan {
-  bool active = false;                   // plan with the widened deviation
-  double goal_bias_deg = 0.0;            // add to the goal direction (back towards the route)
+  bool active = false;                   // plan with goal_deg and the detour's window
+  double goal_deg = 0.0;                 // robot frame: the route's direction plus the bias back to it
+  double route_direction_deg = 0.0;      // robot frame: the route's direction (from odometry)
   double max_deviation_deg = 0.0;        // allowed deviation (the normal one when not active)
   double lateral_m = 0.0;                // sideways offset from the route (left positive)
+  double forward_m = 0.0;                // along the route since the detour began (negative: backed off)
+  int side = 0;                          // the side it goes round on: +1 left, -1 right, 0 not chosen yet
   double heading_offset_rad = 0.0;       // robot heading minus the route's heading
   bool started = false, ended = false;   // this cycle
 };
@@ -51,10 +58,17 @@ class DetourPlanner {
  public:
   DetourPlanner(DetourConfig config, double normal_deviation_deg) : config_(config), normal_deg_(normal_deviation_deg) {}
   DetourPlan update(const DetourInputs& in);
-  // Whether a candidate ending at (x, y) in the robot frame stays within max_lateral_m of the route, or
-  // at least gets closer to it.
+  // Whether a candidate ending at (x, y) in the robot frame, in direction end_direction_deg, stays within
+  // max_lateral_m of the route (or at least gets closer to it) and ends within max_deviation_deg of the
+  // route's direction.
+  bool allows(const DetourPlan& plan, double x, double y, double end_direction_deg) const;
+  // The corridor part of allows: within max_lateral_m of the route, or getting closer to it.
   bool withinCorridor(const DetourPlan& plan, double x, double y) const;
   bool active() const { return route_origin_.has_value(); }
+  // The first motion that goes round on one side chooses it for the rest of the detour (no dithering).
+  void chooseSide(int side) {
+    if (side_ == 0 && route_origin_) side_ = side;
+  }
 
  private:
   DetourConfig config_;
@@ -62,6 +76,7 @@ class DetourPlanner {
   std::optional<double> blocked_since_;
   std::optional<msg::Pose2D> route_origin_;  // pose where the detour began; its heading is the route's
   double peak_lateral_m_ = 0.0;             // furthest from the route during this detour
+  int side_ = 0;
 };
 
 }  // namespace ffi::repeat

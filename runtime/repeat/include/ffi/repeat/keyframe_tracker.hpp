@@ -7,7 +7,9 @@
 // whole map); when that keeps failing the tracker is lost (the robot must stop) and keeps searching with
 // a widening window until it finds the route again. When odometry has moved on by stall_probe_keyframes
 // while the tracked keyframe did not advance (outdoors K_l can keep beating K_l+1 with neither near), the
-// keyframes ahead are matched once, and the best of them is taken if it beats K_l and K_l+1.
+// keyframes ahead are matched once, and the best of them is taken if it beats K_l and K_l+1. Once lost,
+// a place found by the widened search is taken only when relocalise_confirm_frames frames in a row find
+// it (or the keyframe after it): at the noise floor a look-alike wins one frame, rarely two.
 
 #include <optional>
 #include <vector>
@@ -23,6 +25,7 @@ struct TrackingConfig {
   int search_window = 4;           // local loop detection: keyframes on each side of l
   int lost_after_frames = 10;      // consecutive failed frames before the tracker is lost
   double relocalise_margin = 1.5;  // a place found by search: this x the median inliers of the others matched
+  int relocalise_confirm_frames = 2;  // lost: the wide search must find the same place on this many frames in a row
   double stall_probe_keyframes = 2.0;  // odometry moved this far (keyframes) with no advance: match ahead once
   double process_noise = 0.3;      // Kalman: keyframes^2 per keyframe of odometry travel
   double measurement_noise = 0.25; // Kalman: keyframes^2 of a match with 100 inliers (scales 100 / inliers)
@@ -65,6 +68,8 @@ class KeyframeTracker {
   int failures_ = 0;
   std::size_t furthest_ = 0;    // the furthest keyframe tracked since the last relocalisation
   double since_advance_ = 0.0;  // odometry progress (keyframes) since furthest_ last advanced
+  std::optional<std::size_t> pending_;  // lost: the place the search found, waiting for confirmation
+  int pending_frames_ = 0;              // frames in a row that found it
 };
 
 }  // namespace ffi::repeat
