@@ -11,3 +11,6 @@ target_link_libraries(ffi_drivers PUBLIC ffi::mapformat opencv_core opencv_imgco
                       )
 add_subdirectory(sim)
 add_subdirectory(robot)
+if(FFI_HAVE_ROS)
+  add_subdirectory(ros)
+endif()

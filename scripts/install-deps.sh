@@ -17,6 +17,11 @@ packages=(
   nlohmann-json3-dev     # --json output, telemetry
   libspdlog-dev libfmt-dev
   chromium               # headless browser: the test that renders ffi-map's HTML report
+  # ROS 1 (Debian's own packages; ROS 2 is not in Debian 12): the bridge, ffi-map import-bag, and the
+  # tests that start a real rosmaster. The project builds without them (cmake -DFFI_WITH_ROS=OFF).
+  ros-core python3-rosbag catkin
+  libroscpp-dev librosbag-storage-dev
+  libstd-msgs-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev libdiagnostic-msgs-dev
 )
 
 missing=()

@@ -32,6 +32,18 @@ target_compile_definitions(closed_loop_tests PRIVATE FFI_MAP_EXE="$<TARGET_FILE:
   FFI_TEACH_EXE="$<TARGET_FILE:ffi-teach>" FFI_REPEAT_EXE="$<TARGET_FILE:ffi-repeat>")
 add_dependencies(closed_loop_tests ffi-map ffi-teach ffi-repeat)
 
+# The ROS 1 bridge's tests (only with ROS 1; its message headers need C++17).
+if(FFI_HAVE_ROS)
+  ffi_add_gtest(ros_tests
+    SOURCES ros/bag_import_test.cpp
+    LIBS ffi::mapformat ffi::ros_messages nlohmann_json::nlohmann_json opencv_imgcodecs
+    TIMEOUT 900)
+  ffi_ros_cxx17(ros_tests)
+  target_include_directories(ros_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ros)
+  target_compile_definitions(ros_tests PRIVATE FFI_MAP_EXE="$<TARGET_FILE:ffi-map>" FFI_TEACH_EXE="$<TARGET_FILE:ffi-teach>")
+  add_dependencies(ros_tests ffi-map ffi-teach)
+endif()
+
 ffi_add_gtest(mapformat_tests
   SOURCES mapformat/session_store_test.cpp
           mapformat/map_store_test.cpp

@@ -26,7 +26,17 @@ add_executable(ffi-map
   src/html_report.cpp
   src/match_command.cpp
   src/match_drawing.cpp
-  src/telemetry_command.cpp)
+  src/telemetry_command.cpp
+  src/import_bag_command.cpp)
 target_link_libraries(ffi-map PRIVATE ffi::toolkit ffi::vision ffi::mapformat opencv_imgcodecs CLI11::CLI11
                       nlohmann_json::nlohmann_json ffi_warnings)
+if(FFI_HAVE_ROS)
+  # ROS 1 bag import (not part of the installed library: its headers need ROS's).
+  add_library(ffi_bag_import STATIC src/import/bag_import.cpp)
+  target_include_directories(ffi_bag_import PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
+  target_link_libraries(ffi_bag_import PUBLIC ffi::mapformat ffi::ros_messages PRIVATE ffi_warnings)
+  ffi_ros_cxx17(ffi_bag_import)
+  target_link_libraries(ffi-map PRIVATE ffi_bag_import)
+  target_compile_definitions(ffi-map PRIVATE FFI_HAVE_ROS)
+endif()
 install(TARGETS ffi-map RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

@@ -74,10 +74,8 @@ TEST(DetourPlanner, MeasuresTheOffsetBiasesBackAndKeepsToTheCorridor) {
   const auto plan = planner.update(in);
   EXPECT_NEAR(plan.lateral_m, -0.5, 1e-12);
   EXPECT_NEAR(plan.heading_offset_rad, -0.3, 1e-12);
-  // The goal is the route's direction in the robot frame (0.3 rad to the left of the heading) plus
-  // 40 deg/m x 0.5 m back to the left; the camera's goal direction plays no part.
+  // The route's direction in the robot frame: 0.3 rad to the left of the heading.
   EXPECT_NEAR(plan.route_direction_deg, 0.3 * 180.0 / M_PI, 1e-9);
-  EXPECT_NEAR(plan.goal_deg, 0.3 * 180.0 / M_PI + 40.0 * 0.5, 1e-9);
   // The window is around the route's direction, not the goal: ending 60 deg right of the heading is
   // 77 deg from the route (refused), 60 deg left is 43 deg from it (allowed).
   EXPECT_FALSE(planner.allows(plan, 1.0, 0.0, -60.0));
@@ -115,8 +113,12 @@ TEST(DetourPlanner, EndsWhenBackOnTheRouteWithTheWayFree) {
   free_way.t_s = 9.0;
   free_way.odometry = ffi::msg::Pose2D{1.5, 0.8, 0.0};  // beside the obstacle
   EXPECT_TRUE(planner.update(free_way).active);
+  free_way.t_s = 12.0;
+  free_way.odometry = ffi::msg::Pose2D{1.0, 0.1, 0.0};  // back on the line, but in front of it (backed off)
+  EXPECT_TRUE(planner.update(free_way).active) << "ended in front of the obstacle: the route ahead is not clear";
   free_way.t_s = 14.0;
-  free_way.odometry = ffi::msg::Pose2D{3.5, 0.1, 0.0};  // past it, back on the line
+  free_way.route_clear = true;
+  free_way.odometry = ffi::msg::Pose2D{3.5, 0.1, 0.0};  // past it, back on the line, the route clear ahead
   const auto plan = planner.update(free_way);
   EXPECT_TRUE(plan.ended);
   EXPECT_FALSE(plan.active);
@@ -143,13 +145,10 @@ TEST(DetourPlanner, APassageTooNarrowToGoRoundStopsWithItsOwnReason) {
   ASSERT_TRUE(plan.active);
   const CandidateConfig cc;
   const DetourConfig dc = enabled();
-  // Nothing round it: the robot backs off (the way behind is free), then, max_backoff_m behind where the
-  // detour began, it stops.
-  const auto first = chooseDetourMotion(candidates, grid, planner, plan, 0.2, cc, dc, {});
-  EXPECT_EQ(first.motion, DetourMotion::BackOff) << toString(first.motion);
-  auto backed = plan;
-  backed.forward_m = -dc.max_backoff_m;
-  const auto detour = chooseDetourMotion(candidates, grid, planner, backed, 0.2, cc, dc, {});
+  // No lane round it that can be reached (the free lines beyond the walls cannot): no motion at all,
+  // not even backing off.
+  const auto detour = chooseDetourMotion(candidates, grid, planner, plan, 0.2, cc, dc, {});
+  EXPECT_FALSE(detour.lane_m.has_value()) << *detour.lane_m;
   EXPECT_EQ(detour.motion, DetourMotion::None) << toString(detour.motion);
   const auto& choice = detour.choice;
   SafetyInputs in;
@@ -187,30 +186,71 @@ TEST(DetourMotion, TooCloseToGoRoundItBacksOffAndNeverDrivesIntoTheBox) {
   DetourPlan plan = planner.update(blocked(6.0));
   ASSERT_TRUE(plan.active);
   const auto motion = chooseDetourMotion(candidates, grid, planner, plan, 0.2, cc, dc, {});
-  std::printf("[ info ] facing the box: %s\n", toString(motion.motion));
   ASSERT_TRUE(motion.choice.best.has_value());
   EXPECT_NE(motion.motion, DetourMotion::Candidate) << "a moving candidate was free 0.25 m from the box";
   EXPECT_LE(motion.choice.best->command.v, 0.0);  // nothing carries it forward into the box
-  // Turned right as far as the window allows (the route 70 deg to its left): it turns no further, it
-  // backs off, straight, braking within one cycle of the acceleration limit.
-  plan.heading_offset_rad = -69.0 * M_PI / 180.0;
-  plan.route_direction_deg = 69.0;
-  plan.goal_deg = 69.0;
-  const auto turned = chooseDetourMotion(candidates, grid, planner, plan, 0.2, cc, dc, {});
-  std::printf("[ info ] turned 69 deg: %s\n", toString(turned.motion));
-  if (turned.motion == DetourMotion::TurnOnTheSpot) {
-    EXPECT_GT(turned.choice.best->command.omega, 0.0) << "turning further from the route";
-  }
-  const auto back = chooseDetourMotion(candidates, grid, planner, [&] { auto p = plan; p.route_direction_deg = 70.0; p.heading_offset_rad = -70.0 * M_PI / 180.0; return p; }(), 0.2, cc, dc, {});
-  // A wall behind as well: no back-off; backed off max_backoff_m already: none either.
+  EXPECT_EQ(motion.motion, DetourMotion::BackOff);
+  EXPECT_LT(motion.choice.best->command.v, 0.0);
+  EXPECT_GE(motion.choice.best->command.v, -cc.max_accel * cc.control_period_s - 1e-12);  // one cycle of braking
+  EXPECT_DOUBLE_EQ(motion.choice.best->command.omega, 0.0);
+  for (const auto& p : motion.choice.best->points) EXPECT_LT(p[0], 0.0);  // it checked the way behind
+  // A wall behind as well: no back-off; max_backoff_m behind where it began: no more either.
   const auto boxed = [&](double a) { return std::cos(a) < -0.5 ? 0.4 / std::abs(std::cos(a)) : boxAhead(a); };
   const ObstacleGrid cornered = buildObstacleGrid(ffi::test::makeScan(boxed), gc);
   EXPECT_NE(chooseDetourMotion(candidates, cornered, planner, plan, 0.2, cc, dc, {}).motion, DetourMotion::BackOff);
-  plan.forward_m = -1.0;
-  EXPECT_NE(chooseDetourMotion(candidates, grid, planner, plan, 0.2, cc, dc, {}).motion, DetourMotion::BackOff);
-  std::printf("[ info ] at 70 deg: %s\n", toString(back.motion));
-  ASSERT_EQ(back.motion, DetourMotion::BackOff);
-  EXPECT_LT(back.choice.best->command.v, 0.0);
-  EXPECT_GE(back.choice.best->command.v, -cc.max_accel * cc.control_period_s - 1e-12);
-  EXPECT_DOUBLE_EQ(back.choice.best->command.omega, 0.0);
+  DetourPlan far_back = plan;
+  far_back.forward_m = -1.0;
+  EXPECT_NE(chooseDetourMotion(candidates, grid, planner, far_back, 0.2, cc, dc, {}).motion, DetourMotion::BackOff);
+  // Turned 60 deg off the route (not facing along it): it does not back off (that would move it
+  // sideways); with nothing free it stays.
+  DetourPlan turned = plan;
+  turned.heading_offset_rad = -60.0 * M_PI / 180.0;
+  turned.route_direction_deg = 60.0;
+  EXPECT_NE(chooseDetourMotion(candidates, grid, planner, turned, 0.2, cc, dc, {}).motion, DetourMotion::BackOff);
+  // Backed off to 1.6 m from the box: it goes round, moving, towards the first free lane beside it.
+  const auto further = [](double a) {
+    const double c = std::cos(a), s = std::sin(a);
+    if (c <= 0) return std::numeric_limits<double>::infinity();
+    const double r = 1.6 / c;
+    return std::abs(r * s) <= 0.35 ? r : std::numeric_limits<double>::infinity();
+  };
+  const auto round = chooseDetourMotion(candidates, buildObstacleGrid(ffi::test::makeScan(further), gc), planner, plan, 0.2, cc, dc, {});
+  EXPECT_EQ(round.motion, DetourMotion::Candidate) << toString(round.motion);
+  EXPECT_NE(round.side, 0);
+  ASSERT_TRUE(round.lane_m.has_value());
+  EXPECT_GE(std::abs(*round.lane_m), 0.35 + 0.35) << "the lane must clear the box by the robot's radius";
+  EXPECT_LE(std::abs(*round.lane_m), dc.max_lateral_m);
+  EXPECT_GT(std::abs(round.goal_deg), 20.0);
+  ASSERT_TRUE(round.choice.best);
+  EXPECT_GT(round.choice.best->command.v, 0.0);
+  // Nothing in the way: the lane is the route itself, the goal the route's direction.
+  const auto open = chooseDetourMotion(candidates, buildObstacleGrid(ffi::test::openScan(), gc), planner, plan, 0.2, cc, dc, {});
+  ASSERT_TRUE(open.lane_m.has_value());
+  EXPECT_DOUBLE_EQ(*open.lane_m, 0.0);
+  EXPECT_NEAR(open.goal_deg, 0.0, 1e-9);
+  // Past the box, 0.9 m to its left: the lane is the route, the goal points back to it (right).
+  DetourPlan beside = plan;
+  beside.lateral_m = 0.9;
+  beside.side = 1;
+  const auto back_to_route = chooseDetourMotion(candidates, buildObstacleGrid(ffi::test::openScan(), gc), planner, beside, 0.2, cc, dc, {});
+  ASSERT_TRUE(back_to_route.lane_m.has_value());
+  EXPECT_DOUBLE_EQ(*back_to_route.lane_m, 0.0);
+  EXPECT_NEAR(back_to_route.goal_deg, -std::atan2(0.9, dc.lane_aim_m) * 180.0 / M_PI, 1e-9);
+}
+
+// Found in the box detour run: backing off one cycle freed a candidate for one cycle, and the robot went
+// back and forth at the box's corner for a minute. A back-off, once begun, goes on for backoff_step_m.
+TEST(DetourPlanner, ABackOffOnceBegunGoesOnForItsStep) {
+  DetourPlanner planner(enabled(), 25.0);  // backoff_step_m 0.4
+  planner.update(blocked(0.0));
+  ASSERT_TRUE(planner.update(blocked(6.0)).active);
+  EXPECT_FALSE(planner.update(blocked(6.1)).backing_off);
+  planner.startBackOff(0.0);
+  EXPECT_TRUE(planner.update(blocked(6.2, {-0.1, 0.0, 0.0})).backing_off);
+  planner.startBackOff(-0.1);  // asked again while under way: the target stays 0.4 m behind where it began
+  EXPECT_TRUE(planner.update(blocked(6.3, {-0.35, 0.0, 0.0})).backing_off);
+  EXPECT_FALSE(planner.update(blocked(6.4, {-0.41, 0.0, 0.0})).backing_off);
+  planner.startBackOff(-0.41);
+  planner.stopBackOff();
+  EXPECT_FALSE(planner.update(blocked(6.5, {-0.41, 0.0, 0.0})).backing_off);
 }

@@ -12,6 +12,7 @@
 #include "config_command.hpp"
 #include "diff_command.hpp"
 #include "edit_command.hpp"
+#include "import_bag_command.hpp"
 #include "inspect_command.hpp"
 #include "match_command.hpp"
 #include "report_command.hpp"
@@ -33,6 +34,7 @@ int main(int argc, char** argv) {
   ffi::toolkit::addMatchCommand(app);
   ffi::toolkit::addConfigCommand(app);
   ffi::toolkit::addTelemetryCommand(app);
+  ffi::toolkit::addImportBagCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

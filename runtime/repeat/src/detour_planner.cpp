@@ -30,23 +30,24 @@ DetourPlan DetourPlanner::update(const DetourInputs& in) {
   }
   peak_lateral_m_ = std::max(peak_lateral_m_, std::abs(plan.lateral_m));
   // Over once the robot went round (left the route by more than done_lateral_m) and is back on it with
-  // the way towards the route free.
-  if (peak_lateral_m_ > config_.done_lateral_m && std::abs(plan.lateral_m) <= config_.done_lateral_m && in.free_towards_route) {
+  // the route free ahead (not merely back in front of the obstacle after a back-off).
+  if (peak_lateral_m_ > config_.done_lateral_m && std::abs(plan.lateral_m) <= config_.done_lateral_m && in.route_clear) {
     route_origin_.reset();
     blocked_since_.reset();
     peak_lateral_m_ = 0.0;
     side_ = 0;
+    backoff_to_m_.reset();
     plan.ended = true;
     return plan;
   }
   plan.side = side_;
+  if (backoff_to_m_ && plan.forward_m <= *backoff_to_m_) backoff_to_m_.reset();
+  plan.backing_off = backoff_to_m_.has_value();
   plan.active = !in.lost;
   if (plan.active) {
     constexpr double kDeg = 180.0 / M_PI;
     plan.max_deviation_deg = config_.max_deviation_deg;
     plan.route_direction_deg = -plan.heading_offset_rad * kDeg;
-    const double bias = std::clamp(-config_.return_gain_deg_per_m * plan.lateral_m, -config_.max_deviation_deg, config_.max_deviation_deg);
-    plan.goal_deg = plan.route_direction_deg + bias;
   }
   return plan;
 }

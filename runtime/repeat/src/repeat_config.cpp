@@ -89,11 +89,15 @@ const FieldTable<DetourConfig> kDetour{
      "a detour never takes the robot further than this sideways from the route (odometry from where it began); no way round within it: `no_passage`"},
     {"min_inliers", &DetourConfig::min_inliers, "matches", 5, 10000,
      "tracking counts as confident (a detour may start) with at least this many inliers on the tracked keyframe; a lost tracker suspends a detour under way"},
-    {"return_gain_deg_per_m", &DetourConfig::return_gain_deg_per_m, "deg/m", 0, 180, "while detouring, the goal is the route's direction (by odometry) turned back towards the route by this much per metre of offset"},
     {"done_lateral_m", &DetourConfig::done_lateral_m, "m", 0.01, 5, "back within this of the route with the way free: the detour is over"},
     {"max_speed", &DetourConfig::max_speed, "m/s", 0.01, 5, "speed cap while detouring"},
+    {"lane_clear_m", &DetourConfig::lane_clear_m, "m", 0.1, 20,
+     "while detouring the robot drives in the lane parallel to the route nearest to it (on the side it chose) that is free this far ahead in the inflated grid; once past the obstacle that lane is the route itself"},
+    {"lane_aim_m", &DetourConfig::lane_aim_m, "m", 0.1, 10, "the detour's goal direction points at the lane this far ahead"},
+    {"backoff_step_m", &DetourConfig::backoff_step_m, "m", 0.05, 5,
+     "a back-off, once begun, goes on this far before the robot tries to go round again (going forward at once would meet the same corner)"},
     {"max_backoff_m", &DetourConfig::max_backoff_m, "m", 0, 5,
-     "stopped too close to go round within max_deviation_deg: back off straight (the way behind checked free by the LiDAR) at most this far; 0: never (a LiDAR that does not see behind)"},
+     "stopped too close to go round (no candidate towards the lane) while facing along the route: back off straight, the way behind checked free by the LiDAR, at most this far behind where the detour began; 0: never (a LiDAR that does not see behind)"},
 };
 
 const FieldTable<SafetyConfig> kSafety{

@@ -164,15 +164,22 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
                           tracking.tracked_flow->flow.inliers >= config_.detour.min_inliers;
     detour_in.blocked_towards_route = !choice.best;  // nothing usable towards the route, whether or not anything is free
     detour_in.free_towards_route = choice.best.has_value();
+    detour_in.route_clear = detour_route_clear_;
     detour_in.lost = tracking.state == TrackingState::Lost;
     const DetourPlan detour = detour_.update(detour_in);
     if (detour.started && hooks_.log) hooks_.log("detour started at t = " + timeText(now) + " s: the way towards the route stayed blocked");
     if (detour.ended && hooks_.log) hooks_.log("detour ended at t = " + timeText(now) + " s: back on the route");
     if (detour.active) {
-      r.goal_deg = detour.goal_deg;
       r.wanted_speed = std::min(r.wanted_speed, config_.detour.max_speed);
       const DetourChoice motion = chooseDetourMotion(candidates, grid, detour_, detour, r.wanted_speed, config_.candidates, config_.detour, current_);
       if (motion.side != 0) detour_.chooseSide(motion.side);
+      detour_route_clear_ = motion.lane_m && *motion.lane_m == 0.0;
+      if (motion.motion == DetourMotion::BackOff) {
+        detour_.startBackOff(detour.forward_m);
+      } else {
+        detour_.stopBackOff();
+      }
+      r.goal_deg = motion.goal_deg;
       choice = motion.choice;
     }
     r.detouring = detour.active;

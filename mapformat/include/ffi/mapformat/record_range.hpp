@@ -34,6 +34,7 @@ class RecordRange {
     }
     void operator++(int) { advance(); }
     friend bool operator==(const iterator& a, const iterator& b) { return a.done() == b.done(); }
+    friend bool operator!=(const iterator& a, const iterator& b) { return !(a == b); }  // C++17 readers (the ROS edge)
 
    private:
     bool done() const { return !current_.has_value(); }

@@ -4,11 +4,10 @@
 // none is free: a detour that turns the camera far from the route loses the keyframes. When the way
 // towards the route has stayed blocked for wait_s (a person who steps aside has had the time to) while
 // tracking is confident, the detour planner steers in the route's frame, measured by odometry from where
-// the detour began (the camera's goal direction means little while it looks past an obstacle): the goal
-// is the route's direction plus a bias back towards the route of return_gain_deg_per_m per metre of
-// sideways offset; candidates may end up to max_deviation_deg from the route's direction (not from the
-// goal: a goal that swings with the offset would let the heading run away), and must keep the robot within
-// max_lateral_m of the route. The detour ends once the robot went round (further than done_lateral_m from
+// the detour began (the camera's goal direction means little while it looks past an obstacle):
+// candidates may end up to max_deviation_deg from the route's direction (not from a goal that swings
+// with the offset, which would let the heading run away) and must keep the robot within max_lateral_m of
+// the route; detour_motion.hpp picks the lane parallel to the route to drive in and the motion. The detour ends once the robot went round (further than done_lateral_m from
 // the route) and is back within done_lateral_m with the way towards the route free. A lost tracker
 // suspends it (the safety rules stop the robot until tracking finds the route again).
 //
@@ -27,10 +26,12 @@ struct DetourConfig {
   double max_deviation_deg = 70.0;      // candidates end at most this far from the route's direction
   double max_lateral_m = 1.5;           // never further than this from the route, sideways
   int min_inliers = 40;                 // the tracked keyframe's inliers for tracking to count as confident
-  double return_gain_deg_per_m = 40.0;  // goal bias back towards the route per metre of offset
   double done_lateral_m = 0.2;          // back within this, and the way is free: the detour is over
   double max_speed = 0.2;               // m/s while detouring
-  double max_backoff_m = 1.0;           // too close to go round: back off at most this far (0: never)
+  double lane_clear_m = 1.5;            // a lane parallel to the route counts as free when free this far ahead
+  double lane_aim_m = 0.7;              // the goal: the point this far ahead in the lane
+  double backoff_step_m = 0.4;          // a back-off, once begun, goes this far before the robot tries again
+  double max_backoff_m = 1.0;           // too close to go round: back off at most this far behind where it began (0: never)
 };
 
 struct DetourInputs {
@@ -40,16 +41,17 @@ struct DetourInputs {
   bool lost = false;                     // the tracker is lost (suspends a detour under way)
   bool blocked_towards_route = false;    // no usable candidate at the normal deviation
   bool free_towards_route = false;       // a usable candidate at the normal deviation exists
+  bool route_clear = false;              // the detour's lane last cycle was the route itself (free ahead)
 };
 
 struct DetourPlan {
   bool active = false;                   // plan with goal_deg and the detour's window
-  double goal_deg = 0.0;                 // robot frame: the route's direction plus the bias back to it
   double route_direction_deg = 0.0;      // robot frame: the route's direction (from odometry)
   double max_deviation_deg = 0.0;        // allowed deviation (the normal one when not active)
   double lateral_m = 0.0;                // sideways offset from the route (left positive)
   double forward_m = 0.0;                // along the route since the detour began (negative: backed off)
   int side = 0;                          // the side it goes round on: +1 left, -1 right, 0 not chosen yet
+  bool backing_off = false;              // a back-off under way: go on until backoff_step_m further back
   double heading_offset_rad = 0.0;       // robot heading minus the route's heading
   bool started = false, ended = false;   // this cycle
 };
@@ -69,6 +71,12 @@ class DetourPlanner {
   void chooseSide(int side) {
     if (side_ == 0 && route_origin_) side_ = side;
   }
+  // A back-off, once begun, goes on for backoff_step_m (forward_m: where it began); stopBackOff ends it
+  // early (the way behind is no longer free).
+  void startBackOff(double forward_m) {
+    if (!backoff_to_m_ && route_origin_) backoff_to_m_ = forward_m - config_.backoff_step_m;
+  }
+  void stopBackOff() { backoff_to_m_.reset(); }
 
  private:
   DetourConfig config_;
@@ -77,6 +85,7 @@ class DetourPlanner {
   std::optional<msg::Pose2D> route_origin_;  // pose where the detour began; its heading is the route's
   double peak_lateral_m_ = 0.0;             // furthest from the route during this detour
   int side_ = 0;
+  std::optional<double> backoff_to_m_;
 };
 
 }  // namespace ffi::repeat

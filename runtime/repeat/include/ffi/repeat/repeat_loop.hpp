@@ -90,6 +90,7 @@ class RepeatLoop {
   Localisation localisation_;
   ArrivalDetector arrival_;
   DetourPlanner detour_;
+  bool detour_route_clear_ = false;  // the detour's lane last cycle was the route itself
   std::optional<msg::Pose2D> odometry_;  // the newest odometry pose
   std::atomic<bool> paused_{false};
 

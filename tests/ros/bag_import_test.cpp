@@ -1,0 +1,223 @@
+// ffi-map import-bag: ROS 1 bags (written here with Debian's rosbag storage library) become teach
+// sessions; a bag from a simulator teach builds the same map as the session it came from; and every bad
+// bag is refused by name with nothing left behind.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <fstream>
+
+#include "bag_writer.hpp"
+#include "ffi/mapformat/session_store.hpp"
+#include "run_command.hpp"
+#include "shared_data.hpp"
+#include "shared_fixture.hpp"
+#include "temp_dir.hpp"
+
+using ffi::test::runCommand;
+
+namespace {
+
+struct Import {
+  ffi::test::CommandResult result;
+  std::filesystem::path out;
+};
+
+Import importBag(const ffi::test::TempDir& dir, const std::filesystem::path& bag, const std::string& extra = "") {
+  Import r;
+  r.out = dir / "teach.ffisession";
+  r.result = runCommand(std::string(FFI_MAP_EXE) + " import-bag " + bag.string() + " -o " + r.out.string() +
+                            " --image-topic /camera/image_raw --odom-topic /odom --scan-topic /scan --cmd-topic /cmd_vel " + extra,
+                        dir.path());
+  return r;
+}
+
+// Refused with exit 2 and a message containing `says`; no session and no .partial left.
+void expectRefused(const Import& r, const std::string& says) {
+  EXPECT_EQ(r.result.exit_code, 2) << r.result.out << r.result.err;
+  EXPECT_NE(r.result.err.find(says), std::string::npos) << r.result.err;
+  EXPECT_FALSE(std::filesystem::exists(r.out));
+  EXPECT_FALSE(std::filesystem::exists(r.out.string() + ".partial"));
+}
+
+std::filesystem::path bagWith(const ffi::test::TempDir& dir, const ffi::test::SyntheticBag& spec, cv::Mat* first = nullptr) {
+  const auto path = dir / "in.bag";
+  const cv::Mat image = ffi::test::writeSyntheticBag(path, spec);
+  if (first) *first = image;
+  return path;
+}
+
+}  // namespace
+
+TEST(BagImport, ImagesOdometryScansCommandsAndIntrinsicsBecomeASession) {
+  ffi::test::TempDir dir;
+  cv::Mat original;
+  const auto r = importBag(dir, bagWith(dir, {}, &original), "--json");
+  ASSERT_EQ(r.result.exit_code, 0) << r.result.err;
+  const auto j = nlohmann::json::parse(r.result.out);
+  EXPECT_EQ(j["frames"], 40);
+  EXPECT_EQ(j["scans"], 41);
+  EXPECT_EQ(j["commands"], 41);
+  EXPECT_GE(j["odometry"].get<int>(), 80);
+  EXPECT_EQ(j["image_type"], "sensor_msgs/Image");
+  EXPECT_TRUE(j["intrinsics"].get<bool>()) << "the CameraInfo next to the image topic was not found";
+  const ffi::mapformat::SessionReader session(r.out);
+  EXPECT_EQ(session.info().driver, "rosbag");
+  ASSERT_TRUE(session.info().camera);
+  EXPECT_DOUBLE_EQ(session.info().camera->fx, 500.0);
+  EXPECT_EQ(session.info().camera->distortion.size(), 5u);
+  // Frames are stored losslessly: the first is the bag's first image, pixel for pixel.
+  const auto first = *session.frames().begin();
+  EXPECT_EQ(first.encoding, "png");
+  EXPECT_EQ(first.stamp_ns, 1'000'000'000'000);
+  const cv::Mat stored = cv::imdecode(first.data, cv::IMREAD_COLOR);
+  EXPECT_EQ(cv::norm(stored, original, cv::NORM_INF), 0.0);
+  // Odometry pose from the quaternion and the twist.
+  const auto odom = *session.odometry().begin();
+  EXPECT_NEAR(odom.theta, 0.0, 1e-12);
+  EXPECT_DOUBLE_EQ(odom.v, 0.3);
+}
+
+TEST(BagImport, RgbIsStoredAsColourAndCompressedImagesKeepTheirBytes) {
+  ffi::test::TempDir dir;
+  ffi::test::SyntheticBag rgb;
+  rgb.encoding = "rgb8";
+  cv::Mat original;
+  const auto a = importBag(dir, bagWith(dir, rgb, &original));
+  ASSERT_EQ(a.result.exit_code, 0) << a.result.err;
+  {
+    const ffi::mapformat::SessionReader session(a.out);
+    EXPECT_EQ(cv::norm(cv::imdecode((*session.frames().begin()).data, cv::IMREAD_COLOR), original, cv::NORM_INF), 0.0)
+        << "rgb8 was not converted to BGR";
+  }
+  ffi::test::TempDir dir2;
+  ffi::test::SyntheticBag jpeg;
+  jpeg.encoding = "jpeg";
+  const auto bag = bagWith(dir2, jpeg, &original);
+  const auto b = runCommand(std::string(FFI_MAP_EXE) + " import-bag " + bag.string() + " -o " + (dir2 / "c.ffisession").string() +
+                                " --image-topic /camera/image_raw/compressed --odom-topic /odom",
+                            dir2.path());
+  ASSERT_EQ(b.exit_code, 0) << b.err;
+  const ffi::mapformat::SessionReader session(dir2 / "c.ffisession");
+  const auto frame = *session.frames().begin();
+  EXPECT_EQ(frame.encoding, "jpeg");
+  std::vector<std::uint8_t> expected;
+  cv::imencode(".jpg", original, expected);
+  EXPECT_EQ(frame.data, expected) << "the JPEG was re-encoded";
+  EXPECT_EQ(frame.width, 640);
+  ASSERT_TRUE(session.info().camera) << "CameraInfo next to .../image_raw/compressed is /camera/camera_info";
+}
+
+TEST(BagImport, AnUnsupportedEncodingIsRefusedByName) {
+  ffi::test::TempDir dir;
+  ffi::test::SyntheticBag depth;
+  depth.encoding = "16UC1";
+  expectRefused(importBag(dir, bagWith(dir, depth)), "'16UC1' is not supported");
+}
+
+TEST(BagImport, AMissingOrWrongTopicIsRefusedListingTheBagsTopics) {
+  ffi::test::TempDir dir;
+  ffi::test::SyntheticBag no_camera;
+  no_camera.image_topic = false;
+  no_camera.focal_px = -1.0;
+  const auto r = importBag(dir, bagWith(dir, no_camera));
+  expectRefused(r, "no topic /camera/image_raw (--image-topic)");
+  EXPECT_NE(r.result.err.find("/odom (nav_msgs/Odometry"), std::string::npos) << r.result.err;
+  // The odometry topic given as the camera's.
+  ffi::test::TempDir dir2;
+  const auto wrong = runCommand(std::string(FFI_MAP_EXE) + " import-bag " + bagWith(dir2, {}).string() + " -o " +
+                                    (dir2 / "x.ffisession").string() + " --image-topic /odom --odom-topic /odom",
+                                dir2.path());
+  EXPECT_EQ(wrong.exit_code, 2);
+  EXPECT_NE(wrong.err.find("carries nav_msgs/Odometry, not sensor_msgs/Image or sensor_msgs/CompressedImage"), std::string::npos) << wrong.err;
+}
+
+TEST(BagImport, AnUncalibratedCameraInfoIsRefused) {
+  ffi::test::TempDir dir;
+  ffi::test::SyntheticBag zero;
+  zero.focal_px = 0.0;
+  expectRefused(importBag(dir, bagWith(dir, zero)), "focal length");
+}
+
+TEST(BagImport, OdometryThatDoesNotCoverTheImagesIsRefused) {
+  ffi::test::TempDir dir;
+  ffi::test::SyntheticBag part;
+  part.odometry_fraction = 0.3;
+  expectRefused(importBag(dir, bagWith(dir, part)), "have no odometry around them");
+}
+
+TEST(BagImport, ADamagedTruncatedOrForeignFileIsRefusedAndAnExistingSessionIsKept) {
+  ffi::test::TempDir dir;
+  const auto good = bagWith(dir, {});
+  // Truncated: the first half of a good bag (a recording killed mid-write).
+  const auto truncated = dir / "truncated.bag";
+  {
+    std::ifstream in(good, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    std::ofstream(truncated, std::ios::binary) << bytes.substr(0, bytes.size() / 2);
+  }
+  expectRefused(importBag(dir, truncated), "not a readable ROS 1 bag");
+  // Foreign: a text file.
+  const auto text = dir / "notes.bag";
+  std::ofstream(text) << "not a bag\n";
+  expectRefused(importBag(dir, text), "not a readable ROS 1 bag");
+  // Damaged index: the last 4 kB (the chunk and connection records rosbag reads first) overwritten. (A
+  // bag has no checksums: damage inside an image's pixels cannot be told from a picture.)
+  const auto damaged = dir / "damaged.bag";
+  {
+    std::ifstream in(good, std::ios::binary);
+    std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+    for (std::size_t i = bytes.size() - 4096; i < bytes.size(); ++i) bytes[i] = static_cast<char>(0xA5);
+    std::ofstream(damaged, std::ios::binary) << bytes;
+  }
+  const auto d = importBag(dir, damaged);
+  EXPECT_EQ(d.result.exit_code, 2) << "a bag with its index overwritten: " << d.result.out << d.result.err;
+  EXPECT_FALSE(std::filesystem::exists(d.out));
+  EXPECT_FALSE(std::filesystem::exists(d.out.string() + ".partial"));
+  // An existing session is not overwritten without --force, and stays as it was.
+  const auto out = dir / "teach.ffisession";
+  std::ofstream(out) << "precious";
+  const auto again = importBag(dir, good);
+  EXPECT_EQ(again.result.exit_code, 2);
+  EXPECT_NE(again.result.err.find("--force"), std::string::npos);
+  std::ifstream kept(out);
+  std::string content;
+  std::getline(kept, content);
+  EXPECT_EQ(content, "precious");
+  EXPECT_EQ(importBag(dir, good, "--force").result.exit_code, 0);
+}
+
+// A teach recorded in the simulator, written out as the bag the robot would have recorded, imported and
+// built: the map has the keyframes (within 10 %) of the map built from the session itself.
+TEST(BagImport, ABagOfASimulatorTeachBuildsTheSameMapAsItsSession) {
+  const std::string backend = ffi::test::haveXFeatModel() ? "xfeat" : "orb";
+  const auto fixture = ffi::test::sharedFixture("office-closed-loop-" + backend, [&](const std::filesystem::path& d) {
+    auto r = runCommand(std::string(FFI_TEACH_EXE) + " --world " + FFI_SOURCE_DIR + "/samples/worlds/office.yaml --scenario static --camera-rate 10 -o " +
+                            (d / "teach.ffisession").string(), d);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+    r = runCommand(std::string(FFI_MAP_EXE) + " build " + (d / "teach.ffisession").string() + " -o " + (d / "office.ffimap").string() +
+                       " --features " + backend, d);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  });
+  ffi::test::TempDir dir;
+  ffi::test::sessionToBag(fixture / "teach.ffisession", dir / "office.bag", /*compressed=*/true);
+  auto r = runCommand(std::string(FFI_MAP_EXE) + " import-bag " + (dir / "office.bag").string() + " -o " + (dir / "bag.ffisession").string() +
+                          " --image-topic /camera/image_raw/compressed --odom-topic /odom --scan-topic /scan --cmd-topic /cmd_vel --json",
+                      dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto imported = nlohmann::json::parse(r.out);
+  const ffi::mapformat::SessionReader original(fixture / "teach.ffisession");
+  EXPECT_EQ(imported["frames"].get<std::int64_t>(), original.counts().frames);
+  EXPECT_EQ(imported["odometry"].get<std::int64_t>(), original.counts().odometry);
+  r = runCommand(std::string(FFI_MAP_EXE) + " build " + (dir / "bag.ffisession").string() + " -o " + (dir / "bag.ffimap").string() +
+                     " --features " + backend, dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto keyframes = [&](const std::filesystem::path& map) {
+    const auto i = runCommand(std::string(FFI_MAP_EXE) + " inspect " + map.string() + " --json", dir.path());
+    return nlohmann::json::parse(i.out)["keyframes"].get<int>();
+  };
+  const int from_session = keyframes(fixture / "office.ffimap"), from_bag = keyframes(dir / "bag.ffimap");
+  std::printf("[ info ] keyframes: %d from the session, %d from its bag\n", from_session, from_bag);
+  EXPECT_NEAR(from_bag, from_session, 0.1 * from_session);
+}
