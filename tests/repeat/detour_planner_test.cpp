@@ -199,7 +199,7 @@ TEST(DetourMotion, TooCloseToGoRoundItBacksOffAndNeverDrivesIntoTheBox) {
   const ObstacleGrid cornered = buildObstacleGrid(ffi::test::makeScan(boxed), gc);
   EXPECT_NE(chooseDetourMotion(candidates, cornered, planner, plan, 0.2, cc, dc, {}).motion, DetourMotion::BackOff);
   DetourPlan far_back = plan;
-  far_back.forward_m = -1.0;
+  far_back.forward_m = -dc.max_backoff_m;
   EXPECT_NE(chooseDetourMotion(candidates, grid, planner, far_back, 0.2, cc, dc, {}).motion, DetourMotion::BackOff);
   // Turned 60 deg off the route (not facing along it): it does not back off (that would move it
   // sideways); with nothing free it stays.
@@ -241,16 +241,16 @@ TEST(DetourMotion, TooCloseToGoRoundItBacksOffAndNeverDrivesIntoTheBox) {
 // Found in the box detour run: backing off one cycle freed a candidate for one cycle, and the robot went
 // back and forth at the box's corner for a minute. A back-off, once begun, goes on for backoff_step_m.
 TEST(DetourPlanner, ABackOffOnceBegunGoesOnForItsStep) {
-  DetourPlanner planner(enabled(), 25.0);  // backoff_step_m 0.4
+  DetourPlanner planner(enabled(), 25.0);  // backoff_step_m 0.5
   planner.update(blocked(0.0));
   ASSERT_TRUE(planner.update(blocked(6.0)).active);
   EXPECT_FALSE(planner.update(blocked(6.1)).backing_off);
   planner.startBackOff(0.0);
   EXPECT_TRUE(planner.update(blocked(6.2, {-0.1, 0.0, 0.0})).backing_off);
-  planner.startBackOff(-0.1);  // asked again while under way: the target stays 0.4 m behind where it began
-  EXPECT_TRUE(planner.update(blocked(6.3, {-0.35, 0.0, 0.0})).backing_off);
-  EXPECT_FALSE(planner.update(blocked(6.4, {-0.41, 0.0, 0.0})).backing_off);
-  planner.startBackOff(-0.41);
+  planner.startBackOff(-0.1);  // asked again while under way: the target stays 0.5 m behind where it began
+  EXPECT_TRUE(planner.update(blocked(6.3, {-0.45, 0.0, 0.0})).backing_off);
+  EXPECT_FALSE(planner.update(blocked(6.4, {-0.51, 0.0, 0.0})).backing_off);
+  planner.startBackOff(-0.51);
   planner.stopBackOff();
-  EXPECT_FALSE(planner.update(blocked(6.5, {-0.41, 0.0, 0.0})).backing_off);
+  EXPECT_FALSE(planner.update(blocked(6.5, {-0.51, 0.0, 0.0})).backing_off);
 }

@@ -1,5 +1,6 @@
 #include "ffi/repeat/detour_motion.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <optional>
 
@@ -18,7 +19,8 @@ const char* toString(DetourMotion motion) {
 namespace {
 
 constexpr double kDeg = 180.0 / M_PI;
-constexpr double kReachBehindM = 0.3;  // where a lane's reachability is checked, behind the robot
+constexpr double kReachBehindM = 0.3;
+constexpr double kMinAimM = 0.3;  // the goal points at the lane at least this far ahead  // where a lane's reachability is checked, behind the robot
 
 // A motion with no forward travel: braked towards the target within one control period.
 Candidate inPlace(const CandidateConfig& c, Velocity current, Velocity target, std::vector<std::array<double, 2>> points,
@@ -100,7 +102,17 @@ DetourChoice chooseDetourMotion(const std::vector<Candidate>& candidates, const 
     out.choice = choiceOf([](const Candidate&) { return false; });  // counts only: nothing is taken
     return out;
   }
-  const auto aim = route.at(*out.lane_m, dc.lane_aim_m);
+  // Aim at the lane lane_aim_m ahead, or nearer when the route is blocked nearer (the lane must be
+  // reached beside the obstacle's front, not beyond it): the closer the obstacle, the steeper the goal.
+  double aim_ahead = dc.lane_aim_m;
+  for (double a = 0.0; a < dc.lane_aim_m; a += 0.05) {
+    const auto p = route.at(0.0, a);
+    if (grid.blocked(p[0], p[1])) {
+      aim_ahead = std::max(kMinAimM, a);
+      break;
+    }
+  }
+  const auto aim = route.at(*out.lane_m, aim_ahead);
   out.goal_deg = std::atan2(aim[1], aim[0]) * kDeg;
   if (*out.lane_m != 0.0) out.side = *out.lane_m > 0.0 ? 1 : -1;
 

@@ -5,7 +5,8 @@
 // The lane: of the lines parallel to the route, lane_step_m apart within max_lateral_m of it, the one
 // nearest to the route (on the detour's side once chosen) that is free for lane_clear_m ahead of the
 // robot in the inflated grid and can be reached sideways from where the robot is. In front of the obstacle that is the first lane beside it; once past, the
-// route itself. The goal direction points at the lane lane_aim_m ahead. Then, in order:
+// route itself. The goal direction points at the lane lane_aim_m ahead, or where the route is blocked if
+// that is nearer (at least 0.3 m): the closer the obstacle, the steeper the way into the lane. Then, in order:
 //   1. a moving candidate that is free, inside the corridor, within the window of the route's direction
 //      and not across the route to the other side, scored against that goal;
 //   2. none, and the robot still faces roughly along the route (within 45 deg): it stopped too close to go round

@@ -29,9 +29,9 @@ struct DetourConfig {
   double done_lateral_m = 0.2;          // back within this, and the way is free: the detour is over
   double max_speed = 0.2;               // m/s while detouring
   double lane_clear_m = 1.5;            // a lane parallel to the route counts as free when free this far ahead
-  double lane_aim_m = 0.7;              // the goal: the point this far ahead in the lane
-  double backoff_step_m = 0.4;          // a back-off, once begun, goes this far before the robot tries again
-  double max_backoff_m = 1.0;           // too close to go round: back off at most this far behind where it began (0: never)
+  double lane_aim_m = 1.0;              // the goal: the point this far ahead in the lane
+  double backoff_step_m = 0.5;          // a back-off, once begun, goes this far before the robot tries again
+  double max_backoff_m = 1.5;           // too close to go round: back off at most this far behind where it began (0: never)
 };
 
 struct DetourInputs {
