@@ -249,13 +249,11 @@ TEST(ClosedLoop, TwoSegmentRouteStitchedAtAJunctionEndsWithin30Centimetres) {
 
 
 // Outdoors, the first leg of campus path 1 (37 m) taught without obstacles; on repeat a 0.7 m box stands
-// on the taught path. The robot waits detour.wait_s, goes round it within the detour corridor and
-// comes back to the route.
-// Not in CI: still flaky in honest time. After the tracking fixes of 2026-12-15 it passed on the idle
-// machine (12.0 decisions/s: arrived 0.13 m off, 0.16 m clearance) and failed in the next CI run (9.5
-// decisions/s, 1250 frames dropped: tracking reached the last keyframe 11.9 m early; the detour went
-// 1.71 m wide). Run it with --gtest_also_run_disabled_tests --gtest_filter='*Box*' (docs/telemetry.md).
-TEST(ClosedLoop, DISABLED_ABoxOnTheTaughtPathIsPassedWithABoundedDetour) {
+// on the taught path. The robot waits detour.wait_s, backs off if it stopped too close, goes round it in
+// the first free lane beside it and comes back to the route (docs/telemetry.md). Out of CI from
+// 2026-12-14 to 2026-12-15 (false arrivals and a 1.71 m wide detour under load); back after the detour
+// steered in the route's frame and a lost tracker had to confirm what it found.
+TEST(ClosedLoop, ABoxOnTheTaughtPathIsPassedWithABoundedDetour) {
   ffi::test::TempDir out;
   std::ofstream(out / "detour.yaml") << "repeat: {detour: {enabled: true}, candidates: {min_lookahead_m: 0.8}}\n";
   const auto summary = repeatRun(campusLegMap(), worldFile("campus_path1"), "--scenario box --config " + (out / "detour.yaml").string(), out);
