@@ -42,6 +42,15 @@ if(FFI_HAVE_ROS)
   target_include_directories(ros_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ros)
   target_compile_definitions(ros_tests PRIVATE FFI_MAP_EXE="$<TARGET_FILE:ffi-map>" FFI_TEACH_EXE="$<TARGET_FILE:ffi-teach>")
   add_dependencies(ros_tests ffi-map ffi-teach)
+  # The drivers over topics, against a real rosmaster started by each test process on a free port.
+  ffi_add_gtest(ros_live_tests
+    SOURCES ros/ros_drivers_test.cpp
+    LIBS ffi::ros_drivers ffi::ros_messages ffi_ros1_node opencv_imgcodecs
+    TIMEOUT 120)
+  ffi_ros_cxx17(ros_live_tests)
+  target_compile_definitions(ros_live_tests PRIVATE FFI_ROSMASTER="${FFI_ROSMASTER}" FFI_MAP_EXE="$<TARGET_FILE:ffi-map>"
+    FFI_REPEAT_EXE="$<TARGET_FILE:ffi-repeat>" FFI_SAMPLE_SESSION_EXE="$<TARGET_FILE:ffi-sample-session>")
+  add_dependencies(ros_live_tests ffi-map ffi-repeat ffi-sample-session)
 endif()
 
 ffi_add_gtest(mapformat_tests
@@ -90,7 +99,8 @@ ffi_add_gtest(drivers_tests
           drivers/camera_test.cpp
           drivers/session_replay_test.cpp
           drivers/base_watchdog_test.cpp
-  LIBS ffi::drivers opencv_videoio opencv_imgproc)
+          drivers/ros_robot_file_test.cpp
+  LIBS ffi::drivers ffi::robot opencv_videoio opencv_imgproc)
 
 ffi_add_gtest(sim_tests
   SOURCES sim/sim_geometry_test.cpp

@@ -3,3 +3,4 @@
 ffi_library(robot SOURCES
   src/robot_factory.cpp)
 target_link_libraries(ffi_robot PUBLIC ffi::drivers ffi::sim)
+target_link_libraries(ffi_robot PRIVATE yaml-cpp)

@@ -26,6 +26,10 @@ target_link_libraries(ffi_repeat PUBLIC ffi::vision ffi::drivers ffi::mapformat 
 # toolkit and no plotting (ffi-map telemetry draws the pictures).
 add_executable(ffi-repeat app/ffi_repeat_main.cpp)
 target_link_libraries(ffi-repeat PRIVATE ffi::repeat ffi::robot ffi::config CLI11::CLI11 ffi_warnings)
+if(FFI_HAVE_ROS)
+  target_link_libraries(ffi-repeat PRIVATE ffi_ros_robot)
+  target_compile_definitions(ffi-repeat PRIVATE FFI_HAVE_ROS)
+endif()
 install(TARGETS ffi-repeat RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # PCL's Debian build uses the baseline x86-64 instruction set; Eigen's alignment must match it in the

@@ -100,6 +100,21 @@ std::filesystem::path campusLegMap() {
   });
   return dir / "leg.ffimap";
 }
+// Part of the office route (its first three corridors, 20 m, two turns) taught in two runs split in the first
+// corridor (waypoints 0-1, then 1-3, each its own session and odometry frame), one segment each, stitched
+// into one route through a verified junction. (Until 2026-12-15 the second run went on to the end of the
+// office route; shortened to keep CI under 30 minutes.)
+std::filesystem::path twoSegmentMap() {
+  const auto dir = ffi::test::sharedFixture("office-two-segments-short-" + backend(), [](const std::filesystem::path& d) {
+    teach(world(), "--path-part 0 1", d / "first.ffisession", d);
+    teach(world(), "--path-part 1 3", d / "second.ffisession", d);
+    buildMap((d / "first.ffisession").string() + " " + (d / "second.ffisession").string(), d / "two.ffimap", d);
+    const auto r = runCommand(std::string(FFI_MAP_EXE) + " stitch " + (d / "two.ffimap").string() + " --route office first second", d);
+    if (r.exit_code != 0) throw std::runtime_error("ffi-map stitch failed: " + r.err + r.out);
+  });
+  return dir / "two.ffimap";
+}
+
 }  // namespace
 
 // Outdoors: the first leg of campus path 1 (37 m, taught without people), repeated in the "dynamic"
@@ -154,10 +169,11 @@ TEST(ClosedLoop, OfficeRouteEndsWithin30Centimetres) {
 
 }
 
+// On the stitched two-segment route (20 m, three corridors, two turns; the whole office route until
+// 2026-12-15, shortened to keep CI under 30 minutes).
 TEST(ClosedLoop, StartOffsetOfHalfAMetreAndTenDegreesStillCompletes) {
-  const auto map = officeMap();
   ffi::test::TempDir out;
-  expectArrived(repeatRun(map, world(), "--scenario static --start-offset 0.5 10", out), 0.5);
+  expectArrived(repeatRun(twoSegmentMap(), world(), "--route office --scenario static --start-offset 0.5 10", out), 0.5);
 }
 
 TEST(ClosedLoop, CameraThatStopsStopsTheRobotWithinAControlCycle) {
@@ -214,16 +230,8 @@ TEST(ClosedLoop, LidarThatStopsStopsTheRobot) {
   EXPECT_LT(std::hypot(records.back().ground_truth->x - first_stale->ground_truth->x, records.back().ground_truth->y - first_stale->ground_truth->y), 0.2);
 }
 
-// The office route taught in two runs split in the first corridor (waypoints 0-1, then 1-5, each its own session and odometry
-// frame), one segment each, stitched into one route through a verified junction.
 TEST(ClosedLoop, TwoSegmentRouteStitchedAtAJunctionEndsWithin30Centimetres) {
-  const auto dir = ffi::test::sharedFixture("office-two-segments-" + backend(), [](const std::filesystem::path& d) {
-    teach(world(), "--path-part 0 1", d / "first.ffisession", d);
-    teach(world(), "--path-part 1 5", d / "second.ffisession", d);
-    buildMap((d / "first.ffisession").string() + " " + (d / "second.ffisession").string(), d / "two.ffimap", d);
-    const auto r = runCommand(std::string(FFI_MAP_EXE) + " stitch " + (d / "two.ffimap").string() + " --route office first second", d);
-    if (r.exit_code != 0) throw std::runtime_error("ffi-map stitch failed: " + r.err + r.out);
-  });
+  const auto dir = twoSegmentMap().parent_path();
   const auto inspect = runCommand(std::string(FFI_MAP_EXE) + " inspect " + (dir / "two.ffimap").string() + " --json", dir);
   ASSERT_EQ(inspect.exit_code, 0) << inspect.err;
   const auto info = nlohmann::json::parse(inspect.out);

@@ -189,7 +189,8 @@ TEST(BagImport, ADamagedTruncatedOrForeignFileIsRefusedAndAnExistingSessionIsKep
 }
 
 // A teach recorded in the simulator, written out as the bag the robot would have recorded, imported and
-// built: the map has the keyframes (within 10 %) of the map built from the session itself.
+// built: the map has the keyframes (within 10 %) of the map built from the session itself. Both maps are
+// built with ORB here (fast: the closed-loop tests that run beside this one charge their compute time).
 TEST(BagImport, ABagOfASimulatorTeachBuildsTheSameMapAsItsSession) {
   const std::string backend = ffi::test::haveXFeatModel() ? "xfeat" : "orb";
   const auto fixture = ffi::test::sharedFixture("office-closed-loop-" + backend, [&](const std::filesystem::path& d) {
@@ -210,14 +211,18 @@ TEST(BagImport, ABagOfASimulatorTeachBuildsTheSameMapAsItsSession) {
   const ffi::mapformat::SessionReader original(fixture / "teach.ffisession");
   EXPECT_EQ(imported["frames"].get<std::int64_t>(), original.counts().frames);
   EXPECT_EQ(imported["odometry"].get<std::int64_t>(), original.counts().odometry);
-  r = runCommand(std::string(FFI_MAP_EXE) + " build " + (dir / "bag.ffisession").string() + " -o " + (dir / "bag.ffimap").string() +
-                     " --features " + backend, dir.path());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_EQ(imported["scans"].get<std::int64_t>(), original.counts().scans);
+  const auto build = [&](const std::filesystem::path& session, const std::filesystem::path& map) {
+    const auto b = runCommand(std::string(FFI_MAP_EXE) + " build " + session.string() + " -o " + map.string() + " --features orb", dir.path());
+    EXPECT_EQ(b.exit_code, 0) << b.err;
+  };
+  build(fixture / "teach.ffisession", dir / "session.ffimap");
+  build(dir / "bag.ffisession", dir / "bag.ffimap");
   const auto keyframes = [&](const std::filesystem::path& map) {
     const auto i = runCommand(std::string(FFI_MAP_EXE) + " inspect " + map.string() + " --json", dir.path());
     return nlohmann::json::parse(i.out)["keyframes"].get<int>();
   };
-  const int from_session = keyframes(fixture / "office.ffimap"), from_bag = keyframes(dir / "bag.ffimap");
-  std::printf("[ info ] keyframes: %d from the session, %d from its bag\n", from_session, from_bag);
+  const int from_session = keyframes(dir / "session.ffimap"), from_bag = keyframes(dir / "bag.ffimap");
+  std::printf("[ info ] keyframes (ORB): %d from the session, %d from its bag\n", from_session, from_bag);
   EXPECT_NEAR(from_bag, from_session, 0.1 * from_session);
 }

@@ -7,6 +7,10 @@
 #include "ffi/drivers/session_replay.hpp"
 #include "ffi/sim/world_loader.hpp"
 
+#include <yaml-cpp/yaml.h>
+
+#include <set>
+
 namespace ffi::robot {
 
 namespace {
@@ -108,7 +112,79 @@ class CameraOnlyConnection final : public RobotConnection {
   std::unique_ptr<drivers::Camera> camera_;
 };
 
+
 }  // namespace
+
+namespace {
+RosOpener& rosOpener() {
+  static RosOpener opener;
+  return opener;
+}
+}  // namespace
+
+void setRosOpener(RosOpener opener) { rosOpener() = std::move(opener); }
+bool rosAvailable() { return static_cast<bool>(rosOpener()); }
+
+RosRobot loadRosRobot(const std::filesystem::path& file) {
+  RosRobot r;
+  YAML::Node root;
+  try {
+    root = YAML::LoadFile(file.string());
+  } catch (const std::exception& e) {
+    throw std::invalid_argument(file.string() + ": " + e.what());
+  }
+  const auto where = [&](const std::string& key) { return file.string() + ": " + key; };
+  const auto known = [&](const YAML::Node& section, const std::string& name, const std::set<std::string>& keys) {
+    if (!section) return;
+    if (!section.IsMap()) throw std::invalid_argument(where(name) + " must be a mapping");
+    for (const auto& kv : section) {
+      const auto key = kv.first.as<std::string>();
+      if (!keys.count(key)) throw std::invalid_argument(where(name + "." + key) + ": unknown key (samples/ros/ros.yaml lists them)");
+    }
+  };
+  for (const auto& kv : root) {
+    const auto key = kv.first.as<std::string>();
+    if (key != "ros" && key != "robot") throw std::invalid_argument(where(key) + ": unknown section (ros:, robot:)");
+  }
+  const YAML::Node ros = root["ros"], robot = root["robot"];
+  known(ros, "ros", {"node_name", "image_topic", "camera_info_topic", "scan_topic", "odom_topic", "cmd_topic", "master_timeout_s"});
+  known(robot, "robot", {"radius_m", "lidar_x_m", "lidar_y_m", "max_speed", "max_turn_rate", "max_accel", "max_turn_accel"});
+  const auto text = [&](const char* key, std::string& out, bool may_be_empty) {
+    if (!ros || !ros[key]) return;
+    out = ros[key].as<std::string>();
+    if (!may_be_empty && out.empty()) throw std::invalid_argument(where(std::string("ros.") + key) + ": must not be empty");
+  };
+  text("node_name", r.node_name, false);
+  text("image_topic", r.image_topic, false);
+  text("camera_info_topic", r.camera_info_topic, true);
+  text("scan_topic", r.scan_topic, true);
+  text("odom_topic", r.odom_topic, false);
+  text("cmd_topic", r.cmd_topic, false);
+  const auto number = [&](const YAML::Node& section, const std::string& name, const char* key, double& out, double lo, double hi) {
+    if (!section || !section[key]) return;
+    double v = 0.0;
+    try {
+      v = section[key].as<double>();
+    } catch (const std::exception&) {
+      throw std::invalid_argument(where(name + "." + key) + ": not a number");
+    }
+    if (!(v >= lo && v <= hi)) {
+      throw std::invalid_argument(where(name + "." + key) + " = " + std::to_string(v) + " is outside [" + std::to_string(lo) + ", " +
+                                  std::to_string(hi) + "]");
+    }
+    out = v;
+  };
+  number(ros, "ros", "master_timeout_s", r.master_timeout_s, 0.1, 600);
+  auto& g = r.geometry;
+  number(robot, "robot", "radius_m", g.radius_m, 0.05, 5);
+  number(robot, "robot", "lidar_x_m", g.lidar_x_m, -5, 5);
+  number(robot, "robot", "lidar_y_m", g.lidar_y_m, -5, 5);
+  number(robot, "robot", "max_speed", g.max_speed, 0.01, 10);
+  number(robot, "robot", "max_turn_rate", g.max_turn_rate, 0.01, 10);
+  number(robot, "robot", "max_accel", g.max_accel, 0.01, 20);
+  number(robot, "robot", "max_turn_accel", g.max_turn_accel, 0.01, 50);
+  return r;
+}
 
 std::unique_ptr<RobotConnection> openRobot(const RobotSpec& spec) {
   return std::visit(
@@ -118,8 +194,13 @@ std::unique_ptr<RobotConnection> openRobot(const RobotSpec& spec) {
           return std::make_unique<SimulatorConnection>(s);
         } else if constexpr (std::is_same_v<S, ReplayRobot>) {
           return std::make_unique<ReplayConnection>(s);
-        } else {
+        } else if constexpr (std::is_same_v<S, CameraOnlyRobot>) {
           return std::make_unique<CameraOnlyConnection>(s);
+        } else {
+          if (!rosOpener()) {
+            throw std::runtime_error("this program has no ROS 1 bridge: install Debian's ROS 1 packages (scripts/install-deps.sh) and rebuild");
+          }
+          return rosOpener()(s);
         }
       },
       spec);

@@ -7,6 +7,9 @@
 #include <opencv2/core/utils/logger.hpp>
 
 #include <csignal>
+#ifdef FFI_HAVE_ROS
+#include "ffi/ros/ros_robot.hpp"
+#endif
 #include <fstream>
 #include <iostream>
 #include <mutex>
@@ -42,12 +45,13 @@ void applyGeometry(ffi::repeat::RepeatConfig& config, const ffi::robot::RobotGeo
 
 int main(int argc, char** argv) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
-  CLI::App app{"ffi-repeat: drive a taught route from a map (.ffimap), in the simulator or in shadow mode on a recording"};
+  CLI::App app{"ffi-repeat: drive a taught route from a map (.ffimap): in the simulator, on a ROS 1 robot, or in shadow mode on a recording"};
   std::string map_file, route, config_file, world_file, scenario, replay, out_dir = "repeat-output", features;
   unsigned seed = 1;
   std::vector<double> offset;
   double camera_stops_at = -1.0, lidar_stops_at = -1.0, replay_rate = 0.0, extra_latency = 0.0;
-  bool no_lidar = false, frozen_time = false, config_reference = false;
+  bool no_lidar = false, frozen_time = false, config_reference = false, use_ros = false;
+  std::string ros_config;
   app.add_option("--map", map_file, "map file");
   app.add_option("--route", route, "route (default: the map's only route or segment)");
   app.add_option("--config", config_file, "YAML configuration (repeat: and vision: sections)")->check(CLI::ExistingFile);
@@ -60,6 +64,9 @@ int main(int argc, char** argv) {
   app.add_flag("--frozen-time", frozen_time,
                "simulator: do not charge the loop's compute time to simulated time (the default charges it, as a robot would see it)");
   app.add_option("--extra-latency", extra_latency, "simulator: extra delay of every command on top of the compute time (s)")->capture_default_str();
+  app.add_flag("--ros", use_ros, "repeat on a ROS 1 robot: camera, LiDAR and odometry from topics, cmd_vel out (docs/ros.md)");
+  app.add_option("--ros-config", ros_config, "ROS robot file: topics, body and limits (samples/ros/ros.yaml; default: its defaults)")
+      ->check(CLI::ExistingFile);
   app.add_option("--replay", replay, "a recorded session: shadow mode (nothing is commanded)")->check(CLI::ExistingFile);
   app.add_option("--replay-rate", replay_rate, "replay speed: 1 recorded rate, 0 as fast as possible")->capture_default_str();
   app.add_option("--features", features, "check the feature backend (must match the map's)");
@@ -75,10 +82,17 @@ int main(int argc, char** argv) {
     std::cerr << "ffi-repeat: --map is required (see --help)\n";
     return kExitBadInput;
   }
-  if (world_file.empty() == replay.empty()) {
-    std::cerr << "ffi-repeat: give either --world (simulator) or --replay SESSION (shadow mode)\n";
+  if ((world_file.empty() ? 0 : 1) + (replay.empty() ? 0 : 1) + (use_ros ? 1 : 0) != 1) {
+    std::cerr << "ffi-repeat: give one of --world (simulator), --ros (a ROS 1 robot) or --replay SESSION (shadow mode)\n";
     return kExitBadInput;
   }
+  if (!ros_config.empty() && !use_ros) {
+    std::cerr << "ffi-repeat: --ros-config needs --ros\n";
+    return kExitBadInput;
+  }
+#ifdef FFI_HAVE_ROS
+  ffi::ros1::registerRosRobot();
+#endif
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
 
@@ -126,6 +140,8 @@ int main(int argc, char** argv) {
       if (camera_stops_at >= 0) spec.camera_stops_at_s = camera_stops_at;
       if (lidar_stops_at >= 0) spec.lidar_stops_at_s = lidar_stops_at;
       robot = ffi::robot::openRobot(spec);
+    } else if (use_ros) {
+      robot = ffi::robot::openRobot(ros_config.empty() ? ffi::robot::RosRobot{} : ffi::robot::loadRosRobot(ros_config));
     } else {
       robot = ffi::robot::openRobot(ffi::robot::ReplayRobot{replay, replay_rate});
     }

@@ -5,6 +5,7 @@
 // repeat_benchmark and the closed-loop tests use it; no other code wires drivers together.
 
 #include <filesystem>
+#include <functional>
 #include <memory>
 #include <optional>
 #include <string>
@@ -44,7 +45,28 @@ struct CameraOnlyRobot {
   std::string source;  // device index, /dev/videoN, video file or image folder
 };
 
-using RobotSpec = std::variant<SimulatorRobot, ReplayRobot, CameraOnlyRobot>;
+// A ROS 1 robot: the topics (samples/ros/ros.yaml) and the body. Opening it needs a ROS master.
+struct RosRobot {
+  std::string node_name = "ffi_vtr";
+  std::string image_topic = "/camera/image_raw";
+  std::string camera_info_topic = "/camera/camera_info";
+  std::string scan_topic = "/scan";  // empty: no LiDAR
+  std::string odom_topic = "/odom";
+  std::string cmd_topic = "/cmd_vel";
+  double master_timeout_s = 5.0;
+  RobotGeometry geometry;
+};
+// Reads a ROS robot file (sections ros: and robot:, every key optional); throws std::invalid_argument
+// naming the file and key of an unknown key or a value out of range.
+RosRobot loadRosRobot(const std::filesystem::path& file);
+// The ROS 1 bridge (drivers/ros, built only with ROS) registers how a RosRobot is opened; programs that
+// offer --ros call ffi::ros1::registerRosRobot() at start. Without it openRobot(RosRobot) throws.
+class RobotConnection;
+using RosOpener = std::function<std::unique_ptr<RobotConnection>(const RosRobot&)>;
+void setRosOpener(RosOpener opener);
+bool rosAvailable();
+
+using RobotSpec = std::variant<SimulatorRobot, ReplayRobot, CameraOnlyRobot, RosRobot>;
 
 class RobotConnection {
  public:
