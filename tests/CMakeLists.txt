@@ -35,8 +35,8 @@ add_dependencies(closed_loop_tests ffi-map ffi-teach ffi-repeat)
 # The ROS 1 bridge's tests (only with ROS 1; its message headers need C++17).
 if(FFI_HAVE_ROS)
   ffi_add_gtest(ros_tests
-    SOURCES ros/bag_import_test.cpp
-    LIBS ffi::mapformat ffi::ros_messages nlohmann_json::nlohmann_json opencv_imgcodecs
+    SOURCES ros/bag_import_test.cpp ros/cloud_to_scan_test.cpp
+    LIBS ffi::mapformat ffi::ros_messages ffi::ros_drivers nlohmann_json::nlohmann_json opencv_imgcodecs
     TIMEOUT 900)
   ffi_ros_cxx17(ros_tests)
   target_include_directories(ros_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ros)
@@ -51,6 +51,17 @@ if(FFI_HAVE_ROS)
   target_compile_definitions(ros_live_tests PRIVATE FFI_ROSMASTER="${FFI_ROSMASTER}" FFI_MAP_EXE="$<TARGET_FILE:ffi-map>"
     FFI_REPEAT_EXE="$<TARGET_FILE:ffi-repeat>" FFI_SAMPLE_SESSION_EXE="$<TARGET_FILE:ffi-sample-session>")
   add_dependencies(ros_live_tests ffi-map ffi-repeat ffi-sample-session)
+  # Teach and repeat through ROS with the simulator behind the topics (ffi-sim-ros), in wall time: one
+  # at a time with the other closed-loop tests (they share the CPU lock).
+  ffi_add_gtest(ros_closed_loop_tests
+    SOURCES ros/ros_closed_loop_test.cpp
+    LIBS ffi::mapformat nlohmann_json::nlohmann_json
+    TIMEOUT 900
+    RESOURCE_LOCK closed_loop_cpu)
+  target_include_directories(ros_closed_loop_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ros)
+  target_compile_definitions(ros_closed_loop_tests PRIVATE FFI_ROSMASTER="${FFI_ROSMASTER}" FFI_MAP_EXE="$<TARGET_FILE:ffi-map>"
+    FFI_TEACH_EXE="$<TARGET_FILE:ffi-teach>" FFI_REPEAT_EXE="$<TARGET_FILE:ffi-repeat>" FFI_SIM_ROS_EXE="$<TARGET_FILE:ffi-sim-ros>")
+  add_dependencies(ros_closed_loop_tests ffi-map ffi-teach ffi-repeat ffi-sim-ros)
 endif()
 
 ffi_add_gtest(mapformat_tests

@@ -27,7 +27,7 @@ target_link_libraries(ffi_repeat PUBLIC ffi::vision ffi::drivers ffi::mapformat 
 add_executable(ffi-repeat app/ffi_repeat_main.cpp)
 target_link_libraries(ffi-repeat PRIVATE ffi::repeat ffi::robot ffi::config CLI11::CLI11 ffi_warnings)
 if(FFI_HAVE_ROS)
-  target_link_libraries(ffi-repeat PRIVATE ffi_ros_robot)
+  target_link_libraries(ffi-repeat PRIVATE ffi_ros_robot ffi_ros_drivers)
   target_compile_definitions(ffi-repeat PRIVATE FFI_HAVE_ROS)
 endif()
 install(TARGETS ffi-repeat RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

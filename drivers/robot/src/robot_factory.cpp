@@ -125,6 +125,22 @@ RosOpener& rosOpener() {
 void setRosOpener(RosOpener opener) { rosOpener() = std::move(opener); }
 bool rosAvailable() { return static_cast<bool>(rosOpener()); }
 
+std::vector<std::pair<std::string, std::string>> takeRosRemappings(int& argc, char** argv) {
+  std::vector<std::pair<std::string, std::string>> out;
+  int kept = 1;
+  for (int i = 1; i < argc; ++i) {
+    const std::string arg = argv[i];
+    const auto at = arg.find(":=");
+    if (at != std::string::npos && at > 0) {
+      out.emplace_back(arg.substr(0, at), arg.substr(at + 2));
+    } else {
+      argv[kept++] = argv[i];
+    }
+  }
+  argc = kept;
+  return out;
+}
+
 RosRobot loadRosRobot(const std::filesystem::path& file) {
   RosRobot r;
   YAML::Node root;
@@ -147,7 +163,8 @@ RosRobot loadRosRobot(const std::filesystem::path& file) {
     if (key != "ros" && key != "robot") throw std::invalid_argument(where(key) + ": unknown section (ros:, robot:)");
   }
   const YAML::Node ros = root["ros"], robot = root["robot"];
-  known(ros, "ros", {"node_name", "image_topic", "camera_info_topic", "scan_topic", "odom_topic", "cmd_topic", "master_timeout_s"});
+  known(ros, "ros", {"node_name", "image_topic", "camera_info_topic", "scan_topic", "cloud_topic", "cloud_min_z_m", "cloud_max_z_m", "cloud_beams",
+                     "odom_topic", "cmd_topic", "status_topic", "path_topic", "pause_topic", "base_frame", "master_timeout_s"});
   known(robot, "robot", {"radius_m", "lidar_x_m", "lidar_y_m", "max_speed", "max_turn_rate", "max_accel", "max_turn_accel"});
   const auto text = [&](const char* key, std::string& out, bool may_be_empty) {
     if (!ros || !ros[key]) return;
@@ -160,6 +177,11 @@ RosRobot loadRosRobot(const std::filesystem::path& file) {
   text("scan_topic", r.scan_topic, true);
   text("odom_topic", r.odom_topic, false);
   text("cmd_topic", r.cmd_topic, false);
+  text("cloud_topic", r.cloud_topic, true);
+  text("status_topic", r.status_topic, false);
+  text("path_topic", r.path_topic, false);
+  text("pause_topic", r.pause_topic, false);
+  text("base_frame", r.base_frame, false);
   const auto number = [&](const YAML::Node& section, const std::string& name, const char* key, double& out, double lo, double hi) {
     if (!section || !section[key]) return;
     double v = 0.0;
@@ -175,6 +197,13 @@ RosRobot loadRosRobot(const std::filesystem::path& file) {
     out = v;
   };
   number(ros, "ros", "master_timeout_s", r.master_timeout_s, 0.1, 600);
+  number(ros, "ros", "cloud_min_z_m", r.cloud_min_z_m, -10, 10);
+  number(ros, "ros", "cloud_max_z_m", r.cloud_max_z_m, -10, 10);
+  if (!(r.cloud_max_z_m > r.cloud_min_z_m)) throw std::invalid_argument(where("ros.cloud_max_z_m") + " must be above ros.cloud_min_z_m");
+  double beams = r.cloud_beams;
+  number(ros, "ros", "cloud_beams", beams, 8, 7200);
+  if (beams != std::floor(beams)) throw std::invalid_argument(where("ros.cloud_beams") + ": must be a whole number");
+  r.cloud_beams = static_cast<int>(beams);
   auto& g = r.geometry;
   number(robot, "robot", "radius_m", g.radius_m, 0.05, 5);
   number(robot, "robot", "lidar_x_m", g.lidar_x_m, -5, 5);

@@ -84,6 +84,33 @@ sensor_msgs::Image imageToRos(const cv::Mat& image, msg::Nanoseconds stamp, cons
   return m;
 }
 
+sensor_msgs::CompressedImage compressedImageToRos(const cv::Mat& image, msg::Nanoseconds stamp, const std::string& frame_id, int jpeg_quality) {
+  if (image.empty() || image.depth() != CV_8U || (image.channels() != 1 && image.channels() != 3)) {
+    throw ConversionError("only 8-bit grey or BGR images are published");
+  }
+  sensor_msgs::CompressedImage m;
+  m.header.stamp = toRosTime(stamp);
+  m.header.frame_id = frame_id;
+  m.format = image.channels() == 1 ? "mono8; jpeg compressed mono8" : "bgr8; jpeg compressed bgr8";  // image_transport's wording
+  cv::imencode(".jpg", image, m.data, {cv::IMWRITE_JPEG_QUALITY, jpeg_quality});
+  return m;
+}
+
+sensor_msgs::CameraInfo intrinsicsToRos(const msg::CameraIntrinsics& c, msg::Nanoseconds stamp, const std::string& frame_id) {
+  sensor_msgs::CameraInfo m;
+  m.header.stamp = toRosTime(stamp);
+  m.header.frame_id = frame_id;
+  m.width = static_cast<std::uint32_t>(c.width);
+  m.height = static_cast<std::uint32_t>(c.height);
+  m.distortion_model = c.distortion.size() > 5 ? "rational_polynomial" : "plumb_bob";
+  m.D.assign(c.distortion.begin(), c.distortion.end());
+  if (m.D.empty()) m.D.assign(5, 0.0);
+  m.K = {c.fx, 0, c.cx, 0, c.fy, c.cy, 0, 0, 1};
+  m.R = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  m.P = {c.fx, 0, c.cx, 0, 0, c.fy, c.cy, 0, 0, 0, 1, 0};
+  return m;
+}
+
 msg::CameraIntrinsics intrinsicsFromRos(const sensor_msgs::CameraInfo& info) {
   msg::CameraIntrinsics c;
   c.width = static_cast<int>(info.width);

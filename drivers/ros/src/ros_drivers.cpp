@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "ffi/ros/cloud_to_scan.hpp"
 #include "ffi/ros/message_conversions.hpp"
 
 namespace ffi::ros1 {
@@ -16,13 +17,14 @@ RosNode::~RosNode() {
   if (spinner_) spinner_->stop();
 }
 
-RosNode& RosNode::start(const std::string& name, double master_timeout_s) {
+RosNode& RosNode::start(const std::string& name, double master_timeout_s, const std::vector<std::pair<std::string, std::string>>& remappings) {
   static std::unique_ptr<RosNode> node;
   static std::mutex mutex;
   std::lock_guard lock(mutex);
   if (node) return *node;
-  int argc = 0;
-  ros::init(argc, nullptr, name, ros::init_options::NoSigintHandler | ros::init_options::AnonymousName);
+  ros::M_string remap;
+  for (const auto& [from, to] : remappings) remap[from] = to;
+  ros::init(remap, name, ros::init_options::NoSigintHandler | ros::init_options::AnonymousName);
   const auto deadline = std::chrono::steady_clock::now() + std::chrono::duration<double>(master_timeout_s);
   while (!ros::master::check()) {
     if (std::chrono::steady_clock::now() > deadline) {
@@ -143,6 +145,25 @@ RosLidar::RosLidar(RosNode& node, const std::string& scan_topic) : impl_(std::ma
   });
 }
 
+RosLidar::RosLidar(RosNode& node, const std::string& cloud_topic, CloudBand band)
+    : impl_(std::make_unique<Impl>()), topic_(cloud_topic), cloud_(true) {
+  auto* impl = impl_.get();
+  impl->sub = node.handle().subscribe<sensor_msgs::PointCloud2>(cloud_topic, 2, [impl, band](const sensor_msgs::PointCloud2ConstPtr& m) {
+    msg::LaserScan scan;
+    try {
+      scan = cloudToScan(*m, band);
+    } catch (const ConversionError& e) {
+      // Not a usable cloud: no scan, so the loop stops with lidar_stale naming the LiDAR; said once.
+      ROS_ERROR_STREAM_ONCE("ffi-vtr: " << e.what());
+      return;
+    }
+    std::lock_guard lock(impl->mutex);
+    impl->scans.push_back(std::move(scan));
+    while (impl->scans.size() > 5) impl->scans.pop_front();
+    impl->arrived.notify_all();
+  });
+}
+
 RosLidar::~RosLidar() = default;
 
 drivers::ReadStatus RosLidar::read(msg::LaserScan& scan, std::chrono::milliseconds timeout) {
@@ -186,6 +207,30 @@ std::optional<msg::Odometry> RosBase::odometry() {
   auto out = impl_->newest;
   impl_->newest.reset();
   return out;
+}
+
+// ------------------------------------------------------------------------------ command listener
+struct RosCommandListener::Impl {
+  std::mutex mutex;
+  std::vector<ReceivedCommand> received;
+  ros::Subscriber sub;
+};
+
+RosCommandListener::RosCommandListener(RosNode& node, const std::string& cmd_topic) : impl_(std::make_unique<Impl>()) {
+  auto* impl = impl_.get();
+  impl->sub = node.handle().subscribe<geometry_msgs::Twist>(cmd_topic, 20, [impl](const geometry_msgs::TwistConstPtr& m) {
+    const auto v = velocityFromRos(*m);
+    std::lock_guard lock(impl->mutex);
+    impl->received.push_back({toNanoseconds(ros::Time::now()), v.v, v.omega});
+    if (impl->received.size() > 1000) impl->received.erase(impl->received.begin());  // nobody is taking them
+  });
+}
+
+RosCommandListener::~RosCommandListener() = default;
+
+std::vector<ReceivedCommand> RosCommandListener::take() {
+  std::lock_guard lock(impl_->mutex);
+  return std::exchange(impl_->received, {});
 }
 
 // ---------------------------------------------------------------------------------------- clock

@@ -10,9 +10,13 @@ namespace {
 class RosConnection final : public robot::RobotConnection {
  public:
   explicit RosConnection(const robot::RosRobot& spec)
-      : spec_(spec), node_(RosNode::start(spec.node_name, spec.master_timeout_s)),
+      : spec_(spec), node_(RosNode::start(spec.node_name, spec.master_timeout_s, spec.remappings)),
         camera_(node_, spec.image_topic, spec.camera_info_topic), base_(node_, spec.cmd_topic, spec.odom_topic) {
-    if (!spec.scan_topic.empty()) lidar_ = std::make_unique<RosLidar>(node_, spec.scan_topic);
+    if (!spec.cloud_topic.empty()) {
+      lidar_ = std::make_unique<RosLidar>(node_, spec.cloud_topic, CloudBand{spec.cloud_min_z_m, spec.cloud_max_z_m, spec.cloud_beams});
+    } else if (!spec.scan_topic.empty()) {
+      lidar_ = std::make_unique<RosLidar>(node_, spec.scan_topic);
+    }
   }
   drivers::Camera& camera() override { return camera_; }
   drivers::Lidar* lidar() override { return lidar_.get(); }

@@ -8,6 +8,7 @@
 
 #include <csignal>
 #ifdef FFI_HAVE_ROS
+#include "ffi/ros/repeat_status_topics.hpp"
 #include "ffi/ros/ros_robot.hpp"
 #endif
 #include <fstream>
@@ -45,6 +46,7 @@ void applyGeometry(ffi::repeat::RepeatConfig& config, const ffi::robot::RobotGeo
 
 int main(int argc, char** argv) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+  const auto remappings = ffi::robot::takeRosRemappings(argc, argv);  // from:=to, for ROS
   CLI::App app{"ffi-repeat: drive a taught route from a map (.ffimap): in the simulator, on a ROS 1 robot, or in shadow mode on a recording"};
   std::string map_file, route, config_file, world_file, scenario, replay, out_dir = "repeat-output", features;
   unsigned seed = 1;
@@ -102,6 +104,7 @@ int main(int argc, char** argv) {
   std::unique_ptr<ffi::repeat::RouteKeyframes> keyframes;
   std::unique_ptr<ffi::vision::FeatureExtractor> extractor;
   std::unique_ptr<ffi::robot::RobotConnection> robot;
+  ffi::robot::RosRobot ros_spec;
   try {
     YAML::Node user_yaml;
     if (!config_file.empty()) {
@@ -141,7 +144,9 @@ int main(int argc, char** argv) {
       if (lidar_stops_at >= 0) spec.lidar_stops_at_s = lidar_stops_at;
       robot = ffi::robot::openRobot(spec);
     } else if (use_ros) {
-      robot = ffi::robot::openRobot(ros_config.empty() ? ffi::robot::RosRobot{} : ffi::robot::loadRosRobot(ros_config));
+      if (!ros_config.empty()) ros_spec = ffi::robot::loadRosRobot(ros_config);
+      ros_spec.remappings = remappings;
+      robot = ffi::robot::openRobot(ros_spec);
     } else {
       robot = ffi::robot::openRobot(ffi::robot::ReplayRobot{replay, replay_rate});
     }
@@ -174,6 +179,7 @@ int main(int argc, char** argv) {
   };
   ffi::sim::Simulation* sim = robot->simulation();
   double min_clearance = 1e9;
+  [[maybe_unused]] bool paused_by_operator = false;
   ffi::repeat::RepeatHooks hooks;
   hooks.telemetry = [&](ffi::repeat::CycleRecord r) {
     if (sim) {  // evaluation only: written next to what the loop decided, never read by it
@@ -184,6 +190,41 @@ int main(int argc, char** argv) {
     telemetry << ffi::repeat::toJson(r).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n" << std::flush;
   };
   hooks.log = logLine;
+  [[maybe_unused]] ffi::repeat::RepeatLoop* running_loop = nullptr;  // set once the loop exists (pause requests reach it)
+#ifdef FFI_HAVE_ROS
+  // On a ROS robot: the status, the chosen path and the pause input (ffi/ros/repeat_status_topics.hpp).
+  std::unique_ptr<ffi::ros1::RepeatStatusTopics> ros_status;
+  if (use_ros) {
+    ros_status = std::make_unique<ffi::ros1::RepeatStatusTopics>(
+        ffi::ros1::RosNode::start(ros_spec.node_name),
+        ffi::ros1::RepeatStatusTopicNames{ros_spec.status_topic, ros_spec.path_topic, ros_spec.pause_topic, ros_spec.base_frame}, robot->robotName());
+    hooks.telemetry = [&, write = hooks.telemetry](const ffi::repeat::CycleRecord& r) {
+      write(r);
+      ffi::ros1::RepeatStatus s;
+      s.route = keyframes->name();
+      s.tracked = r.tracked;
+      s.keyframes = keyframes->size();
+      s.state = r.state ? ffi::repeat::toString(*r.state) : "";
+      s.decision = ffi::repeat::toString(r.decision);
+      s.stop_reason = ffi::repeat::toString(r.stop_reason);
+      s.stop_detail = r.stop_detail;
+      s.fault = r.stop_reason == ffi::repeat::StopReason::Fault;
+      s.v = r.command.v;
+      s.omega = r.command.omega;
+      s.inliers = r.trackedInliers();
+      s.p_straight = r.probability[0];
+      s.detouring = r.detouring;
+      s.frames_dropped = r.frames_dropped;
+      ros_status->publish(s, config.candidates.horizon_s);
+      if (running_loop) {
+        const bool pause = ros_status->pauseRequested();
+        if (pause != paused_by_operator) logLine(pause ? "paused by the operator (" + ros_spec.pause_topic + ")" : "resumed by the operator");
+        paused_by_operator = pause;
+        running_loop->setPaused(pause);
+      }
+    };
+  }
+#endif
 
   // On a real-time robot a watchdog thread stops the base when the loop stops commanding it.
   std::unique_ptr<ffi::drivers::BaseWatchdog> watchdog;
@@ -205,7 +246,9 @@ int main(int argc, char** argv) {
   try {
     ffi::repeat::RepeatLoop loop(*keyframes, *extractor, config, {robot->camera(), config.safety.use_lidar ? robot->lidar() : nullptr, *base, robot->clock()},
                                  hooks, shadow);
+    running_loop = &loop;
     outcome = loop.run(&g_stop);
+    running_loop = nullptr;
   } catch (const std::exception& e) {
     base->stop();
     logLine(std::string("fault: ") + e.what());

@@ -1,6 +1,8 @@
 // ffi-teach: record a teach session from a driver.
 //   ffi-teach --world WORLD [--scenario S] -o teach.ffisession     the simulator; its scripted operator drives
 //   ffi-teach --camera SOURCE -o teach.ffisession                  a camera (device, video, image folder)
+//   ffi-teach --ros [--ros-config ros.yaml] -o teach.ffisession    a ROS 1 robot driven by its operator's
+//                                                                  joystick (cmd_vel is recorded, not sent)
 #include <CLI/CLI.hpp>
 #include <opencv2/core/utils/logger.hpp>
 
@@ -9,6 +11,11 @@
 #include <csignal>
 #include <iostream>
 #include <memory>
+#include <thread>
+#ifdef FFI_HAVE_ROS
+#include "ffi/ros/ros_drivers.hpp"
+#include "ffi/ros/ros_robot.hpp"
+#endif
 
 #include "ffi/mapformat/errors.hpp"
 #include "ffi/robot/robot_factory.hpp"
@@ -23,8 +30,10 @@ void onSignal(int) { g_stop = true; }
 
 int main(int argc, char** argv) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
+  const auto remappings = ffi::robot::takeRosRemappings(argc, argv);  // from:=to, for ROS
   CLI::App app{"ffi-teach: record a teach session (camera, LiDAR, odometry, commands) into a .ffisession file"};
-  std::string world_file, scenario, camera_source, output = "teach.ffisession";
+  std::string world_file, scenario, camera_source, output = "teach.ffisession", ros_config;
+  bool use_ros = false;
   unsigned seed = 1;
   double rate = 0.0;
   bool force = false;
@@ -34,6 +43,9 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario, "scenario of the world");
   app.add_option("--seed", seed, "simulator seed")->capture_default_str();
   app.add_option("--camera", camera_source, "camera: device index, /dev/videoN, video file or image folder");
+  app.add_flag("--ros", use_ros, "a ROS 1 robot: camera, LiDAR, odometry and the operator's cmd_vel from topics (docs/ros.md); Ctrl-C ends the session");
+  app.add_option("--ros-config", ros_config, "ROS robot file: topics, body and limits (samples/ros/ros.yaml; default: its defaults)")
+      ->check(CLI::ExistingFile);
   app.add_option("--camera-rate", rate, "override the simulated camera rate (Hz)");
   app.add_option("-o,--output", output, "session file to write")->capture_default_str();
   app.add_option("--encoding", config.encoding, "frame encoding: png or jpeg")->check(CLI::IsMember({"png", "jpeg"}))->capture_default_str();
@@ -42,10 +54,17 @@ int main(int argc, char** argv) {
   app.add_option("--path-part", path_part, "drive only waypoints FIRST..LAST of the world's teach path (0-based, inclusive): one segment of a multi-segment route")
       ->expected(2);
   CLI11_PARSE(app, argc, argv);
-  if (world_file.empty() == camera_source.empty()) {
-    std::cerr << "ffi-teach: give either --world (simulator) or --camera SOURCE\n";
+  if ((world_file.empty() ? 0 : 1) + (camera_source.empty() ? 0 : 1) + (use_ros ? 1 : 0) != 1) {
+    std::cerr << "ffi-teach: give one of --world (simulator), --camera SOURCE or --ros (a ROS 1 robot)\n";
     return 2;
   }
+  if (!ros_config.empty() && !use_ros) {
+    std::cerr << "ffi-teach: --ros-config needs --ros\n";
+    return 2;
+  }
+#ifdef FFI_HAVE_ROS
+  ffi::ros1::registerRosRobot();
+#endif
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
   try {
@@ -64,6 +83,7 @@ int main(int argc, char** argv) {
                 << (s.last_warning.empty() ? "" : "(" + s.last_warning + ")") << (tty ? "          " : "\n") << std::flush;
     };
     std::unique_ptr<ffi::robot::RobotConnection> robot;
+    ffi::robot::RosRobot ros_spec;
     if (!world_file.empty()) {
       ffi::robot::SimulatorRobot spec;
       spec.world = world_file;
@@ -76,6 +96,28 @@ int main(int argc, char** argv) {
       } catch (const std::invalid_argument& e) {
         std::cerr << "ffi-teach: " << e.what() << "\n";
         return 2;
+      }
+    } else if (use_ros) {
+      auto& spec = ros_spec;
+      try {
+        if (!ros_config.empty()) spec = ffi::robot::loadRosRobot(ros_config);
+      } catch (const std::invalid_argument& e) {
+        std::cerr << "ffi-teach: " << e.what() << "\n";
+        return 2;
+      }
+      spec.remappings = remappings;
+      try {
+        robot = ffi::robot::openRobot(spec);
+      } catch (const std::exception& e) {
+        std::cerr << "ffi-teach: " << e.what() << "\n";
+        return 2;
+      }
+      // The session's metadata takes the intrinsics: give the CameraInfo a moment to arrive.
+      for (int i = 0; i < 30 && !spec.camera_info_topic.empty() && !robot->camera().intrinsics() && !g_stop; ++i) {
+        std::this_thread::sleep_for(std::chrono::milliseconds(100));
+      }
+      if (!spec.camera_info_topic.empty() && !robot->camera().intrinsics()) {
+        std::cerr << "ffi-teach: no CameraInfo on " << spec.camera_info_topic << " within 3 s: recording without intrinsics\n";
       }
     } else {
       robot = ffi::robot::openRobot(ffi::robot::CameraOnlyRobot{camera_source});
@@ -100,6 +142,19 @@ int main(int argc, char** argv) {
     } else {
       ffi::mapformat::SessionWriter writer(output, info, options);
       ffi::teach::TeachRecorder recorder(writer, robot->camera(), robot->lidar(), robot->base(), robot->clock(), &checker, config);
+#ifdef FFI_HAVE_ROS
+      // On a ROS robot the operator drives the base directly; ffi-teach records what was commanded.
+      std::unique_ptr<ffi::ros1::RosCommandListener> operator_commands;
+      if (use_ros) {
+        operator_commands = std::make_unique<ffi::ros1::RosCommandListener>(ffi::ros1::RosNode::start(ros_spec.node_name), ros_spec.cmd_topic);
+        recorder.recordObservedCommands([&] {
+          std::vector<ffi::teach::ObservedCommand> out;
+          for (const auto& c : operator_commands->take()) out.push_back({c.stamp_ns, c.v, c.omega, "cmd_vel"});
+          return out;
+        });
+        std::cerr << "teach: recording " << robot->robotName() << "; drive the route, then Ctrl-C\n";
+      }
+#endif
       status = recorder.run({}, {}, &g_stop, print);
     }
     std::cerr << "\n";

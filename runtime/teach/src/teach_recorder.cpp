@@ -35,6 +35,9 @@ TeachStatus TeachRecorder::run(const CommandSource& commands, const GroundTruthS
       if (base_) base_->command(input->v, input->omega);
       writer_.addCommand({0, clock_.now(), input->v, input->omega, input->source});
     }
+    if (observed_) {
+      for (const auto& c : observed_()) writer_.addCommand({0, c.stamp_ns, c.v, c.omega, c.source});
+    }
     drivers::TimedImage frame;
     const auto read = camera_.read(frame, std::chrono::milliseconds(static_cast<long>(config_.camera_timeout_s * 1000)));
     if (read == drivers::ReadStatus::EndOfStream) break;

@@ -9,7 +9,9 @@
 #include <memory>
 #include <optional>
 #include <string>
+#include <utility>
 #include <variant>
+#include <vector>
 
 #include "ffi/drivers/sensor_interfaces.hpp"
 #include "ffi/sim/simulation.hpp"
@@ -50,12 +52,28 @@ struct RosRobot {
   std::string node_name = "ffi_vtr";
   std::string image_topic = "/camera/image_raw";
   std::string camera_info_topic = "/camera/camera_info";
-  std::string scan_topic = "/scan";  // empty: no LiDAR
+  std::string scan_topic = "/scan";  // sensor_msgs/LaserScan; empty: none
+  // sensor_msgs/PointCloud2 (a 3D LiDAR) reduced to the scan plane: the points between cloud_min_z_m and
+  // cloud_max_z_m above the base (its frame), binned into cloud_beams directions. Empty: none. At most one
+  // of scan_topic and cloud_topic is read (cloud_topic wins when both are given).
+  std::string cloud_topic;
+  double cloud_min_z_m = 0.05, cloud_max_z_m = 1.5;
+  int cloud_beams = 360;
   std::string odom_topic = "/odom";
   std::string cmd_topic = "/cmd_vel";
+  // What ffi-repeat publishes for operators and RViz, and where it listens for pause.
+  std::string status_topic = "/ffi_vtr/status";  // diagnostic_msgs/DiagnosticArray
+  std::string path_topic = "/ffi_vtr/path";      // nav_msgs/Path: the chosen candidate, in base_frame
+  std::string pause_topic = "/ffi_vtr/pause";    // std_msgs/Bool: true pauses, false resumes
+  std::string base_frame = "base_link";
   double master_timeout_s = 5.0;
+  // ROS command-line remappings (from:=to, __name:=..., __ns:=...), as ros::init takes them.
+  std::vector<std::pair<std::string, std::string>> remappings;
   RobotGeometry geometry;
 };
+// Takes the ROS remapping arguments (containing ":=") out of a command line, so that CLI11 sees only its
+// own options and ROS gets the remappings the way `rosrun` users give them.
+std::vector<std::pair<std::string, std::string>> takeRosRemappings(int& argc, char** argv);
 // Reads a ROS robot file (sections ros: and robot:, every key optional); throws std::invalid_argument
 // naming the file and key of an unknown key or a value out of range.
 RosRobot loadRosRobot(const std::filesystem::path& file);

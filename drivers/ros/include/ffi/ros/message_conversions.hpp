@@ -44,6 +44,9 @@ cv::Mat imageFromRos(const sensor_msgs::CompressedImage& image);
 // The image format of a CompressedImage's bytes ("jpeg" or "png", from their signature; empty: neither).
 std::string compressedFormat(const sensor_msgs::CompressedImage& image);
 sensor_msgs::Image imageToRos(const cv::Mat& image, msg::Nanoseconds stamp, const std::string& frame_id);
+// JPEG, with image_transport's format string ("bgr8; jpeg compressed bgr8").
+sensor_msgs::CompressedImage compressedImageToRos(const cv::Mat& image, msg::Nanoseconds stamp, const std::string& frame_id, int jpeg_quality = 90);
+sensor_msgs::CameraInfo intrinsicsToRos(const msg::CameraIntrinsics& intrinsics, msg::Nanoseconds stamp, const std::string& frame_id);
 
 // Pinhole intrinsics from K and D (plumb_bob / rational_polynomial distortion as OpenCV's vector). A
 // zero, negative or non-finite focal length or a zero image size is refused.

@@ -15,6 +15,8 @@
 #include <mutex>
 #include <optional>
 #include <string>
+#include <utility>
+#include <vector>
 
 #include "ffi/drivers/sensor_interfaces.hpp"
 
@@ -29,10 +31,12 @@ namespace ffi::ros1 {
 
 // The process's node: ros::init (no SIGINT handler of its own: ffi-teach and ffi-repeat handle signals)
 // and a spinner thread. Throws std::runtime_error naming ROS_MASTER_URI when no master answers within
-// `master_timeout_s`.
+// `master_timeout_s`. `remappings` are ROS command-line remappings (from:=to), as rosrun passes them.
+// The first call decides the node's name; later calls return the same node.
 class RosNode {
  public:
-  static RosNode& start(const std::string& name, double master_timeout_s = 5.0);
+  static RosNode& start(const std::string& name, double master_timeout_s = 5.0,
+                        const std::vector<std::pair<std::string, std::string>>& remappings = {});
   ros::NodeHandle& handle();
   ~RosNode();
 
@@ -59,17 +63,27 @@ class RosCamera final : public drivers::Camera {
   std::string topic_;
 };
 
+// How a sensor_msgs/PointCloud2 becomes a scan (cloud_to_scan.hpp).
+struct CloudBand {
+  double min_z_m = 0.05, max_z_m = 1.5;
+  int beams = 360;
+};
+
 class RosLidar final : public drivers::Lidar {
  public:
   RosLidar(RosNode& node, const std::string& scan_topic);
+  // A 3D LiDAR: sensor_msgs/PointCloud2 reduced to the scan plane (PCL pass-through on z, then the
+  // nearest point per direction).
+  RosLidar(RosNode& node, const std::string& cloud_topic, CloudBand band);
   ~RosLidar() override;
   drivers::ReadStatus read(msg::LaserScan& scan, std::chrono::milliseconds timeout) override;
-  std::string describe() const override { return "ROS LaserScan " + topic_; }
+  std::string describe() const override { return (cloud_ ? "ROS PointCloud2 " : "ROS LaserScan ") + topic_; }
 
  private:
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::string topic_;
+  bool cloud_ = false;
 };
 
 class RosBase final : public drivers::Base {
@@ -84,6 +98,24 @@ class RosBase final : public drivers::Base {
   struct Impl;
   std::unique_ptr<Impl> impl_;
   std::string cmd_topic_, odom_topic_;
+};
+
+// Velocity commands someone else publishes (an operator's joystick or teleop node driving the base
+// directly: ffi-teach --ros records them; the simulator bridge drives its base with them). Every Twist
+// since the last take(), oldest first, stamped on arrival with ROS time (a Twist has no header).
+struct ReceivedCommand {
+  drivers::Nanoseconds stamp_ns = 0;
+  double v = 0.0, omega = 0.0;
+};
+class RosCommandListener {
+ public:
+  RosCommandListener(RosNode& node, const std::string& cmd_topic);
+  ~RosCommandListener();
+  std::vector<ReceivedCommand> take();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
 };
 
 class RosClock final : public drivers::Clock {

@@ -8,6 +8,7 @@
 #include <functional>
 #include <optional>
 #include <string>
+#include <vector>
 
 #include "ffi/drivers/sensor_interfaces.hpp"
 #include "ffi/mapformat/session_store.hpp"
@@ -32,6 +33,14 @@ struct OperatorInput {
   std::string source = "joystick";
 };
 using CommandSource = std::function<std::optional<OperatorInput>()>;
+// Commands the operator gives the base directly (a joystick or teleop node on a ROS robot), recorded
+// but not forwarded: every one since the last call, with the time it was given.
+struct ObservedCommand {
+  msg::Nanoseconds stamp_ns = 0;
+  double v = 0.0, omega = 0.0;
+  std::string source = "cmd_vel";
+};
+using ObservedCommandSource = std::function<std::vector<ObservedCommand>()>;
 using GroundTruthSource = std::function<std::optional<mapformat::GroundTruthPose>()>;
 
 struct TeachStatus {
@@ -49,6 +58,7 @@ class TeachRecorder {
 
   // Records until the operator is done, the camera ends, `stop` is set (Ctrl-C) or max_duration_s passes.
   // `status` is called about once a second.
+  void recordObservedCommands(ObservedCommandSource source) { observed_ = std::move(source); }
   TeachStatus run(const CommandSource& commands, const GroundTruthSource& ground_truth, const std::atomic<bool>* stop,
                   const std::function<void(const TeachStatus&)>& status = {});
 
@@ -62,6 +72,7 @@ class TeachRecorder {
   drivers::Clock& clock_;
   vision::FeatureExtractor* extractor_;
   TeachConfig config_;
+  ObservedCommandSource observed_;
 };
 
 }  // namespace ffi::teach

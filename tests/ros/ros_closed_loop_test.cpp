@@ -1,0 +1,197 @@
+// Closed loop through ROS 1, with a real rosmaster and the real executables: ffi-sim-ros puts the
+// simulator behind topics (camera Image and CompressedImage, CameraInfo, LaserScan, Odometry; cmd_vel
+// drives its base); its scripted operator drives part of the office route with cmd_vel as a joystick
+// would, while ffi-teach --ros and Debian's own `rosbag record` record it. ffi-map builds the map;
+// ffi-repeat --ros repeats it through the same topics. Everything runs in wall time, as on a robot.
+// The route: the office's second corridor (waypoints 1-2, 7.5 m; the corners are the simulator closed-loop
+// tests' work), to keep CI under 30 minutes: what this adds is the ROS plumbing in a closed loop.
+
+#include <gtest/gtest.h>
+
+#include <nlohmann/json.hpp>
+
+#include <cmath>
+#include <csignal>
+#include <fstream>
+
+#include "background_process.hpp"
+#include "ffi/mapformat/session_store.hpp"
+#include "ros_master.hpp"
+#include "run_command.hpp"
+#include "shared_data.hpp"
+#include "shared_fixture.hpp"
+#include "temp_dir.hpp"
+
+using namespace std::chrono_literals;
+using ffi::test::BackgroundProcess;
+using ffi::test::runCommand;
+
+namespace {
+
+std::string backend() { return ffi::test::haveXFeatModel() ? "xfeat" : "orb"; }
+std::string officeWorld() { return std::string(FFI_SOURCE_DIR) + "/samples/worlds/office.yaml"; }
+const std::string kBridgeArgs = " --scenario static --camera-rate 10 --path-part 1 2";
+
+ffi::test::RosMaster& master() {
+  static ffi::test::TempDir home;
+  static ffi::test::RosMaster m(home / "ros");
+  return m;
+}
+
+nlohmann::json readJson(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return nlohmann::json::parse(in);
+}
+
+std::string readText(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  return {std::istreambuf_iterator<char>(in), {}};
+}
+
+// The teach through ROS, made once per build folder: teach.ffisession (ffi-teach --ros), teach.bag
+// (rosbag record), teach_report.json (the bridge's ground truth), ros.ffimap (built from the session).
+std::filesystem::path rosTeach() {
+  return ffi::test::sharedFixture("office-ros-teach-" + backend(), [](const std::filesystem::path& d) {
+    master();
+    BackgroundProcess teach(std::string(FFI_TEACH_EXE) + " --ros -o " + (d / "teach.ffisession").string(), d / "teach.log");
+    BackgroundProcess bag("rosbag record -O " + (d / "teach.bag").string() +
+                              " /camera/image_raw/compressed /camera/camera_info /odom /scan /cmd_vel __name:=ffi_test_record",
+                          d / "rosbag.log");
+    // The bridge starts its clock once both recorders subscribe to the camera.
+    BackgroundProcess bridge(std::string(FFI_SIM_ROS_EXE) + " --world " + officeWorld() + kBridgeArgs + " --operator --wait-for-subscribers 2 --wait-timeout 30 --report " +
+                                 (d / "teach_report.json").string(),
+                             d / "bridge.log");
+    const auto bridge_exit = bridge.waitFor(180s);
+    ASSERT_TRUE(bridge_exit) << "the operator did not finish: " << readText(d / "bridge.log");
+    ASSERT_EQ(*bridge_exit, 0) << readText(d / "bridge.log");
+    std::this_thread::sleep_for(500ms);
+    teach.signal(SIGINT);  // Ctrl-C ends the session cleanly
+    bag.signal(SIGINT);
+    const auto teach_exit = teach.waitFor(30s);
+    ASSERT_TRUE(teach_exit && *teach_exit == 0) << readText(d / "teach.log");
+    ASSERT_TRUE(bag.waitFor(30s)) << readText(d / "rosbag.log");
+    const auto r = runCommand(std::string(FFI_MAP_EXE) + " build " + (d / "teach.ffisession").string() + " -o " + (d / "ros.ffimap").string() +
+                                  " --features " + backend(),
+                              d);
+    ASSERT_EQ(r.exit_code, 0) << r.err;
+  });
+}
+
+int keyframes(const std::filesystem::path& map, const std::filesystem::path& dir) {
+  const auto i = runCommand(std::string(FFI_MAP_EXE) + " inspect " + map.string() + " --json", dir);
+  return nlohmann::json::parse(i.out)["keyframes"].get<int>();
+}
+
+double distance(const nlohmann::json& a, const nlohmann::json& b) {
+  return std::hypot(a["x"].get<double>() - b["x"].get<double>(), a["y"].get<double>() - b["y"].get<double>());
+}
+
+}  // namespace
+
+// ffi-teach --ros records what the robot's drivers publish and the operator's cmd_vel; Ctrl-C ends it
+// with everything saved. Debian's rosbag recorded the same drive: imported, it builds a map with the
+// keyframes (within 10 %) of the map from ffi-teach's session, and shadow-mode repeat runs on it.
+TEST(RosClosedLoop, TeachThroughRosRecordsTheDriveAndItsBagBuildsTheSameMap) {
+  master();
+  const auto d = rosTeach();
+  const ffi::mapformat::SessionReader session(d / "teach.ffisession");
+  const auto report = readJson(d / "teach_report.json");
+  std::printf("[ info ] teach through ROS: %lld frames, %lld scans, %lld odometry, %lld commands; bridge published %d frames in %.1f s\n",
+              static_cast<long long>(session.counts().frames), static_cast<long long>(session.counts().scans),
+              static_cast<long long>(session.counts().odometry), static_cast<long long>(session.counts().commands),
+              report["frames_published"].get<int>(), report["sim_time_s"].get<double>());
+  EXPECT_TRUE(report["operator_done"].get<bool>());
+  EXPECT_EQ(report["collisions"].get<int>(), 0);
+  // Frames at the camera's 10 Hz (a few lost at the ends and to a busy recorder), every 10 Hz scan,
+  // odometry, and the 20 Hz joystick.
+  const double seconds = report["sim_time_s"].get<double>();
+  EXPECT_GT(session.counts().frames, 0.8 * 10 * seconds);
+  EXPECT_GT(session.counts().scans, 0.8 * 10 * seconds);
+  EXPECT_GT(session.counts().odometry, 0.8 * 10 * seconds);
+  EXPECT_GT(session.counts().commands, 0.8 * 20 * seconds);
+  ASSERT_TRUE(session.info().camera) << "no intrinsics from CameraInfo";
+  EXPECT_EQ(session.info().camera->fx, 500.0);
+  EXPECT_EQ(session.info().driver, "ros");
+
+  ffi::test::TempDir dir;
+  auto r = runCommand(std::string(FFI_MAP_EXE) + " import-bag " + (d / "teach.bag").string() + " -o " + (dir / "bag.ffisession").string() +
+                          " --image-topic /camera/image_raw/compressed --odom-topic /odom --scan-topic /scan --cmd-topic /cmd_vel --json",
+                      dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto imported = nlohmann::json::parse(r.out);
+  EXPECT_NEAR(imported["frames"].get<double>(), static_cast<double>(session.counts().frames), 0.1 * static_cast<double>(session.counts().frames));
+  r = runCommand(std::string(FFI_MAP_EXE) + " build " + (dir / "bag.ffisession").string() + " -o " + (dir / "bag.ffimap").string() + " --features " +
+                     backend(),
+                 dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const int from_session = keyframes(d / "ros.ffimap", dir.path()), from_bag = keyframes(dir / "bag.ffimap", dir.path());
+  std::printf("[ info ] keyframes (%s): %d from ffi-teach --ros, %d from rosbag record + import-bag\n", backend().c_str(), from_session, from_bag);
+  EXPECT_NEAR(from_bag, from_session, 0.1 * from_session);
+
+  r = runCommand(std::string(FFI_REPEAT_EXE) + " --map " + (d / "ros.ffimap").string() + " --replay " + (dir / "bag.ffisession").string() + " -o " +
+                     (dir / "shadow").string(),
+                 dir.path());
+  EXPECT_EQ(r.exit_code, 0) << r.out << r.err;
+  const auto shadow = readJson(dir / "shadow" / "summary.json");
+  EXPECT_TRUE(shadow["shadow"].get<bool>());
+  EXPECT_GT(shadow["frames"].get<int>(), 0);
+}
+
+// ffi-repeat --ros drives the simulated robot through the topics to within 0.3 m of where the teach
+// ended, without a collision.
+TEST(RosClosedLoop, RepeatThroughRosArrivesWithin30Centimetres) {
+  master();
+  const auto d = rosTeach();
+  ffi::test::TempDir dir;
+  std::ofstream(dir / "repeat.yaml") << "repeat: {max_duration_s: 150}\n";
+  BackgroundProcess bridge(std::string(FFI_SIM_ROS_EXE) + " --world " + officeWorld() + kBridgeArgs + " --wait-for-subscribers 1 --wait-timeout 60 --report " +
+                               (dir / "report.json").string(),
+                           dir / "bridge.log");
+  BackgroundProcess repeat(std::string(FFI_REPEAT_EXE) + " --map " + (d / "ros.ffimap").string() + " --ros --config " + (dir / "repeat.yaml").string() + " -o " +
+                               (dir / "out").string(),
+                           dir / "repeat.log");
+  const auto exit = repeat.waitFor(240s);
+  ASSERT_TRUE(exit) << "ffi-repeat did not end";
+  bridge.signal(SIGINT);
+  ASSERT_TRUE(bridge.waitFor(20s)) << readText(dir / "bridge.log");
+  EXPECT_EQ(*exit, 0) << readText(dir / "repeat.log");
+  const auto report = readJson(dir / "report.json"), taught = readJson(d / "teach_report.json");
+  const auto summary = readJson(dir / "out" / "summary.json");
+  std::printf("[ info ] repeat through ROS: %s\n[ info ] bridge: %s\n", summary.dump().c_str(), report.dump().c_str());
+  EXPECT_EQ(summary["status"], "arrived");
+  EXPECT_EQ(report["collisions"].get<int>(), 0);
+  const double end = distance(report["final_pose"], taught["final_pose"]);
+  std::printf("[ info ] end-point distance through ROS: %.3f m (%.1f s, taught in %.1f s)\n", end, summary["duration_s"].get<double>(),
+              taught["sim_time_s"].get<double>());
+  EXPECT_LT(end, 0.3);
+  EXPECT_GT(report["distance_m"].get<double>(), 7.0);  // it drove the route, not a part of it
+}
+
+// The camera topic goes quiet: ffi-repeat commands zero within 0.2 s of the last frame and keeps the
+// robot stopped.
+TEST(RosClosedLoop, CameraTopicThatStopsStopsTheRobotWithin200Milliseconds) {
+  master();
+  const auto d = rosTeach();
+  ffi::test::TempDir dir;
+  std::ofstream(dir / "repeat.yaml") << "repeat: {max_duration_s: 9}\n";
+  BackgroundProcess bridge(std::string(FFI_SIM_ROS_EXE) + " --world " + officeWorld() + kBridgeArgs +
+                               " --camera-stops-at 6 --duration 12 --wait-for-subscribers 1 --wait-timeout 60 --report " + (dir / "report.json").string(),
+                           dir / "bridge.log");
+  BackgroundProcess repeat(std::string(FFI_REPEAT_EXE) + " --map " + (d / "ros.ffimap").string() + " --ros --config " + (dir / "repeat.yaml").string() + " -o " +
+                               (dir / "out").string(),
+                           dir / "repeat.log");
+  const auto exit = repeat.waitFor(60s);
+  ASSERT_TRUE(exit) << "ffi-repeat did not end";
+  EXPECT_EQ(*exit, 1) << readText(dir / "repeat.log");  // not arrived
+  ASSERT_TRUE(bridge.waitFor(30s)) << readText(dir / "bridge.log");
+  const auto report = readJson(dir / "report.json");
+  std::printf("[ info ] bridge: %s\n", report.dump().c_str());
+  EXPECT_NE(readText(dir / "repeat.log").find("camera_stale"), std::string::npos);
+  ASSERT_FALSE(report["last_motion_command_s"].is_null()) << "the robot never drove";
+  const double last_frame = report["last_frame_s"].get<double>(), last_motion = report["last_motion_command_s"].get<double>();
+  EXPECT_LT(last_frame, 6.0 + 1e-6);
+  std::printf("[ info ] last frame at %.3f s, last motion command at %.3f s: stopped %.3f s after the camera\n", last_frame, last_motion,
+              last_motion - last_frame);
+  EXPECT_LE(last_motion - last_frame, 0.2);
+  EXPECT_GT(report["zero_commands_after_last_motion"].get<int>(), 3);  // it went on commanding zero
+}
