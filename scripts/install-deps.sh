@@ -22,6 +22,7 @@ packages=(
   ros-core python3-rosbag catkin
   libroscpp-dev librosbag-storage-dev
   libstd-msgs-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev libdiagnostic-msgs-dev
+  python3-nav-msgs python3-diagnostic-msgs python3-sensor-msgs python3-geometry-msgs  # rostopic echo of them
 )
 
 missing=()

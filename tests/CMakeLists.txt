@@ -49,8 +49,9 @@ if(FFI_HAVE_ROS)
     TIMEOUT 120)
   ffi_ros_cxx17(ros_live_tests)
   target_compile_definitions(ros_live_tests PRIVATE FFI_ROSMASTER="${FFI_ROSMASTER}" FFI_MAP_EXE="$<TARGET_FILE:ffi-map>"
-    FFI_REPEAT_EXE="$<TARGET_FILE:ffi-repeat>" FFI_SAMPLE_SESSION_EXE="$<TARGET_FILE:ffi-sample-session>")
-  add_dependencies(ros_live_tests ffi-map ffi-repeat ffi-sample-session)
+    FFI_REPEAT_EXE="$<TARGET_FILE:ffi-repeat>" FFI_SAMPLE_SESSION_EXE="$<TARGET_FILE:ffi-sample-session>"
+    FFI_TEACH_EXE="$<TARGET_FILE:ffi-teach>" FFI_ROS_PACKAGE_PARENT="${CMAKE_BINARY_DIR}/ros")
+  add_dependencies(ros_live_tests ffi-map ffi-repeat ffi-teach ffi-sample-session ffi_ros_package)
   # Teach and repeat through ROS with the simulator behind the topics (ffi-sim-ros), in wall time: one
   # at a time with the other closed-loop tests (they share the CPU lock).
   ffi_add_gtest(ros_closed_loop_tests

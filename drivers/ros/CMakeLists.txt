@@ -32,3 +32,18 @@ target_link_libraries(ffi_ros_robot PUBLIC ffi::robot PRIVATE ffi_ros_drivers ff
 add_executable(ffi-sim-ros app/ffi_sim_ros_main.cpp)
 target_link_libraries(ffi-sim-ros PRIVATE ffi_ros_drivers ffi::robot CLI11::CLI11 nlohmann_json::nlohmann_json ffi_warnings)
 install(TARGETS ffi-sim-ros RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# A ROS package for roslaunch (samples/ros/launch): <build>/ros/ffi_vtr holds package.xml, the robot file,
+# the launch files and links to the executables. ROS_PACKAGE_PATH=<build>/ros makes `roslaunch ffi_vtr
+# repeat.launch` find them.
+set(FFI_ROS_PACKAGE_DIR ${CMAKE_BINARY_DIR}/ros/ffi_vtr)
+add_custom_target(ffi_ros_package ALL
+  COMMAND ${CMAKE_COMMAND} -E make_directory ${FFI_ROS_PACKAGE_DIR}/bin
+  COMMAND ${CMAKE_COMMAND} -E create_symlink ${CMAKE_SOURCE_DIR}/samples/ros/package.xml ${FFI_ROS_PACKAGE_DIR}/package.xml
+  COMMAND ${CMAKE_COMMAND} -E create_symlink ${CMAKE_SOURCE_DIR}/samples/ros/ros.yaml ${FFI_ROS_PACKAGE_DIR}/ros.yaml
+  COMMAND ${CMAKE_COMMAND} -E create_symlink ${CMAKE_SOURCE_DIR}/samples/ros/launch ${FFI_ROS_PACKAGE_DIR}/launch
+  COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:ffi-teach> ${FFI_ROS_PACKAGE_DIR}/bin/ffi-teach
+  COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:ffi-repeat> ${FFI_ROS_PACKAGE_DIR}/bin/ffi-repeat
+  COMMAND ${CMAKE_COMMAND} -E create_symlink $<TARGET_FILE:ffi-sim-ros> ${FFI_ROS_PACKAGE_DIR}/bin/ffi-sim-ros
+  DEPENDS ffi-teach ffi-repeat ffi-sim-ros
+  COMMENT "ROS package ffi_vtr for roslaunch in ${FFI_ROS_PACKAGE_DIR}")

@@ -195,3 +195,55 @@ TEST(RosClosedLoop, CameraTopicThatStopsStopsTheRobotWithin200Milliseconds) {
   EXPECT_LE(last_motion - last_frame, 0.2);
   EXPECT_GT(report["zero_commands_after_last_motion"].get<int>(), 3);  // it went on commanding zero
 }
+
+// What operators see and do through ROS while the robot repeats: the DiagnosticArray status and the
+// chosen arc (nav_msgs/Path, base frame) as Debian's rostopic reads them, and a std_msgs/Bool on the
+// pause topic that stops the robot (zero commands, stop reason "paused") until false resumes it.
+TEST(RosClosedLoop, StatusPathAndPauseOnTopics) {
+  master();
+  const auto d = rosTeach();
+  ffi::test::TempDir dir;
+  std::ofstream(dir / "repeat.yaml") << "repeat: {max_duration_s: 16}\n";
+  BackgroundProcess bridge(std::string(FFI_SIM_ROS_EXE) + " --world " + officeWorld() + kBridgeArgs + " --duration 20 --wait-for-subscribers 1 --wait-timeout 60",
+                           dir / "bridge.log");
+  BackgroundProcess repeat(std::string(FFI_REPEAT_EXE) + " --map " + (d / "ros.ffimap").string() + " --ros --config " + (dir / "repeat.yaml").string() + " -o " +
+                               (dir / "out").string(),
+                           dir / "repeat.log");
+  BackgroundProcess status("rostopic echo -n 3 /ffi_vtr/status", dir / "status.txt");
+  BackgroundProcess path("rostopic echo -n 3 /ffi_vtr/path", dir / "path.txt");
+  std::this_thread::sleep_for(5s);
+  auto r = runCommand("rostopic pub -1 /ffi_vtr/pause std_msgs/Bool 'data: true'", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  std::this_thread::sleep_for(3s);
+  r = runCommand("rostopic pub -1 /ffi_vtr/pause std_msgs/Bool 'data: false'", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_TRUE(repeat.waitFor(60s)) << "ffi-repeat did not end";
+  EXPECT_TRUE(status.waitFor(5s)) << "no status messages";
+  EXPECT_TRUE(path.waitFor(5s)) << "no path messages";
+
+  const std::string status_text = readText(dir / "status.txt"), path_text = readText(dir / "path.txt"), log = readText(dir / "repeat.log");
+  EXPECT_NE(status_text.find("ffi_vtr repeat"), std::string::npos) << status_text;
+  EXPECT_NE(status_text.find("tracked_keyframe"), std::string::npos) << status_text;
+  EXPECT_NE(status_text.find("stop_reason"), std::string::npos) << status_text;
+  EXPECT_NE(path_text.find("frame_id: \"base_link\""), std::string::npos) << path_text;
+  EXPECT_NE(path_text.find("poses:"), std::string::npos) << path_text;
+  EXPECT_NE(log.find("paused by the operator"), std::string::npos) << log;
+  EXPECT_NE(log.find("resumed by the operator"), std::string::npos) << log;
+
+  // In the telemetry: cycles stopped as "paused" commanding zero, and driving again after them.
+  std::ifstream telemetry(dir / "out" / "telemetry.jsonl");
+  int paused = 0, drove_after = 0;
+  for (std::string line; std::getline(telemetry, line);) {
+    const auto j = nlohmann::json::parse(line);
+    if (j["stop_reason"] == "paused") {
+      ++paused;
+      EXPECT_EQ(j["command"]["v"].get<double>(), 0.0);
+      EXPECT_EQ(j["command"]["omega"].get<double>(), 0.0);
+    } else if (paused > 0 && j["decision"] == "drive") {
+      ++drove_after;
+    }
+  }
+  std::printf("[ info ] %d cycles paused, %d driving after the resume\n", paused, drove_after);
+  EXPECT_GT(paused, 10);  // about 3 s at 10 Hz
+  EXPECT_GT(drove_after, 10);
+}

@@ -4,6 +4,10 @@
 
 #include <gtest/gtest.h>
 
+#include <sensor_msgs/PointCloud2.h>
+
+#include <cstring>
+
 #include <ros/ros.h>
 
 #include <opencv2/imgcodecs.hpp>
@@ -171,6 +175,38 @@ TEST(RosLidarAndBase, ScansArriveCommandsGoOutAndOdometryComesIn) {
 
 // The base watchdog over a ROS base: the loop hangs after one command; within the timeout (plus the
 // watchdog's and the topic's latency) a zero Twist goes out.
+// A 3D LiDAR: a PointCloud2 on the topic arrives as a scan of the height band, stamped as the cloud.
+TEST(RosLidarAndBase, APointCloudArrivesAsAScanOfItsHeightBand) {
+  auto& n = node();
+  ffi::ros1::RosLidar lidar(n, "/g/points", ffi::ros1::CloudBand{0.1, 1.0, 180});
+  ros::Publisher points = n.handle().advertise<sensor_msgs::PointCloud2>("/g/points", 2);
+  waitForSubscribers(points);
+  sensor_msgs::PointCloud2 c;
+  c.header.stamp = ros::Time(400, 0);
+  c.height = 1;
+  c.width = 2;
+  for (const char* name : {"x", "y", "z"}) {
+    sensor_msgs::PointField f;
+    f.name = name;
+    f.offset = static_cast<std::uint32_t>(4 * c.fields.size());
+    f.datatype = sensor_msgs::PointField::FLOAT32;
+    f.count = 1;
+    c.fields.push_back(f);
+  }
+  c.point_step = 12;
+  c.row_step = 24;
+  const float xyz[6] = {2.0f, 0.0f, 0.5f, 1.0f, 0.0f, 3.0f};  // a wall 2 m ahead; a ceiling point above the band
+  c.data.resize(24);
+  std::memcpy(c.data.data(), xyz, 24);
+  points.publish(c);
+  ffi::msg::LaserScan got;
+  ASSERT_EQ(lidar.read(got, 2000ms), ffi::drivers::ReadStatus::Ok);
+  EXPECT_EQ(got.stamp_ns, 400'000'000'000);
+  ASSERT_EQ(got.ranges.size(), 180u);
+  EXPECT_FLOAT_EQ(got.ranges[90], 2.0f);  // straight ahead: beam 90 of 180 from -pi
+  EXPECT_EQ(lidar.describe(), "ROS PointCloud2 /g/points");
+}
+
 TEST(RosLidarAndBase, TheWatchdogStopsARosBaseWhenCommandsStop) {
   auto& n = node();
   ffi::ros1::RosBase ros_base(n, "/e/cmd_vel", "/e/odom");
@@ -245,4 +281,38 @@ TEST(RosRepeat, NoMasterIsAClearError) {
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
   EXPECT_NE(r.err.find("no ROS master at http://127.0.0.1:" + std::to_string(port)), std::string::npos) << r.err;
   EXPECT_LT(std::chrono::steady_clock::now() - t0, 20s);
+}
+
+// The launch files of samples/ros resolve with Debian's roslaunch against the package CMake assembles:
+// each starts our executable with the robot file and passes the topic remappings on.
+TEST(RosLaunch, TheSampleLaunchFilesStartOurExecutablesWithTheRemappings) {
+  ffi::test::TempDir dir;
+  const std::string env = std::string("ROS_PACKAGE_PATH=") + FFI_ROS_PACKAGE_PARENT + " ROS_HOME=" + dir.path().string() + " ";
+  auto r = ffi::test::runCommand(env + "roslaunch --args ffi_teach ffi_vtr teach.launch session:=/data/t.ffisession image:=/front/image_raw", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("ffi_vtr/bin/ffi-teach --ros --ros-config"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("-o /data/t.ffisession"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("/camera/image_raw:=/front/image_raw"), std::string::npos) << r.out;
+  r = ffi::test::runCommand(env + "roslaunch --args ffi_repeat ffi_vtr repeat.launch map:=/data/r.ffimap cmd_vel:=/base/cmd_vel", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("ffi_vtr/bin/ffi-repeat --map /data/r.ffimap --ros"), std::string::npos) << r.out;
+  EXPECT_NE(r.out.find("/cmd_vel:=/base/cmd_vel"), std::string::npos) << r.out;
+  r = ffi::test::runCommand(env + "roslaunch --args ffi_sim ffi_vtr sim.launch world:=/w.yaml", dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.out << r.err;
+  EXPECT_NE(r.out.find("ffi_vtr/bin/ffi-sim-ros --world /w.yaml"), std::string::npos) << r.out;
+}
+
+// ffi-teach and ffi-repeat take ROS remappings off their command line (CLI11 would refuse them) and
+// ffi-teach without a master says so, exit 2.
+TEST(RosLaunch, RemappingArgumentsAreAcceptedAndNoMasterIsAClearError) {
+  ffi::test::TempDir dir;
+  std::ofstream(dir / "ros.yaml") << "ros: {master_timeout_s: 1}\n";
+  const int port = ffi::test::freeLoopbackPort();
+  const auto r = ffi::test::runCommand("ROS_MASTER_URI=http://127.0.0.1:" + std::to_string(port) + " ROS_HOME=" + dir.path().string() + " " + FFI_TEACH_EXE +
+                                           " --ros --ros-config " + (dir / "ros.yaml").string() + " -o " + (dir / "t.ffisession").string() +
+                                           " /camera/image_raw:=/front/image_raw __name:=teach",
+                                       dir.path());
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("no ROS master at http://127.0.0.1:" + std::to_string(port)), std::string::npos) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(dir / "t.ffisession"));
 }
