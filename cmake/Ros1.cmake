@@ -17,7 +17,7 @@ endif()
 set(_ffi_ros_missing "")
 foreach(header rosbag/bag.h ros/ros.h ros/time.h sensor_msgs/Image.h sensor_msgs/CompressedImage.h sensor_msgs/CameraInfo.h
                sensor_msgs/LaserScan.h sensor_msgs/PointCloud2.h nav_msgs/Odometry.h nav_msgs/Path.h geometry_msgs/Twist.h
-               std_msgs/Bool.h diagnostic_msgs/DiagnosticArray.h)
+               std_msgs/Bool.h diagnostic_msgs/DiagnosticArray.h rosgraph_msgs/Clock.h)
   string(MAKE_C_IDENTIFIER "${header}" _id)
   find_path(FFI_ROS_INC_${_id} ${header})
   if(NOT FFI_ROS_INC_${_id})

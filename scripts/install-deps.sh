@@ -20,7 +20,7 @@ packages=(
   # ROS 1 (Debian's own packages; ROS 2 is not in Debian 12): the bridge, ffi-map import-bag, and the
   # tests that start a real rosmaster. The project builds without them (cmake -DFFI_WITH_ROS=OFF).
   ros-core python3-rosbag catkin
-  libroscpp-dev librosbag-storage-dev
+  libroscpp-dev librosbag-storage-dev libros-rosgraph-msgs-dev
   libstd-msgs-dev libsensor-msgs-dev libnav-msgs-dev libgeometry-msgs-dev libdiagnostic-msgs-dev
   python3-nav-msgs python3-diagnostic-msgs python3-sensor-msgs python3-geometry-msgs  # rostopic echo of them
 )

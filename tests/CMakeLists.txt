@@ -45,13 +45,13 @@ if(FFI_HAVE_ROS)
   # The drivers over topics, against a real rosmaster started by each test process on a free port.
   ffi_add_gtest(ros_live_tests
     SOURCES ros/ros_drivers_test.cpp
-    LIBS ffi::ros_drivers ffi::ros_messages ffi_ros1_node opencv_imgcodecs
+    LIBS ffi::ros_drivers ffi::ros_messages ffi::mapformat ffi_ros1_node opencv_imgcodecs
     TIMEOUT 120)
   ffi_ros_cxx17(ros_live_tests)
   target_compile_definitions(ros_live_tests PRIVATE FFI_ROSMASTER="${FFI_ROSMASTER}" FFI_MAP_EXE="$<TARGET_FILE:ffi-map>"
     FFI_REPEAT_EXE="$<TARGET_FILE:ffi-repeat>" FFI_SAMPLE_SESSION_EXE="$<TARGET_FILE:ffi-sample-session>"
-    FFI_TEACH_EXE="$<TARGET_FILE:ffi-teach>" FFI_ROS_PACKAGE_PARENT="${CMAKE_BINARY_DIR}/ros")
-  add_dependencies(ros_live_tests ffi-map ffi-repeat ffi-teach ffi-sample-session ffi_ros_package)
+    FFI_TEACH_EXE="$<TARGET_FILE:ffi-teach>" FFI_SIM_ROS_EXE="$<TARGET_FILE:ffi-sim-ros>" FFI_ROS_PACKAGE_PARENT="${CMAKE_BINARY_DIR}/ros")
+  add_dependencies(ros_live_tests ffi-map ffi-repeat ffi-teach ffi-sim-ros ffi-sample-session ffi_ros_package)
   # Teach and repeat through ROS with the simulator behind the topics (ffi-sim-ros), in wall time: one
   # at a time with the other closed-loop tests (they share the CPU lock).
   ffi_add_gtest(ros_closed_loop_tests

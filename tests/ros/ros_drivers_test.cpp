@@ -19,7 +19,9 @@
 #include <mutex>
 #include <thread>
 
+#include "background_process.hpp"
 #include "ffi/drivers/base_watchdog.hpp"
+#include "ffi/mapformat/session_store.hpp"
 #include "ffi/ros/message_conversions.hpp"
 #include "ffi/ros/ros_drivers.hpp"
 #include "ros_master.hpp"
@@ -46,6 +48,16 @@ template <class P>
 void waitForSubscribers(const P& pub, unsigned n = 1) {
   for (int i = 0; i < 100 && pub.getNumSubscribers() < n; ++i) std::this_thread::sleep_for(50ms);
   ASSERT_GE(pub.getNumSubscribers(), n) << "the driver never subscribed to " << pub.getTopic();
+}
+
+// A small map (30 generated frames, ORB) in dir/m.ffimap, for ffi-repeat runs that never get far.
+void buildSampleMap(const ffi::test::TempDir& dir) {
+  auto r = ffi::test::runCommand(std::string(FFI_SAMPLE_SESSION_EXE) + " --frames 30 -o " + (dir / "s.ffisession").string(), dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  r = ffi::test::runCommand(std::string(FFI_MAP_EXE) + " build " + (dir / "s.ffisession").string() + " -o " + (dir / "m.ffimap").string() +
+                                " --features orb",
+                            dir.path());
+  ASSERT_EQ(r.exit_code, 0) << r.err;
 }
 
 sensor_msgs::Image frameAt(double t) {
@@ -234,12 +246,8 @@ TEST(RosLidarAndBase, TheWatchdogStopsARosBaseWhenCommandsStop) {
 TEST(RosRepeat, ARobotWhoseCameraPublishesNothingIsNeverDriven) {
   auto& n = node();
   ffi::test::TempDir dir;
-  auto r = ffi::test::runCommand(std::string(FFI_SAMPLE_SESSION_EXE) + " --frames 30 -o " + (dir / "s.ffisession").string(), dir.path());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  r = ffi::test::runCommand(std::string(FFI_MAP_EXE) + " build " + (dir / "s.ffisession").string() + " -o " + (dir / "m.ffimap").string() +
-                                " --features orb",
-                            dir.path());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_NO_FATAL_FAILURE(buildSampleMap(dir));
+  ffi::test::CommandResult r;
   std::mutex m;
   std::vector<geometry_msgs::Twist> sent;
   ros::Subscriber cmd = n.handle().subscribe<geometry_msgs::Twist>("/f/cmd_vel", 100, [&](const geometry_msgs::TwistConstPtr& t) {
@@ -265,12 +273,8 @@ TEST(RosRepeat, ARobotWhoseCameraPublishesNothingIsNeverDriven) {
 // No master at ROS_MASTER_URI: a clear error naming it, exit 2, within the configured timeout.
 TEST(RosRepeat, NoMasterIsAClearError) {
   ffi::test::TempDir dir;
-  auto r = ffi::test::runCommand(std::string(FFI_SAMPLE_SESSION_EXE) + " --frames 30 -o " + (dir / "s.ffisession").string(), dir.path());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  r = ffi::test::runCommand(std::string(FFI_MAP_EXE) + " build " + (dir / "s.ffisession").string() + " -o " + (dir / "m.ffimap").string() +
-                                " --features orb",
-                            dir.path());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
+  ASSERT_NO_FATAL_FAILURE(buildSampleMap(dir));
+  ffi::test::CommandResult r;
   std::ofstream(dir / "ros.yaml") << "ros: {master_timeout_s: 1}\n";
   const int port = ffi::test::freeLoopbackPort();
   const auto t0 = std::chrono::steady_clock::now();
@@ -315,4 +319,36 @@ TEST(RosLaunch, RemappingArgumentsAreAcceptedAndNoMasterIsAClearError) {
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
   EXPECT_NE(r.err.find("no ROS master at http://127.0.0.1:" + std::to_string(port)), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "t.ffisession"));
+}
+
+// /use_sim_time: with the parameter set, ffi-teach's clock is the simulated time ffi-sim-ros publishes on
+// /clock (it starts at 1 s), not the wall clock: the session's frames and the commands it stamped on
+// arrival are seconds, not 1.7e9 s, since the epoch.
+TEST(RosClock, UseSimTimeIsRespectedByTheRecorder) {
+  node();
+  ffi::test::TempDir dir;
+  ASSERT_EQ(ffi::test::runCommand("rosparam set /use_sim_time true", dir.path()).exit_code, 0);
+  {
+    ffi::test::BackgroundProcess teach(std::string(FFI_TEACH_EXE) + " --ros -o " + (dir / "t.ffisession").string() + " __name:=sim_time_teach", dir / "teach.log");
+    ffi::test::BackgroundProcess bridge(std::string(FFI_SIM_ROS_EXE) + " --world " + FFI_SOURCE_DIR +
+                                            "/samples/worlds/office.yaml --scenario static --camera-rate 10 --path-part 1 2 --operator --clock --duration 4"
+                                            " --wait-for-subscribers 1 --wait-timeout 30",
+                                        dir / "bridge.log");
+    ASSERT_TRUE(bridge.waitFor(60s));
+    teach.signal(SIGINT);
+    const auto exit = teach.waitFor(20s);
+    ASSERT_TRUE(exit);
+    EXPECT_EQ(*exit, 0);
+  }
+  ffi::test::runCommand("rosparam delete /use_sim_time", dir.path());
+  const ffi::mapformat::SessionReader session(dir / "t.ffisession");
+  std::vector<std::int64_t> frames, commands;
+  for (const auto& f : session.frames()) frames.push_back(f.stamp_ns);
+  for (const auto& c : session.commands()) commands.push_back(c.stamp_ns);
+  ASSERT_GT(frames.size(), 20u);
+  ASSERT_GT(commands.size(), 20u);
+  EXPECT_GE(frames.front(), 1'000'000'000);
+  EXPECT_LT(frames.back(), 10'000'000'000);
+  EXPECT_GE(commands.front(), 1'000'000'000);  // stamped with ros::Time::now(): simulated time
+  EXPECT_LT(commands.back(), 10'000'000'000);
 }

@@ -4,7 +4,8 @@
 //                                                       cmd_vel (a joystick), then the bridge exits
 //   ffi-sim-ros --world office.yaml                    the base follows whatever cmd_vel says
 // Time is the wall clock: the world moves on while the consumers compute (their compute time is
-// charged as on a robot). Stamps are ROS time. Ground truth goes only into --report, for evaluation.
+// charged as on a robot). Stamps are ROS time: the wall clock's, or with --clock the simulated time it
+// publishes on /clock (for nodes started with /use_sim_time true). Ground truth goes only into --report, for evaluation.
 #include <CLI/CLI.hpp>
 #include <nlohmann/json.hpp>
 #include <opencv2/core/utils/logger.hpp>
@@ -36,7 +37,7 @@ int main(int argc, char** argv) {
   std::vector<double> offset;
   double camera_stops_at = -1.0, lidar_stops_at = -1.0, duration = 0.0, camera_rate = 0.0, wait_s = 10.0;
   int wait_subscribers = 0;
-  bool drive_operator = false;
+  bool drive_operator = false, publish_clock = false;
   app.add_option("--world", world_file, "simulator world (YAML)")->required()->check(CLI::ExistingFile);
   app.add_option("--scenario", scenario, "scenario of the world");
   app.add_option("--seed", seed, "simulator seed")->capture_default_str();
@@ -50,6 +51,8 @@ int main(int argc, char** argv) {
   app.add_option("--wait-for-subscribers", wait_subscribers, "start the clock once this many nodes subscribe to the camera (raw and compressed together)")
       ->capture_default_str();
   app.add_option("--wait-timeout", wait_s, "give up waiting for subscribers after this long (s)")->capture_default_str();
+  app.add_flag("--clock", publish_clock,
+               "publish simulated time on /clock (for nodes with /use_sim_time true; it starts at 1 s) and stamp with it, instead of the wall clock's ROS time");
   app.add_option("--ros-config", ros_config, "ROS robot file: the topic names (samples/ros/ros.yaml)")->check(CLI::ExistingFile);
   app.add_option("--report", report_file, "write the run's ground truth here at the end (JSON: final pose, collisions, clearance, timings)");
   CLI11_PARSE(app, argc, argv);
@@ -104,7 +107,8 @@ int main(int argc, char** argv) {
     ffi::sim::ScriptedOperator op(sim.world().teach_path);
     const auto intrinsics = robot->camera().intrinsics();
     const auto wall0 = std::chrono::steady_clock::now();
-    const ffi::msg::Nanoseconds ros0 = topics.rosNow();  // ROS time of simulated time 0
+    // ROS time of simulated time 0: now on the wall clock, or 1 s on our own /clock (0 means "no time yet").
+    const ffi::msg::Nanoseconds ros0 = publish_clock ? 1'000'000'000 : topics.rosNow();
     const auto sim0 = sim.time();
     double next_operator = 0.0, next_odom = 0.0, operator_done_at = -1.0;
     double last_frame_t = -1.0, last_motion_command_t = -1.0, min_clearance = 1e9;
@@ -124,6 +128,7 @@ int main(int argc, char** argv) {
         }
       }
       sim.advanceTo(t);
+      if (publish_clock) topics.publishClock(stamp(static_cast<ffi::msg::Nanoseconds>(sim.time() * 1e9)));
       ffi::msg::TimedImage frame;
       if (robot->camera().read(frame, std::chrono::milliseconds(0)) == ffi::drivers::ReadStatus::Ok) {
         last_frame_t = frame.stamp_ns / 1e9;

@@ -1,6 +1,7 @@
 #include "ffi/ros/robot_side_topics.hpp"
 
 #include <ros/ros.h>
+#include <rosgraph_msgs/Clock.h>
 
 #include "ffi/ros/message_conversions.hpp"
 
@@ -8,7 +9,7 @@ namespace ffi::ros1 {
 
 struct RobotSideTopics::Impl {
   RobotSideTopicNames names;
-  ros::Publisher image, compressed, info, scan, odom, cmd;
+  ros::Publisher image, compressed, info, scan, odom, cmd, clock;
 };
 
 RobotSideTopics::RobotSideTopics(RosNode& node, const RobotSideTopicNames& names) : impl_(std::make_unique<Impl>()) {
@@ -41,6 +42,13 @@ void RobotSideTopics::publishScan(const msg::LaserScan& scan) {
 
 void RobotSideTopics::publishOdometry(const msg::Odometry& odometry) {
   impl_->odom.publish(odometryToRos(odometry, impl_->names.odom_frame, impl_->names.base_frame));
+}
+
+void RobotSideTopics::publishClock(msg::Nanoseconds now) {
+  if (!impl_->clock) impl_->clock = ros::NodeHandle().advertise<rosgraph_msgs::Clock>("/clock", 10);
+  rosgraph_msgs::Clock c;
+  c.clock = toRosTime(now);
+  impl_->clock.publish(c);
 }
 
 void RobotSideTopics::publishOperatorCommand(double v, double omega) { impl_->cmd.publish(velocityToRos({v, omega})); }

@@ -35,6 +35,8 @@ class RobotSideTopics {
   void publishScan(const msg::LaserScan& scan);
   void publishOdometry(const msg::Odometry& odometry);
   void publishOperatorCommand(double v, double omega);  // the joystick: Twist on cmd_topic
+  // Simulated time for nodes with /use_sim_time: rosgraph_msgs/Clock on /clock.
+  void publishClock(msg::Nanoseconds now);
   int imageSubscribers() const;                       // of the raw and the compressed topic together
   msg::Nanoseconds rosNow() const;
 
