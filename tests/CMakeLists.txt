@@ -134,6 +134,7 @@ ffi_add_gtest(repeat_tests
           repeat/cycle_record_test.cpp
           repeat/detour_planner_test.cpp
           repeat/odometry_travel_test.cpp
+          repeat/tracking_lag_test.cpp
   LIBS ffi::repeat ffi::vision)
 
 if(FFI_BUILD_BENCHMARKS)

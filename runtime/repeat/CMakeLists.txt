@@ -17,7 +17,8 @@ ffi_library(repeat SOURCES
   src/cycle_record.cpp
   src/repeat_config.cpp
   src/map_vision.cpp
-  src/repeat_loop.cpp)
+  src/repeat_loop.cpp
+  src/tracking_lag.cpp)
 target_include_directories(ffi_repeat SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(ffi_repeat PUBLIC ffi::vision ffi::drivers ffi::mapformat ffi::config nlohmann_json::nlohmann_json
                       PRIVATE ${PCL_LIBRARIES})

@@ -76,6 +76,17 @@ nlohmann::json repeatRun(const std::filesystem::path& map, const std::string& wo
   return summary;
 }
 
+// Issue 13's metrics, reported (not yet held to: tracked keyframe within 2 of the nearest on 95 % of
+// frames, repeat duration <= 1.2 times the teach's on static routes).
+void reportTrackingAndDuration(const nlohmann::json& summary) {
+  ASSERT_TRUE(summary.contains("tracking_within_2_keyframes")) << summary.dump();
+  ASSERT_TRUE(summary.contains("duration_ratio")) << summary.dump();
+  std::printf("[ info ] tracking within 2 keyframes on %.1f %% of frames (at most %d ahead, %d behind); duration %.1f s = %.2f x the teach's %.1f s\n",
+              100.0 * summary["tracking_within_2_keyframes"].get<double>(), summary["tracking_max_ahead_keyframes"].get<int>(),
+              summary["tracking_max_behind_keyframes"].get<int>(), summary["duration_s"].get<double>(), summary["duration_ratio"].get<double>(),
+              summary["taught_duration_s"].get<double>());
+}
+
 // Arrived at the route's last keyframe (not early), no collision, within `max_end_distance_m` of the
 // taught end.
 void expectArrived(const nlohmann::json& summary, double max_end_distance_m) {
@@ -87,6 +98,7 @@ void expectArrived(const nlohmann::json& summary, double max_end_distance_m) {
   EXPECT_TRUE(summary["compute_time_charged"].get<bool>());
   std::printf("[ info ] %d frames processed, %d dropped while busy, %.1f decisions per simulated second\n", summary["frames"].get<int>(),
               summary["frames_dropped"].get<int>(), summary["decisions_per_s"].get<double>());
+  reportTrackingAndDuration(summary);
 }
 
 }  // namespace

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "ffi/repeat/guidance.hpp"
 #include "ffi/repeat/odometry_travel.hpp"
 
 using namespace ffi::repeat;
@@ -61,4 +62,25 @@ TEST(OdometryTravel, ProgressIsTheMoveProjectedOnTheTaughtEdge) {
   const PoseOnlyKeyframes same({{1, 1.0, 1.0, 0.0}, {1, 1.0, 1.0, 0.0}});
   EXPECT_NEAR(routeProgress(same, 0, {0.01, 0.0, 0.0}), 0.01 / kMinSpacingM, 1e-12);
   EXPECT_TRUE(std::isfinite(routeProgress(same, 0, {0.0, 0.0, 1.0})));
+}
+
+// The taught speed (guidance.hpp) against hand computation: keyframes 0.25 m apart, 0.5 s apart
+// (0.5 m/s), then 0.25 m apart 1 s apart (0.25 m/s); a window of 2 keyframes each side.
+TEST(TaughtSpeed, IsTheOdometryDistanceOverTheCaptureTimeSpanAroundTheKeyframe) {
+  std::vector<TaughtPose> poses;
+  std::int64_t t = 1'000'000'000;
+  for (int i = 0; i < 10; ++i) {
+    poses.push_back({1, 0.25 * i, 0.0, 0.0, t});
+    t += i < 5 ? 500'000'000 : 1'000'000'000;
+  }
+  const PoseOnlyKeyframes route(poses);
+  EXPECT_NEAR(*taughtSpeed(route, 2), 1.0 / 2.0, 1e-12);  // keyframes 0..4: 1 m in 2 s
+  EXPECT_NEAR(*taughtSpeed(route, 8), 0.75 / 3.0, 1e-12);  // 6..9: 0.75 m in 3 s (the window ends at the last keyframe)
+  EXPECT_NEAR(*taughtSpeed(route, 0), 0.5 / 1.0, 1e-12);   // 0..2
+  // Another segment (another session) does not count; no capture times: no speed.
+  poses[3].segment_id = 2;
+  poses[4].segment_id = 2;
+  EXPECT_NEAR(*taughtSpeed(PoseOnlyKeyframes(poses), 1), 0.5 / 1.0, 1e-12);  // 0..2 only
+  for (auto& p : poses) p.stamp_ns = 0;
+  EXPECT_FALSE(taughtSpeed(PoseOnlyKeyframes(poses), 5));
 }

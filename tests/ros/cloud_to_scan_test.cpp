@@ -7,30 +7,9 @@
 
 #include "ffi/ros/cloud_to_scan.hpp"
 #include "ffi/ros/message_conversions.hpp"
+#include "point_clouds.hpp"
 
-namespace {
-
-sensor_msgs::PointCloud2 cloudOf(const std::vector<std::array<float, 3>>& points) {
-  sensor_msgs::PointCloud2 c;
-  c.header.stamp = ros::Time(12, 500);
-  c.height = 1;
-  c.width = static_cast<std::uint32_t>(points.size());
-  for (const char* name : {"x", "y", "z"}) {
-    sensor_msgs::PointField f;
-    f.name = name;
-    f.offset = static_cast<std::uint32_t>(4 * c.fields.size());
-    f.datatype = sensor_msgs::PointField::FLOAT32;
-    f.count = 1;
-    c.fields.push_back(f);
-  }
-  c.point_step = 16;  // x, y, z and 4 bytes of padding, as many drivers pad
-  c.row_step = c.point_step * c.width;
-  c.data.resize(c.row_step);
-  for (std::size_t i = 0; i < points.size(); ++i) std::memcpy(c.data.data() + i * 16, points[i].data(), 12);
-  return c;
-}
-
-}  // namespace
+using ffi::test::cloudOf;
 
 TEST(CloudToScan, KeepsTheHeightBandAndTheNearestPointPerDirection) {
   const float nan = std::nanf("");

@@ -13,6 +13,7 @@
 #include <cmath>
 #include <csignal>
 #include <fstream>
+#include <memory>
 
 #include "background_process.hpp"
 #include "ffi/mapformat/session_store.hpp"
@@ -75,6 +76,21 @@ std::filesystem::path rosTeach() {
                               d);
     ASSERT_EQ(r.exit_code, 0) << r.err;
   });
+}
+
+// The simulated robot behind the topics, starting where the teach started; `extra`: more ffi-sim-ros options.
+std::unique_ptr<BackgroundProcess> startBridge(const std::string& extra, const ffi::test::TempDir& dir) {
+  return std::make_unique<BackgroundProcess>(std::string(FFI_SIM_ROS_EXE) + " --world " + officeWorld() + kBridgeArgs +
+                                                 " --wait-for-subscribers 1 --wait-timeout 60 " + extra,
+                                             dir / "bridge.log");
+}
+
+// ffi-repeat --ros on the taught map, with repeat.max_duration_s = `max_duration_s`, output in dir/out.
+std::unique_ptr<BackgroundProcess> startRepeat(const std::filesystem::path& map, int max_duration_s, const ffi::test::TempDir& dir) {
+  std::ofstream(dir / "repeat.yaml") << "repeat: {max_duration_s: " << max_duration_s << "}\n";
+  return std::make_unique<BackgroundProcess>(std::string(FFI_REPEAT_EXE) + " --map " + map.string() + " --ros --config " + (dir / "repeat.yaml").string() +
+                                                 " -o " + (dir / "out").string(),
+                                             dir / "repeat.log");
 }
 
 int keyframes(const std::filesystem::path& map, const std::filesystem::path& dir) {
@@ -143,17 +159,12 @@ TEST(RosClosedLoop, RepeatThroughRosArrivesWithin30Centimetres) {
   master();
   const auto d = rosTeach();
   ffi::test::TempDir dir;
-  std::ofstream(dir / "repeat.yaml") << "repeat: {max_duration_s: 150}\n";
-  BackgroundProcess bridge(std::string(FFI_SIM_ROS_EXE) + " --world " + officeWorld() + kBridgeArgs + " --wait-for-subscribers 1 --wait-timeout 60 --report " +
-                               (dir / "report.json").string(),
-                           dir / "bridge.log");
-  BackgroundProcess repeat(std::string(FFI_REPEAT_EXE) + " --map " + (d / "ros.ffimap").string() + " --ros --config " + (dir / "repeat.yaml").string() + " -o " +
-                               (dir / "out").string(),
-                           dir / "repeat.log");
-  const auto exit = repeat.waitFor(240s);
+  const auto bridge = startBridge("--report " + (dir / "report.json").string(), dir);
+  const auto repeat = startRepeat(d / "ros.ffimap", 150, dir);
+  const auto exit = repeat->waitFor(240s);
   ASSERT_TRUE(exit) << "ffi-repeat did not end";
-  bridge.signal(SIGINT);
-  ASSERT_TRUE(bridge.waitFor(20s)) << readText(dir / "bridge.log");
+  bridge->signal(SIGINT);
+  ASSERT_TRUE(bridge->waitFor(20s)) << readText(dir / "bridge.log");
   EXPECT_EQ(*exit, 0) << readText(dir / "repeat.log");
   const auto report = readJson(dir / "report.json"), taught = readJson(d / "teach_report.json");
   const auto summary = readJson(dir / "out" / "summary.json");
@@ -173,17 +184,12 @@ TEST(RosClosedLoop, CameraTopicThatStopsStopsTheRobotWithin200Milliseconds) {
   master();
   const auto d = rosTeach();
   ffi::test::TempDir dir;
-  std::ofstream(dir / "repeat.yaml") << "repeat: {max_duration_s: 9}\n";
-  BackgroundProcess bridge(std::string(FFI_SIM_ROS_EXE) + " --world " + officeWorld() + kBridgeArgs +
-                               " --camera-stops-at 6 --duration 12 --wait-for-subscribers 1 --wait-timeout 60 --report " + (dir / "report.json").string(),
-                           dir / "bridge.log");
-  BackgroundProcess repeat(std::string(FFI_REPEAT_EXE) + " --map " + (d / "ros.ffimap").string() + " --ros --config " + (dir / "repeat.yaml").string() + " -o " +
-                               (dir / "out").string(),
-                           dir / "repeat.log");
-  const auto exit = repeat.waitFor(60s);
+  const auto bridge = startBridge("--camera-stops-at 6 --duration 12 --report " + (dir / "report.json").string(), dir);
+  const auto repeat = startRepeat(d / "ros.ffimap", 9, dir);
+  const auto exit = repeat->waitFor(60s);
   ASSERT_TRUE(exit) << "ffi-repeat did not end";
   EXPECT_EQ(*exit, 1) << readText(dir / "repeat.log");  // not arrived
-  ASSERT_TRUE(bridge.waitFor(30s)) << readText(dir / "bridge.log");
+  ASSERT_TRUE(bridge->waitFor(30s)) << readText(dir / "bridge.log");
   const auto report = readJson(dir / "report.json");
   std::printf("[ info ] bridge: %s\n", report.dump().c_str());
   EXPECT_NE(readText(dir / "repeat.log").find("camera_stale"), std::string::npos);
@@ -203,12 +209,8 @@ TEST(RosClosedLoop, StatusPathAndPauseOnTopics) {
   master();
   const auto d = rosTeach();
   ffi::test::TempDir dir;
-  std::ofstream(dir / "repeat.yaml") << "repeat: {max_duration_s: 16}\n";
-  BackgroundProcess bridge(std::string(FFI_SIM_ROS_EXE) + " --world " + officeWorld() + kBridgeArgs + " --duration 20 --wait-for-subscribers 1 --wait-timeout 60",
-                           dir / "bridge.log");
-  BackgroundProcess repeat(std::string(FFI_REPEAT_EXE) + " --map " + (d / "ros.ffimap").string() + " --ros --config " + (dir / "repeat.yaml").string() + " -o " +
-                               (dir / "out").string(),
-                           dir / "repeat.log");
+  const auto bridge = startBridge("--duration 20", dir);
+  const auto repeat = startRepeat(d / "ros.ffimap", 16, dir);
   BackgroundProcess status("rostopic echo -n 3 /ffi_vtr/status", dir / "status.txt");
   BackgroundProcess path("rostopic echo -n 3 /ffi_vtr/path", dir / "path.txt");
   std::this_thread::sleep_for(5s);
@@ -217,7 +219,7 @@ TEST(RosClosedLoop, StatusPathAndPauseOnTopics) {
   std::this_thread::sleep_for(3s);
   r = runCommand("rostopic pub -1 /ffi_vtr/pause std_msgs/Bool 'data: false'", dir.path());
   ASSERT_EQ(r.exit_code, 0) << r.err;
-  ASSERT_TRUE(repeat.waitFor(60s)) << "ffi-repeat did not end";
+  ASSERT_TRUE(repeat->waitFor(60s)) << "ffi-repeat did not end";
   EXPECT_TRUE(status.waitFor(5s)) << "no status messages";
   EXPECT_TRUE(path.waitFor(5s)) << "no path messages";
 

@@ -24,6 +24,7 @@
 #include "ffi/mapformat/session_store.hpp"
 #include "ffi/ros/message_conversions.hpp"
 #include "ffi/ros/ros_drivers.hpp"
+#include "point_clouds.hpp"
 #include "ros_master.hpp"
 #include "synthetic_images.hpp"
 #include "run_command.hpp"
@@ -193,24 +194,8 @@ TEST(RosLidarAndBase, APointCloudArrivesAsAScanOfItsHeightBand) {
   ffi::ros1::RosLidar lidar(n, "/g/points", ffi::ros1::CloudBand{0.1, 1.0, 180});
   ros::Publisher points = n.handle().advertise<sensor_msgs::PointCloud2>("/g/points", 2);
   waitForSubscribers(points);
-  sensor_msgs::PointCloud2 c;
-  c.header.stamp = ros::Time(400, 0);
-  c.height = 1;
-  c.width = 2;
-  for (const char* name : {"x", "y", "z"}) {
-    sensor_msgs::PointField f;
-    f.name = name;
-    f.offset = static_cast<std::uint32_t>(4 * c.fields.size());
-    f.datatype = sensor_msgs::PointField::FLOAT32;
-    f.count = 1;
-    c.fields.push_back(f);
-  }
-  c.point_step = 12;
-  c.row_step = 24;
-  const float xyz[6] = {2.0f, 0.0f, 0.5f, 1.0f, 0.0f, 3.0f};  // a wall 2 m ahead; a ceiling point above the band
-  c.data.resize(24);
-  std::memcpy(c.data.data(), xyz, 24);
-  points.publish(c);
+  // A wall 2 m ahead; a ceiling point above the band.
+  points.publish(ffi::test::cloudOf({{2.0f, 0.0f, 0.5f}, {1.0f, 0.0f, 3.0f}}, ros::Time(400, 0)));
   ffi::msg::LaserScan got;
   ASSERT_EQ(lidar.read(got, 2000ms), ffi::drivers::ReadStatus::Ok);
   EXPECT_EQ(got.stamp_ns, 400'000'000'000);

@@ -21,6 +21,7 @@
 #include "ffi/repeat/map_vision.hpp"
 #include "ffi/repeat/repeat_loop.hpp"
 #include "ffi/repeat/route_keyframes.hpp"
+#include "ffi/repeat/tracking_lag.hpp"
 #include "ffi/robot/robot_factory.hpp"
 
 namespace {
@@ -38,6 +39,7 @@ void applyGeometry(ffi::repeat::RepeatConfig& config, const ffi::robot::RobotGeo
   config.candidates.max_accel = g.max_accel;
   config.candidates.max_turn_accel = g.max_turn_accel;
   config.candidates.speed = std::min(config.candidates.speed, g.max_speed);
+  config.candidates.max_speed = std::min(config.candidates.max_speed, g.max_speed);
   config.candidates.slow_speed = std::min(config.candidates.slow_speed, config.candidates.speed);
   config.candidates.max_turn_rate = std::min(config.candidates.max_turn_rate, g.max_turn_rate);
 }
@@ -179,6 +181,13 @@ int main(int argc, char** argv) {
   };
   ffi::sim::Simulation* sim = robot->simulation();
   double min_clearance = 1e9;
+  // Evaluation in the simulator: the tracked keyframe against the one nearest the true pose.
+  std::vector<std::optional<std::array<double, 2>>> keyframe_truth;
+  for (std::size_t i = 0; i < keyframes->size(); ++i) {
+    const auto& g = keyframes->header(i).ground_truth;
+    keyframe_truth.push_back(g ? std::optional(std::array<double, 2>{g->x, g->y}) : std::nullopt);
+  }
+  ffi::repeat::TrackingLagMeter lag_meter(std::move(keyframe_truth));
   [[maybe_unused]] bool paused_by_operator = false;
   ffi::repeat::RepeatHooks hooks;
   hooks.telemetry = [&](ffi::repeat::CycleRecord r) {
@@ -186,6 +195,7 @@ int main(int argc, char** argv) {
       const auto p = sim->truePose();
       r.ground_truth = ffi::repeat::GroundTruthSample{p.x, p.y, p.theta, sim->clearance()};
       min_clearance = std::min(min_clearance, r.ground_truth->clearance_m);
+      if (r.frame) lag_meter.add(r.tracked, p.x, p.y);
     }
     telemetry << ffi::repeat::toJson(r).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n" << std::flush;
   };
@@ -267,6 +277,14 @@ int main(int argc, char** argv) {
     summary["min_clearance_m"] = min_clearance;
     summary["final_pose"] = {{"x", p.x}, {"y", p.y}, {"theta", p.theta}};
     summary["compute_time_charged"] = !frozen_time;
+    if (const auto lag = lag_meter.summary(); lag.frames > 0) {
+      summary["tracking_within_2_keyframes"] = lag.within_fraction;
+      summary["tracking_max_ahead_keyframes"] = lag.max_ahead;
+      summary["tracking_max_behind_keyframes"] = lag.max_behind;
+      summary["tracking_mean_abs_lag_keyframes"] = lag.mean_abs_lag;
+      std::printf("tracking: within 2 keyframes of the nearest on %.1f %% of frames (at most %d ahead, %d behind)\n", 100.0 * lag.within_fraction,
+                  lag.max_ahead, lag.max_behind);
+    }
     std::printf("end-point distance: %.3f m (collisions %d, min clearance %.2f m)\n", end_distance, sim->collisions(), min_clearance);
   }
   if (shadow) summary["shadow"] = true;
@@ -275,6 +293,8 @@ int main(int argc, char** argv) {
   summary["frames_dropped"] = outcome.frames_dropped;
   summary["duration_s"] = outcome.duration_s;
   summary["decisions_per_s"] = outcome.duration_s > 0 ? outcome.frames / outcome.duration_s : 0.0;
+  summary["taught_duration_s"] = keyframes->taughtDurationS();
+  if (keyframes->taughtDurationS() > 0) summary["duration_ratio"] = outcome.duration_s / keyframes->taughtDurationS();
   summary["final_keyframe"] = outcome.final_keyframe;
   summary["safety_stops"] = outcome.safety_stops;
   if (!outcome.fault.empty()) summary["fault"] = outcome.fault;

@@ -20,15 +20,54 @@ double upcomingTurnDeg(const KeyframeSource& route, std::size_t from, double loo
   return largest;
 }
 
+double distanceToRouteEnd(const KeyframeSource& route, std::size_t from, double up_to_m) {
+  double travelled = 0.0;
+  for (std::size_t i = from; i + 1 < route.size() && travelled < up_to_m; ++i) {
+    const TaughtPose a = route.taughtPose(i), b = route.taughtPose(i + 1);
+    // Across a junction (another odometry frame) the keyframes are taken as 0.3 m apart.
+    travelled += a.segment_id == b.segment_id ? std::hypot(b.x - a.x, b.y - a.y) : 0.3;
+  }
+  return travelled;
+}
+
+std::optional<double> taughtSpeed(const KeyframeSource& route, std::size_t at, int window) {
+  if (at >= route.size()) return std::nullopt;
+  const TaughtPose centre = route.taughtPose(at);
+  const std::size_t from = at >= static_cast<std::size_t>(window) ? at - static_cast<std::size_t>(window) : 0;
+  const std::size_t to = std::min(route.size() - 1, at + static_cast<std::size_t>(window));
+  double distance = 0.0;
+  std::int64_t t0 = 0, t1 = 0;
+  bool started = false;
+  for (std::size_t i = from; i < to; ++i) {
+    const TaughtPose a = route.taughtPose(i), b = route.taughtPose(i + 1);
+    if (a.segment_id != centre.segment_id || b.segment_id != centre.segment_id) continue;
+    distance += std::hypot(b.x - a.x, b.y - a.y);
+    if (!started) t0 = a.stamp_ns;
+    started = true;
+    t1 = b.stamp_ns;
+  }
+  const double seconds = static_cast<double>(t1 - t0) / 1e9;
+  if (!started || !(seconds > 0.0)) return std::nullopt;
+  return distance / seconds;
+}
+
 GuidanceResult guide(const TrackingResult& tracking, int image_width_px, const KeyframeSource& route,
                      const MotionProbabilityConfig& probability, const CandidateConfig& c) {
   GuidanceResult g;
   g.decision = motionProbability(tracking.flows, image_width_px, probability);
   g.goal_deg = goalDirectionDeg(g.decision, probability);
   const double straight = g.decision.valid ? g.decision.probability[0] : 0.0;
-  g.wanted_speed = c.slow_speed + (c.speed - c.slow_speed) * straight;
+  double fast = c.speed;
+  if (c.follow_taught_speed) {
+    g.taught_speed = taughtSpeed(route, tracking.tracked);
+    if (g.taught_speed) fast = std::clamp(*g.taught_speed * c.taught_speed_gain, c.slow_speed, std::max(c.slow_speed, c.max_speed));
+  }
+  g.wanted_speed = c.slow_speed + (fast - c.slow_speed) * straight;
   g.upcoming_turn_deg = upcomingTurnDeg(route, tracking.tracked, c.corner_lookahead_m);
   if (g.upcoming_turn_deg > c.corner_turn_deg) g.wanted_speed = c.slow_speed;
+  // The end of the route is approached like a corner: at slow_speed within corner_lookahead_m of it, so
+  // that the stop at the last keyframe does not overshoot (the taught speed may be high).
+  if (distanceToRouteEnd(route, tracking.tracked, c.corner_lookahead_m) < c.corner_lookahead_m) g.wanted_speed = c.slow_speed;
   return g;
 }
 

@@ -57,7 +57,11 @@ const FieldTable<ObstacleGridConfig> kGrid{
 };
 
 const FieldTable<CandidateConfig> kCandidates{
-    {"speed", &CandidateConfig::speed, "m/s", 0.01, 5, "fastest candidate set"},
+    {"speed", &CandidateConfig::speed, "m/s", 0.01, 5, "fastest of the fixed candidate sets (and the fast speed when not following the teach)"},
+    {"follow_taught_speed", &CandidateConfig::follow_taught_speed, "", 0, 0,
+     "true: the fast speed is the taught speed at the tracked keyframe (map odometry over capture times) x taught_speed_gain, at most max_speed, with a candidate set at the wanted speed; false: `speed`"},
+    {"taught_speed_gain", &CandidateConfig::taught_speed_gain, "", 0.1, 3, "following the teach: this times the taught speed"},
+    {"max_speed", &CandidateConfig::max_speed, "m/s", 0.01, 10, "following the teach: never faster (the driver's robot max_speed caps it)"},
     {"slow_speed", &CandidateConfig::slow_speed, "m/s", 0.01, 5,
      "slowest set; the commanded speed goes from slow to fast with p(straight)"},
     {"speed_levels", &CandidateConfig::speed_levels, "", 1, 20, "speed sets from speed down to slow_speed"},

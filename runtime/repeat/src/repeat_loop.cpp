@@ -154,7 +154,8 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     in.scan_age_s = r.scan_age_s;
     in.scan_valid_fraction = r.scan_valid_fraction;
     const auto t3 = Stopwatch::now();
-    const auto candidates = sampleCandidates(config_.candidates, current_);
+    const auto candidates = sampleCandidates(config_.candidates, current_,
+                                             config_.candidates.follow_taught_speed ? std::optional(r.wanted_speed) : std::nullopt);
     CandidateChoice choice = chooseCandidate(candidates, grid, guidance.goal_deg, r.wanted_speed, config_.candidates.max_goal_deviation_deg);
     // A bounded detour when the way towards the route stays blocked and tracking is confident.
     DetourInputs detour_in;

@@ -53,7 +53,15 @@ const vision::ImageFeatures& RouteKeyframes::features(std::size_t i) {
 
 TaughtPose RouteKeyframes::taughtPose(std::size_t i) const {
   const auto& h = headers_.at(i);
-  return {h.segment_id, h.odom.x, h.odom.y, h.odom.theta};
+  return {h.segment_id, h.odom.x, h.odom.y, h.odom.theta, h.stamp_ns};
+}
+
+double RouteKeyframes::taughtDurationS() const {
+  double total = 0.0;
+  for (std::size_t i = 1; i < headers_.size(); ++i) {
+    if (headers_[i].segment_id == headers_[i - 1].segment_id) total += static_cast<double>(headers_[i].stamp_ns - headers_[i - 1].stamp_ns) / 1e9;
+  }
+  return total;
 }
 
 }  // namespace ffi::repeat

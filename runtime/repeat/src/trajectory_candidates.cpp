@@ -11,11 +11,13 @@ Velocity accelerationLimited(Velocity current, Velocity target, double max_accel
   return {approach(current.v, target.v, max_accel), approach(current.omega, target.omega, max_turn_accel)};
 }
 
-std::vector<Candidate> sampleCandidates(const CandidateConfig& c, Velocity current) {
+std::vector<Candidate> sampleCandidates(const CandidateConfig& c, Velocity current, std::optional<double> top_speed) {
   std::vector<Candidate> out;
   std::vector<double> speeds;
+  if (top_speed) speeds.push_back(std::max(*top_speed, c.slow_speed));
   for (int k = 0; k < std::max(1, c.speed_levels); ++k) {
-    speeds.push_back(c.speed_levels > 1 ? c.speed - (c.speed - c.slow_speed) * k / (c.speed_levels - 1) : c.speed);
+    const double v = c.speed_levels > 1 ? c.speed - (c.speed - c.slow_speed) * k / (c.speed_levels - 1) : c.speed;
+    if (!top_speed || v < speeds.front() - 1e-9) speeds.push_back(v);
   }
   for (double v : speeds) {
     for (int i = 0; i < c.turn_samples; ++i) {

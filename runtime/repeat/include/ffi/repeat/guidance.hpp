@@ -1,8 +1,14 @@
 #pragma once
 // Guidance stage of the repeat loop (DESIGN.md section 8, steps 3-4): the flow window of the tracking
 // result -> movement probability -> goal direction, and the speed wanted: from slow_speed (turning or
-// unsure) to speed (confident of going straight) with p(straight), and slow_speed where the taught
-// odometry shows a corner within corner_lookahead_m (slow down before a corner, not in it).
+// unsure) to the fast speed (confident of going straight) with p(straight),
+//   v = slow + (fast - slow) * p_straight,
+// where fast is the taught speed at the tracked keyframe times taught_speed_gain, within
+// [slow_speed, max_speed] (follow_taught_speed; `speed` where the map has no usable capture times or
+// following is off); and slow_speed where the taught odometry shows a corner, or the route's end, within
+// corner_lookahead_m (slow down before a corner, not in it; stop at the end without overshooting).
+
+#include <optional>
 
 #include "ffi/repeat/keyframe_source.hpp"
 #include "ffi/repeat/keyframe_tracker.hpp"
@@ -16,10 +22,19 @@ struct GuidanceResult {
   double goal_deg = 0.0;           // left positive
   double wanted_speed = 0.0;       // m/s
   double upcoming_turn_deg = 0.0;  // largest taught heading change within the look-ahead
+  std::optional<double> taught_speed;  // m/s at the tracked keyframe
 };
 
 GuidanceResult guide(const TrackingResult& tracking, int image_width_px, const KeyframeSource& route,
                      const MotionProbabilityConfig& probability, const CandidateConfig& candidates);
+
+// The taught odometry distance from keyframe `from` to the route's last keyframe, counted up to `up_to_m`
+// (a junction between segments counts 0.3 m).
+double distanceToRouteEnd(const KeyframeSource& route, std::size_t from, double up_to_m);
+
+// How fast the teach drove around keyframe `at` (m/s): the odometry distance over the capture-time span of
+// the keyframes within `window` of it in its segment; empty where that span is not positive (no stamps).
+std::optional<double> taughtSpeed(const KeyframeSource& route, std::size_t at, int window = 2);
 
 // The largest heading change of the taught route within `lookahead_m` after keyframe `from` (degrees);
 // stops at a segment boundary (another odometry frame).

@@ -13,6 +13,7 @@ namespace ffi::repeat {
 struct TaughtPose {
   std::int64_t segment_id = 0;           // poses of different segments are in different odometry frames
   double x = 0.0, y = 0.0, theta = 0.0;  // m, m, rad (odometry at teach time)
+  std::int64_t stamp_ns = 0;             // capture time at teach time (0: unknown)
 };
 
 class KeyframeSource {

@@ -25,6 +25,9 @@ class RouteKeyframes final : public KeyframeSource {
 
   const mapformat::KeyframeHeader& header(std::size_t i) const { return headers_[i]; }
   const std::string& name() const { return name_; }
+  // How long the teach took over this route's keyframes (s): capture-time differences between
+  // consecutive keyframes of the same segment, summed (segments come from different sessions).
+  double taughtDurationS() const;
   std::int64_t featureLoads() const { return loads_; }
 
  private:

@@ -20,7 +20,13 @@
 namespace ffi::repeat {
 
 struct CandidateConfig {
-  double speed = 0.4;            // m/s of the fast set
+  double speed = 0.4;            // m/s of the fast set (fixed sets, from speed down to slow_speed)
+  // Following the teach: the wanted speed's fast end is the taught speed at the tracked keyframe (map
+  // odometry over capture times) times taught_speed_gain, at most max_speed (the robot's max_speed caps
+  // it), and the candidates get a set at the wanted speed itself above the fixed sets below it.
+  bool follow_taught_speed = true;
+  double taught_speed_gain = 1.0;
+  double max_speed = 1.0;        // m/s
   double slow_speed = 0.1;       // m/s of the slow set; sets in between are spread evenly
   int speed_levels = 3;          // number of speed sets from speed down to slow_speed
   double max_turn_rate = 0.8;    // rad/s
@@ -55,8 +61,9 @@ struct CandidateChoice {
   int usable = 0;  // free and within max_goal_deviation_deg of the goal direction
 };
 
-// `current`: the velocity the base is at (the last command; zero after a stop).
-std::vector<Candidate> sampleCandidates(const CandidateConfig& config, Velocity current = {});
+// `current`: the velocity the base is at (the last command; zero after a stop). `top_speed`: a set at
+// this speed, above the fixed sets no faster than it (following the teach); empty: the fixed sets only.
+std::vector<Candidate> sampleCandidates(const CandidateConfig& config, Velocity current = {}, std::optional<double> top_speed = std::nullopt);
 // `current` moved towards `target` by at most accel * dt.
 Velocity accelerationLimited(Velocity current, Velocity target, double max_accel, double max_turn_accel, double dt);
 double candidateScore(double goal_direction_deg, double end_direction_deg);  // the paper's S
