@@ -12,6 +12,8 @@ ffi_library(sim SOURCES
   src/simulation.cpp
   src/world_drawing.cpp)
 target_link_libraries(ffi_sim PUBLIC ffi::drivers opencv_core opencv_imgproc PRIVATE yaml-cpp opencv_imgcodecs)
+# World files may take textures from the shared data folder ("shared:datasets/..."): $FFI_SHARED_DIR, else this.
+target_compile_definitions(ffi_sim PRIVATE FFI_DEFAULT_SHARED_DIR="${FFI_SHARED_DIR}")
 
 add_executable(ffi-sim app/ffi_sim_main.cpp)
 target_link_libraries(ffi-sim PRIVATE ffi::sim opencv_imgcodecs CLI11::CLI11 nlohmann_json::nlohmann_json ffi_warnings)

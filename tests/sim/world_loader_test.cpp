@@ -4,8 +4,11 @@
 
 #include <opencv2/imgcodecs.hpp>
 
+#include <cstdlib>
+
 #include "ffi/sim/scripted_operator.hpp"
 #include "ffi/sim/simulation.hpp"
+#include "ffi/sim/texture_bank.hpp"
 #include "ffi/sim/world_loader.hpp"
 #include "run_command.hpp"
 #include "temp_dir.hpp"
@@ -141,4 +144,62 @@ TEST(ScriptedOperator, DrivesTheOfficeTeachPathWithoutCollision) {
   EXPECT_LT(std::hypot(sim.truePose().x - end.x, sim.truePose().y - end.y), 0.2);
   EXPECT_LT(max_deviation, 0.4);
   std::printf("[ info ] office teach drive: %.1f s simulated, max deviation %.2f m\n", sim.time(), max_deviation);
+}
+
+// A scenario changes the appearance, not the geometry: textures replaced by name (a season), the sky, the
+// floor. Replacing a texture the world does not have is refused naming it.
+TEST(WorldLoader, AScenarioReplacesTexturesSkyAndFloorByName) {
+  const std::string yaml = "textures: {grey: {kind: plain, colour: [100, 100, 100]}, grass: {kind: foliage}}\n" + kWall + kPath +
+                           "floor: {texture: grass}\nsky: {colour: [10, 20, 30]}\n"
+                           "scenarios:\n  winter: {textures: {grey: {kind: plain, colour: [230, 230, 230]}}, sky: {colour: [200, 200, 200]}, "
+                           "floor: {texture: grey}}\n  bad: {textures: {marble: {kind: plain}}}\n";
+  const World summer = loadWorldFromString(yaml, "w.yaml");
+  const World winter = loadWorldFromString(yaml, "w.yaml", "winter");
+  const auto colour = [](const World& w, const std::string& name) {
+    for (const auto& t : w.textures) {
+      if (t.name == name) return t.colour;
+    }
+    return cv::Vec3b{};
+  };
+  EXPECT_EQ(colour(summer, "grey"), cv::Vec3b(100, 100, 100));
+  EXPECT_EQ(colour(winter, "grey"), cv::Vec3b(230, 230, 230));
+  EXPECT_EQ(winter.textures.size(), summer.textures.size());
+  EXPECT_EQ(winter.walls.size(), summer.walls.size());
+  EXPECT_EQ(winter.floor_texture, "grey");
+  EXPECT_NE(winter.sky_colour, summer.sky_colour);
+  try {
+    loadWorldFromString(yaml, "w.yaml", "bad");
+    ADD_FAILURE() << "replaced a texture the world does not have";
+  } catch (const WorldError& e) {
+    EXPECT_NE(std::string(e.what()).find("scenarios.bad.textures.marble: no texture of that name"), std::string::npos) << e.what();
+  }
+}
+
+// Photographs from the shared data folder ("shared:..."), never copied into the project: found through
+// $FFI_SHARED_DIR; a missing one says what to set. shift_px rolls the image's columns (wrapping).
+TEST(WorldLoader, SharedTexturesAreFoundThroughTheSharedFolderAndCanBeShifted) {
+  ffi::test::TempDir dir;
+  std::filesystem::create_directories(dir / "datasets");
+  cv::Mat photo(4, 8, CV_8UC3);
+  for (int c = 0; c < 8; ++c) photo.col(c).setTo(cv::Scalar(c * 10, 0, 0));
+  cv::imwrite((dir / "datasets" / "photo.png").string(), photo);
+  const char* before = std::getenv("FFI_SHARED_DIR");
+  const std::string saved = before ? before : "";
+  ::setenv("FFI_SHARED_DIR", dir.path().c_str(), 1);
+  const std::string walls = "walls: [{from: [0, 2], to: [9, 2], texture: photo}]\n" + kPath;
+  const World w = loadWorldFromString("textures: {photo: {file: 'shared:datasets/photo.png', shift_px: 3}}\n" + walls, "w.yaml");
+  ASSERT_EQ(w.textures.size(), 1u);
+  EXPECT_EQ(w.textures[0].file, (dir / "datasets" / "photo.png").string());
+  const TextureBank bank(w);
+  const cv::Mat& rolled = bank.at(0).image;
+  EXPECT_EQ(rolled.at<cv::Vec3b>(0, 3)[0], 0);   // column 0 moved to 3
+  EXPECT_EQ(rolled.at<cv::Vec3b>(0, 0)[0], 50);  // column 5 wrapped round to 0
+  expectWorldError("textures: {photo: {file: 'shared:datasets/none.png'}}\n" + walls, "set FFI_SHARED_DIR");
+  expectWorldError("textures: {photo: {kind: plain, shift_px: 3}}\n" + walls, "textures.photo.shift_px: only for kind: file");
+  expectWorldError("textures: {photo: {file: 'shared:datasets/photo.png', shift_px: 2.5}}\n" + walls, "textures.photo.shift_px: must be a whole number");
+  if (before) {
+    ::setenv("FFI_SHARED_DIR", saved.c_str(), 1);
+  } else {
+    ::unsetenv("FFI_SHARED_DIR");
+  }
 }

@@ -113,6 +113,15 @@ TextureBank::TextureBank(const World& world) {
     if (spec.kind == "file") {
       tex.image = cv::imread(spec.file, cv::IMREAD_COLOR);
       if (tex.image.empty()) throw WorldError(world.file + ": textures." + spec.name + ".file: cannot read image " + spec.file);
+      if (spec.shift_px != 0) {  // roll the columns right, wrapping (the texture repeats)
+        const int w = tex.image.cols, s = ((spec.shift_px % w) + w) % w;
+        cv::Mat rolled(tex.image.size(), tex.image.type());
+        if (s > 0) {
+          tex.image.colRange(w - s, w).copyTo(rolled.colRange(0, s));
+          tex.image.colRange(0, w - s).copyTo(rolled.colRange(s, w));
+          tex.image = rolled;
+        }
+      }
     } else {
       tex.image = generateTexture(spec);
     }

@@ -2,7 +2,10 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <cmath>
+#include <cstdlib>
+#include <filesystem>
 #include <set>
 
 #include "ffi/sim/geometry.hpp"
@@ -86,30 +89,68 @@ class Reader {
   std::string source_;
 };
 
+// A texture file "shared:PATH" lies in the shared data folder (models, datasets; never copied into the
+// project): $FFI_SHARED_DIR, else the folder the build was configured with.
+std::filesystem::path sharedDataFolder() {
+  if (const char* dir = std::getenv("FFI_SHARED_DIR"); dir && *dir) return dir;
+  return FFI_DEFAULT_SHARED_DIR;
+}
+
+TextureSpec readTexture(const Reader& r, const std::string& name, const YAML::Node& n, const std::string& field, const World& w) {
+  static const std::set<std::string> kinds{"bricks", "posters", "foliage", "tiles", "stones", "plain", "file"};
+  TextureSpec t;
+  t.name = name;
+  t.file = r.text(n, "file", "");
+  t.kind = r.text(n, "kind", t.file.empty() ? "" : "file");
+  if (t.kind.empty()) r.fail(field + ".kind", "missing (one of bricks, posters, foliage, tiles, stones, plain, or give file:)");
+  if (!kinds.count(t.kind)) r.fail(field + ".kind", "unknown texture kind '" + t.kind + "'");
+  if (t.kind == "file") {
+    if (t.file.empty()) r.fail(field + ".file", "missing");
+    const std::string shared = "shared:";
+    std::filesystem::path p(t.file);
+    if (t.file.rfind(shared, 0) == 0) {
+      p = sharedDataFolder() / t.file.substr(shared.size());
+      if (!std::filesystem::is_regular_file(p)) {
+        r.fail(field + ".file", p.string() + " not found: set FFI_SHARED_DIR to the shared data folder (the one holding datasets/ and models/)");
+      }
+    } else if (p.is_relative() && !w.file.empty()) {
+      p = std::filesystem::path(w.file).parent_path() / p;
+    }
+    t.file = p.string();
+  }
+  t.seed = static_cast<unsigned>(r.number(n, "seed", 1.0, field));
+  if (n["colour"]) t.colour = r.colour(n["colour"], field + ".colour");
+  t.tile_m = r.positive(n, "tile_m", 2.0, field);
+  const double shift = r.number(n, "shift_px", 0.0, field);
+  if (shift != std::floor(shift) || std::abs(shift) > 100000) r.fail(field + ".shift_px", "must be a whole number of pixels");
+  if (shift != 0.0 && t.kind != "file") r.fail(field + ".shift_px", "only for kind: file");
+  t.shift_px = static_cast<int>(shift);
+  return t;
+}
+
 void readTextures(const Reader& r, const YAML::Node& node, World& w) {
   if (!node || node.IsNull()) return;
   if (!node.IsMap()) r.fail("textures", "expected a map of texture names");
-  static const std::set<std::string> kinds{"bricks", "posters", "foliage", "tiles", "stones", "plain", "file"};
   for (const auto& entry : node) {
-    TextureSpec t;
-    t.name = entry.first.as<std::string>();
-    const std::string field = "textures." + t.name;
-    const YAML::Node& n = entry.second;
-    t.file = r.text(n, "file", "");
-    t.kind = r.text(n, "kind", t.file.empty() ? "" : "file");
-    if (t.kind.empty()) r.fail(field + ".kind", "missing (one of bricks, posters, foliage, tiles, stones, plain, or give file:)");
-    if (!kinds.count(t.kind)) r.fail(field + ".kind", "unknown texture kind '" + t.kind + "'");
-    if (t.kind == "file") {
-      if (t.file.empty()) r.fail(field + ".file", "missing");
-      std::filesystem::path p(t.file);
-      if (p.is_relative() && !w.file.empty()) p = std::filesystem::path(w.file).parent_path() / p;
-      t.file = p.string();
-    }
-    t.seed = static_cast<unsigned>(r.number(n, "seed", 1.0, field));
-    if (n["colour"]) t.colour = r.colour(n["colour"], field + ".colour");
-    t.tile_m = r.positive(n, "tile_m", 2.0, field);
-    w.textures.push_back(t);
+    const std::string name = entry.first.as<std::string>();
+    w.textures.push_back(readTexture(r, name, entry.second, "textures." + name, w));
   }
+}
+
+// A scenario's appearance: textures of the world replaced by name (the same place in another season),
+// the sky's colour, the floor's texture.
+void readAppearanceOverrides(const Reader& r, const YAML::Node& s, const std::string& field, World& w) {
+  if (const YAML::Node textures = s["textures"]) {
+    if (!textures.IsMap()) r.fail(field + ".textures", "expected a map of texture names");
+    for (const auto& entry : textures) {
+      const std::string name = entry.first.as<std::string>();
+      auto it = std::find_if(w.textures.begin(), w.textures.end(), [&](const TextureSpec& t) { return t.name == name; });
+      if (it == w.textures.end()) r.fail(field + ".textures." + name, "no texture of that name in the world to replace");
+      *it = readTexture(r, name, entry.second, field + ".textures." + name, w);
+    }
+  }
+  if (const YAML::Node sky = s["sky"]) w.sky_colour = r.colour(r.require(sky, "colour", field + ".sky"), field + ".sky.colour");
+  if (const YAML::Node floor = s["floor"]) w.floor_texture = r.require(floor, "texture", field + ".floor").as<std::string>();
 }
 
 void checkTexture(const Reader& r, const World& w, const std::string& name, const std::string& field) {
@@ -326,6 +367,7 @@ World parse(const YAML::Node& root, const std::string& source, const std::string
     if (s["agents"] && !s["agents"].as<bool>()) w.agents.clear();
     if (s["camera_noise_sigma"]) w.camera.noise_sigma = r.positive(s, "camera_noise_sigma", 0.0, field, true);
     if (s["add_boxes"]) readBoxes(r, s["add_boxes"], field + ".add_boxes", true, w);
+    readAppearanceOverrides(r, s, field, w);
     w.scenario = scenario;
   }
   validate(r, w);

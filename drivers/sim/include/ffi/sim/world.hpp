@@ -21,6 +21,8 @@ struct TextureSpec {
   unsigned seed = 1;
   cv::Vec3b colour{128, 128, 128};  // base colour (BGR)
   double tile_m = 2.0;       // metres one texture image covers
+  int shift_px = 0;          // kind == file: the image's columns rolled right by this (wrapping), e.g. to
+                             // align a photograph of another season with the data set's ground truth
 };
 
 struct WallSpec {
