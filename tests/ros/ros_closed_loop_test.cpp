@@ -198,6 +198,7 @@ TEST(RosClosedLoop, CameraTopicThatStopsStopsTheRobotWithin200Milliseconds) {
   EXPECT_LT(last_frame, 6.0 + 1e-6);
   std::printf("[ info ] last frame at %.3f s, last motion command at %.3f s: stopped %.3f s after the camera\n", last_frame, last_motion,
               last_motion - last_frame);
+  EXPECT_GE(last_motion, last_frame - 0.15) << "the robot was not driving when the camera stopped: nothing was tested";
   EXPECT_LE(last_motion - last_frame, 0.2);
   EXPECT_GT(report["zero_commands_after_last_motion"].get<int>(), 3);  // it went on commanding zero
 }
@@ -248,4 +249,36 @@ TEST(RosClosedLoop, StatusPathAndPauseOnTopics) {
   std::printf("[ info ] %d cycles paused, %d driving after the resume\n", paused, drove_after);
   EXPECT_GT(paused, 10);  // about 3 s at 10 Hz
   EXPECT_GT(drove_after, 10);
+}
+
+// /use_sim_time: with the parameter set, ffi-teach's clock is the simulated time ffi-sim-ros publishes on
+// /clock (it starts at 1 s), not the wall clock (wall time: it holds the closed-loop lock): the session's frames and the commands it stamped on
+// arrival are seconds, not 1.7e9 s, since the epoch.
+TEST(RosClosedLoop, UseSimTimeIsRespectedByTheRecorder) {
+  master();
+  ffi::test::TempDir dir;
+  ASSERT_EQ(runCommand("rosparam set /use_sim_time true", dir.path()).exit_code, 0);
+  {
+    BackgroundProcess teach(std::string(FFI_TEACH_EXE) + " --ros -o " + (dir / "t.ffisession").string() + " __name:=sim_time_teach", dir / "teach.log");
+    BackgroundProcess bridge(std::string(FFI_SIM_ROS_EXE) + " --world " + FFI_SOURCE_DIR +
+                                            "/samples/worlds/office.yaml --scenario static --camera-rate 10 --path-part 1 2 --operator --clock --duration 4"
+                                            " --wait-for-subscribers 1 --wait-timeout 30",
+                                        dir / "bridge.log");
+    ASSERT_TRUE(bridge.waitFor(60s));
+    teach.signal(SIGINT);
+    const auto exit = teach.waitFor(20s);
+    ASSERT_TRUE(exit);
+    EXPECT_EQ(*exit, 0);
+  }
+  runCommand("rosparam delete /use_sim_time", dir.path());
+  const ffi::mapformat::SessionReader session(dir / "t.ffisession");
+  std::vector<std::int64_t> frames, commands;
+  for (const auto& f : session.frames()) frames.push_back(f.stamp_ns);
+  for (const auto& c : session.commands()) commands.push_back(c.stamp_ns);
+  ASSERT_GT(frames.size(), 20u);
+  ASSERT_GT(commands.size(), 20u);
+  EXPECT_GE(frames.front(), 1'000'000'000);
+  EXPECT_LT(frames.back(), 10'000'000'000);
+  EXPECT_GE(commands.front(), 1'000'000'000);  // stamped with ros::Time::now(): simulated time
+  EXPECT_LT(commands.back(), 10'000'000'000);
 }

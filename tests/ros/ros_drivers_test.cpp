@@ -19,9 +19,7 @@
 #include <mutex>
 #include <thread>
 
-#include "background_process.hpp"
 #include "ffi/drivers/base_watchdog.hpp"
-#include "ffi/mapformat/session_store.hpp"
 #include "ffi/ros/message_conversions.hpp"
 #include "ffi/ros/ros_drivers.hpp"
 #include "point_clouds.hpp"
@@ -304,36 +302,4 @@ TEST(RosLaunch, RemappingArgumentsAreAcceptedAndNoMasterIsAClearError) {
   EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
   EXPECT_NE(r.err.find("no ROS master at http://127.0.0.1:" + std::to_string(port)), std::string::npos) << r.err;
   EXPECT_FALSE(std::filesystem::exists(dir / "t.ffisession"));
-}
-
-// /use_sim_time: with the parameter set, ffi-teach's clock is the simulated time ffi-sim-ros publishes on
-// /clock (it starts at 1 s), not the wall clock: the session's frames and the commands it stamped on
-// arrival are seconds, not 1.7e9 s, since the epoch.
-TEST(RosClock, UseSimTimeIsRespectedByTheRecorder) {
-  node();
-  ffi::test::TempDir dir;
-  ASSERT_EQ(ffi::test::runCommand("rosparam set /use_sim_time true", dir.path()).exit_code, 0);
-  {
-    ffi::test::BackgroundProcess teach(std::string(FFI_TEACH_EXE) + " --ros -o " + (dir / "t.ffisession").string() + " __name:=sim_time_teach", dir / "teach.log");
-    ffi::test::BackgroundProcess bridge(std::string(FFI_SIM_ROS_EXE) + " --world " + FFI_SOURCE_DIR +
-                                            "/samples/worlds/office.yaml --scenario static --camera-rate 10 --path-part 1 2 --operator --clock --duration 4"
-                                            " --wait-for-subscribers 1 --wait-timeout 30",
-                                        dir / "bridge.log");
-    ASSERT_TRUE(bridge.waitFor(60s));
-    teach.signal(SIGINT);
-    const auto exit = teach.waitFor(20s);
-    ASSERT_TRUE(exit);
-    EXPECT_EQ(*exit, 0);
-  }
-  ffi::test::runCommand("rosparam delete /use_sim_time", dir.path());
-  const ffi::mapformat::SessionReader session(dir / "t.ffisession");
-  std::vector<std::int64_t> frames, commands;
-  for (const auto& f : session.frames()) frames.push_back(f.stamp_ns);
-  for (const auto& c : session.commands()) commands.push_back(c.stamp_ns);
-  ASSERT_GT(frames.size(), 20u);
-  ASSERT_GT(commands.size(), 20u);
-  EXPECT_GE(frames.front(), 1'000'000'000);
-  EXPECT_LT(frames.back(), 10'000'000'000);
-  EXPECT_GE(commands.front(), 1'000'000'000);  // stamped with ros::Time::now(): simulated time
-  EXPECT_LT(commands.back(), 10'000'000'000);
 }

@@ -4,12 +4,14 @@
 // the others wait and reuse it.
 
 #include <fcntl.h>
+#include <gtest/gtest.h>
 #include <sys/file.h>
 #include <unistd.h>
 
 #include <filesystem>
 #include <fstream>
 #include <functional>
+#include <stdexcept>
 #include <string>
 
 namespace ffi::test {
@@ -26,7 +28,19 @@ inline std::filesystem::path sharedFixture(const std::string& name, const std::f
     const auto partial = root / (name + ".partial");
     std::filesystem::remove_all(partial);
     std::filesystem::create_directories(partial);
-    make(partial);
+    try {
+      make(partial);
+    } catch (...) {
+      ::flock(fd, LOCK_UN);
+      ::close(fd);
+      throw;
+    }
+    // A GoogleTest ASSERT inside `make` only returns from it: such a fixture is not complete.
+    if (::testing::Test::HasFatalFailure()) {
+      ::flock(fd, LOCK_UN);
+      ::close(fd);
+      throw std::runtime_error("fixture " + name + " failed to build (see the failures above); nothing kept");
+    }
     std::ofstream(partial / "complete") << "ok\n";
     std::filesystem::rename(partial, dir);
   }

@@ -7,6 +7,7 @@
 #include <cmath>
 #include <cstring>
 #include <limits>
+#include <vector>
 
 #include "ffi/ros/message_conversions.hpp"
 
@@ -19,6 +20,10 @@ std::size_t floatField(const sensor_msgs::PointCloud2& cloud, const char* name) 
   for (const auto& f : cloud.fields) {
     if (f.name != name) continue;
     if (f.datatype != sensor_msgs::PointField::FLOAT32) throw ConversionError(std::string("PointCloud2 field ") + name + " is not float32");
+    if (static_cast<std::uint64_t>(f.offset) + 4 > cloud.point_step) {
+      throw ConversionError(std::string("PointCloud2 field ") + name + " lies outside the point (offset " + std::to_string(f.offset) + ", point_step " +
+                            std::to_string(cloud.point_step) + ")");
+    }
     return f.offset;
   }
   throw ConversionError(std::string("PointCloud2 has no ") + name + " field");
@@ -26,9 +31,10 @@ std::size_t floatField(const sensor_msgs::PointCloud2& cloud, const char* name) 
 
 pcl::PointCloud<pcl::PointXYZ>::Ptr pointsOf(const sensor_msgs::PointCloud2& cloud) {
   const std::size_t ox = floatField(cloud, "x"), oy = floatField(cloud, "y"), oz = floatField(cloud, "z");
-  const std::size_t n = static_cast<std::size_t>(cloud.width) * cloud.height;
-  if (cloud.point_step < 12 || cloud.row_step < cloud.width * cloud.point_step ||
-      cloud.data.size() < static_cast<std::size_t>(cloud.row_step) * cloud.height || cloud.is_bigendian) {
+  const std::uint64_t n = static_cast<std::uint64_t>(cloud.width) * cloud.height;
+  // In 64 bits: a header whose sizes overflow 32 bits must not pass for a small cloud.
+  if (cloud.point_step < 12 || static_cast<std::uint64_t>(cloud.row_step) < static_cast<std::uint64_t>(cloud.width) * cloud.point_step ||
+      static_cast<std::uint64_t>(cloud.data.size()) < static_cast<std::uint64_t>(cloud.row_step) * cloud.height || cloud.is_bigendian) {
     throw ConversionError("PointCloud2 data does not match its header (width, height, point_step, row_step) or is big-endian");
   }
   auto points = pcl::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
@@ -50,6 +56,15 @@ pcl::PointCloud<pcl::PointXYZ>::Ptr pointsOf(const sensor_msgs::PointCloud2& clo
 
 msg::LaserScan cloudToScan(const sensor_msgs::PointCloud2& cloud, const CloudBand& band) {
   const auto points = pointsOf(cloud);
+  const double increment = 2.0 * M_PI / band.beams;
+  const auto beamOf = [&](double x, double y) {
+    return std::clamp(static_cast<int>(std::floor((std::atan2(y, x) + M_PI) / increment)), 0, band.beams - 1);
+  };
+  // A direction in which the sensor returned nothing at all (blinded, covered, out of range) is not
+  // free space: NaN (REP-117: no valid measurement), so a blind LiDAR stops the robot (scan_invalid).
+  // A direction whose points all lie above or below the band is free: +inf.
+  std::vector<bool> returned(static_cast<std::size_t>(band.beams), false);
+  for (const auto& p : *points) returned[static_cast<std::size_t>(beamOf(p.x, p.y))] = true;
   pcl::PointCloud<pcl::PointXYZ> kept;
   pcl::PassThrough<pcl::PointXYZ> pass;
   pass.setInputCloud(points);
@@ -59,16 +74,17 @@ msg::LaserScan cloudToScan(const sensor_msgs::PointCloud2& cloud, const CloudBan
 
   msg::LaserScan scan;
   scan.stamp_ns = toNanoseconds(cloud.header.stamp);
-  scan.angle_min = -M_PI;
-  scan.angle_increment = 2.0 * M_PI / band.beams;
+  scan.angle_min = -M_PI + increment / 2.0;  // beam i covers [-pi + i inc, -pi + (i + 1) inc): its centre
+  scan.angle_increment = increment;
   scan.range_min = 0.0;
   scan.range_max = 0.0;
-  scan.ranges.assign(static_cast<std::size_t>(band.beams), std::numeric_limits<float>::infinity());
+  scan.ranges.resize(static_cast<std::size_t>(band.beams));
+  for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
+    scan.ranges[i] = returned[i] ? std::numeric_limits<float>::infinity() : std::numeric_limits<float>::quiet_NaN();
+  }
   for (const auto& p : kept) {
     const double r = std::hypot(p.x, p.y);
-    int beam = static_cast<int>(std::floor((std::atan2(p.y, p.x) + M_PI) / scan.angle_increment));
-    beam = std::clamp(beam, 0, band.beams - 1);
-    auto& slot = scan.ranges[static_cast<std::size_t>(beam)];
+    auto& slot = scan.ranges[static_cast<std::size_t>(beamOf(p.x, p.y))];
     if (r < slot) slot = static_cast<float>(r);
     scan.range_max = std::max(scan.range_max, r);
   }

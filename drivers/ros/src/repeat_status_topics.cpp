@@ -52,11 +52,12 @@ void RepeatStatusTopics::publish(const RepeatStatus& s, double horizon_s) {
   d.name = "ffi_vtr repeat";
   d.hardware_id = impl_->hardware_id;
   const bool driving = s.decision == "drive";
-  const bool quiet_stop = s.stop_reason == "paused" || s.stop_reason == "arrived";
+  const bool quiet_stop = s.stop_reason == "paused" || s.decision == "arrived";
   d.level = s.fault ? diagnostic_msgs::DiagnosticStatus::ERROR
                     : (driving || quiet_stop ? diagnostic_msgs::DiagnosticStatus::OK : diagnostic_msgs::DiagnosticStatus::WARN);
-  d.message = driving ? "driving, keyframe " + std::to_string(s.tracked) + " of " + std::to_string(s.keyframes)
-                      : "stopped: " + s.stop_reason + (s.stop_detail.empty() ? "" : " (" + s.stop_detail + ")");
+  d.message = driving                 ? "driving, keyframe " + std::to_string(s.tracked) + " of " + std::to_string(s.keyframes)
+              : s.decision == "arrived" ? "arrived at the last keyframe"
+                                        : "stopped: " + s.stop_reason + (s.stop_detail.empty() ? "" : " (" + s.stop_detail + ")");
   d.values = {kv("route", s.route),
               kv("tracked_keyframe", std::to_string(s.tracked)),
               kv("keyframes", std::to_string(s.keyframes)),

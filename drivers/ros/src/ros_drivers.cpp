@@ -152,8 +152,9 @@ RosLidar::RosLidar(RosNode& node, const std::string& cloud_topic, CloudBand band
     msg::LaserScan scan;
     try {
       scan = cloudToScan(*m, band);
-    } catch (const ConversionError& e) {
-      // Not a usable cloud: no scan, so the loop stops with lidar_stale naming the LiDAR; said once.
+    } catch (const std::exception& e) {
+      // Not a usable cloud (or out of memory on a huge one): no scan, so the loop stops with lidar_stale;
+      // said once. Nothing may escape into roscpp's spinner thread.
       ROS_ERROR_STREAM_ONCE("ffi-vtr: " << e.what());
       return;
     }
@@ -220,8 +221,10 @@ RosCommandListener::RosCommandListener(RosNode& node, const std::string& cmd_top
   auto* impl = impl_.get();
   impl->sub = node.handle().subscribe<geometry_msgs::Twist>(cmd_topic, 20, [impl](const geometry_msgs::TwistConstPtr& m) {
     const auto v = velocityFromRos(*m);
+    const ros::Time now = ros::Time::now();
+    if (now.isZero()) return;  // simulated time (/use_sim_time) before the first /clock: no time to stamp it with
     std::lock_guard lock(impl->mutex);
-    impl->received.push_back({toNanoseconds(ros::Time::now()), v.v, v.omega});
+    impl->received.push_back({toNanoseconds(now), v.v, v.omega});
     if (impl->received.size() > 1000) impl->received.erase(impl->received.begin());  // nobody is taking them
   });
 }

@@ -94,6 +94,11 @@ int main(int argc, char** argv) {
     std::cerr << "ffi-repeat: --ros-config needs --ros\n";
     return kExitBadInput;
   }
+  if (!remappings.empty() && !use_ros) {
+    std::cerr << "ffi-repeat: " << remappings.front().first << ":=" << remappings.front().second
+              << " is a ROS remapping, which needs --ros (or a mistyped option)\n";
+    return kExitBadInput;
+  }
 #ifdef FFI_HAVE_ROS
   ffi::ros1::registerRosRobot();
 #endif
@@ -260,6 +265,7 @@ int main(int argc, char** argv) {
     outcome = loop.run(&g_stop);
     running_loop = nullptr;
   } catch (const std::exception& e) {
+    running_loop = nullptr;
     base->stop();
     logLine(std::string("fault: ") + e.what());
     outcome.status = ffi::repeat::RepeatStatus::Fault;

@@ -62,6 +62,11 @@ int main(int argc, char** argv) {
     std::cerr << "ffi-teach: --ros-config needs --ros\n";
     return 2;
   }
+  if (!remappings.empty() && !use_ros) {
+    std::cerr << "ffi-teach: " << remappings.front().first << ":=" << remappings.front().second
+              << " is a ROS remapping, which needs --ros (or a mistyped option)\n";
+    return 2;
+  }
 #ifdef FFI_HAVE_ROS
   ffi::ros1::registerRosRobot();
 #endif
@@ -84,6 +89,11 @@ int main(int argc, char** argv) {
     };
     std::unique_ptr<ffi::robot::RobotConnection> robot;
     ffi::robot::RosRobot ros_spec;
+#ifdef FFI_HAVE_ROS
+    // On a ROS robot the operator drives the base directly; ffi-teach records what was commanded, from
+    // the moment the robot is open (before the CameraInfo wait, so the first commands are not lost).
+    std::unique_ptr<ffi::ros1::RosCommandListener> operator_commands;
+#endif
     if (!world_file.empty()) {
       ffi::robot::SimulatorRobot spec;
       spec.world = world_file;
@@ -112,6 +122,9 @@ int main(int argc, char** argv) {
         std::cerr << "ffi-teach: " << e.what() << "\n";
         return 2;
       }
+#ifdef FFI_HAVE_ROS
+      operator_commands = std::make_unique<ffi::ros1::RosCommandListener>(ffi::ros1::RosNode::start(spec.node_name), spec.cmd_topic);
+#endif
       // The session's metadata takes the intrinsics: give the CameraInfo a moment to arrive.
       for (int i = 0; i < 30 && !spec.camera_info_topic.empty() && !robot->camera().intrinsics() && !g_stop; ++i) {
         std::this_thread::sleep_for(std::chrono::milliseconds(100));
@@ -143,10 +156,7 @@ int main(int argc, char** argv) {
       ffi::mapformat::SessionWriter writer(output, info, options);
       ffi::teach::TeachRecorder recorder(writer, robot->camera(), robot->lidar(), robot->base(), robot->clock(), &checker, config);
 #ifdef FFI_HAVE_ROS
-      // On a ROS robot the operator drives the base directly; ffi-teach records what was commanded.
-      std::unique_ptr<ffi::ros1::RosCommandListener> operator_commands;
-      if (use_ros) {
-        operator_commands = std::make_unique<ffi::ros1::RosCommandListener>(ffi::ros1::RosNode::start(ros_spec.node_name), ros_spec.cmd_topic);
+      if (operator_commands) {
         recorder.recordObservedCommands([&] {
           std::vector<ffi::teach::ObservedCommand> out;
           for (const auto& c : operator_commands->take()) out.push_back({c.stamp_ns, c.v, c.omega, "cmd_vel"});

@@ -54,7 +54,7 @@ struct RosRobot {
   std::string camera_info_topic = "/camera/camera_info";
   std::string scan_topic = "/scan";  // sensor_msgs/LaserScan; empty: none
   // sensor_msgs/PointCloud2 (a 3D LiDAR) reduced to the scan plane: the points between cloud_min_z_m and
-  // cloud_max_z_m above the base (its frame), binned into cloud_beams directions. Empty: none. At most one
+  // cloud_max_z_m in the cloud's own frame (z up), binned into cloud_beams directions. Empty: none. At most one
   // of scan_topic and cloud_topic is read (cloud_topic wins when both are given).
   std::string cloud_topic;
   double cloud_min_z_m = 0.05, cloud_max_z_m = 1.5;
