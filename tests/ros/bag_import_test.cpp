@@ -11,8 +11,6 @@
 #include "bag_writer.hpp"
 #include "ffi/mapformat/session_store.hpp"
 #include "run_command.hpp"
-#include "shared_data.hpp"
-#include "shared_fixture.hpp"
 #include "temp_dir.hpp"
 
 using ffi::test::runCommand;
@@ -188,41 +186,5 @@ TEST(BagImport, ADamagedTruncatedOrForeignFileIsRefusedAndAnExistingSessionIsKep
   EXPECT_EQ(importBag(dir, good, "--force").result.exit_code, 0);
 }
 
-// A teach recorded in the simulator, written out as the bag the robot would have recorded, imported and
-// built: the map has the keyframes (within 10 %) of the map built from the session itself. Both maps are
-// built with ORB here (fast: the closed-loop tests that run beside this one charge their compute time).
-TEST(BagImport, ABagOfASimulatorTeachBuildsTheSameMapAsItsSession) {
-  const std::string backend = ffi::test::haveXFeatModel() ? "xfeat" : "orb";
-  const auto fixture = ffi::test::sharedFixture("office-closed-loop-" + backend, [&](const std::filesystem::path& d) {
-    auto r = runCommand(std::string(FFI_TEACH_EXE) + " --world " + FFI_SOURCE_DIR + "/samples/worlds/office.yaml --scenario static --camera-rate 10 -o " +
-                            (d / "teach.ffisession").string(), d);
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-    r = runCommand(std::string(FFI_MAP_EXE) + " build " + (d / "teach.ffisession").string() + " -o " + (d / "office.ffimap").string() +
-                       " --features " + backend, d);
-    ASSERT_EQ(r.exit_code, 0) << r.err;
-  });
-  ffi::test::TempDir dir;
-  ffi::test::sessionToBag(fixture / "teach.ffisession", dir / "office.bag", /*compressed=*/true);
-  auto r = runCommand(std::string(FFI_MAP_EXE) + " import-bag " + (dir / "office.bag").string() + " -o " + (dir / "bag.ffisession").string() +
-                          " --image-topic /camera/image_raw/compressed --odom-topic /odom --scan-topic /scan --cmd-topic /cmd_vel --json",
-                      dir.path());
-  ASSERT_EQ(r.exit_code, 0) << r.err;
-  const auto imported = nlohmann::json::parse(r.out);
-  const ffi::mapformat::SessionReader original(fixture / "teach.ffisession");
-  EXPECT_EQ(imported["frames"].get<std::int64_t>(), original.counts().frames);
-  EXPECT_EQ(imported["odometry"].get<std::int64_t>(), original.counts().odometry);
-  EXPECT_EQ(imported["scans"].get<std::int64_t>(), original.counts().scans);
-  const auto build = [&](const std::filesystem::path& session, const std::filesystem::path& map) {
-    const auto b = runCommand(std::string(FFI_MAP_EXE) + " build " + session.string() + " -o " + map.string() + " --features orb", dir.path());
-    EXPECT_EQ(b.exit_code, 0) << b.err;
-  };
-  build(fixture / "teach.ffisession", dir / "session.ffimap");
-  build(dir / "bag.ffisession", dir / "bag.ffimap");
-  const auto keyframes = [&](const std::filesystem::path& map) {
-    const auto i = runCommand(std::string(FFI_MAP_EXE) + " inspect " + map.string() + " --json", dir.path());
-    return nlohmann::json::parse(i.out)["keyframes"].get<int>();
-  };
-  const int from_session = keyframes(dir / "session.ffimap"), from_bag = keyframes(dir / "bag.ffimap");
-  std::printf("[ info ] keyframes (ORB): %d from the session, %d from its bag\n", from_session, from_bag);
-  EXPECT_NEAR(from_bag, from_session, 0.1 * from_session);
-}
+// The round trip of a simulator teach through a bag is in ros_closed_loop_test.cpp: Debian's rosbag
+// records a live teach, and the imported bag builds the keyframes of the session ffi-teach recorded.

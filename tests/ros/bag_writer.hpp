@@ -1,6 +1,5 @@
 #pragma once
-// Test bags: synthetic ones with a chosen fault, and a teach session recorded in the simulator written
-// out as the bag a ROS robot would have recorded (Image or CompressedImage, CameraInfo, Odometry,
+// Test bags: synthetic ones with a chosen fault (Image or CompressedImage, CameraInfo, Odometry,
 // LaserScan, Twist). C++17: ROS 1's message headers do not compile as C++20.
 
 #include <rosbag/bag.h>
@@ -95,49 +94,6 @@ inline cv::Mat writeSyntheticBag(const std::filesystem::path& path, const Synthe
   for (int i = 0; i <= spec.frames && spec.commands; ++i) bag.write("/cmd_vel", at(i * 0.1), ros1::velocityToRos({0.3, 0.0}));
   bag.close();
   return first;
-}
-
-// A recorded teach session as a robot's bag: images (raw bgr8, or the stored JPEG/PNG bytes as
-// CompressedImage), CameraInfo from the session's intrinsics, odometry, scans, commands.
-// The simulator's clock starts at 0, which a bag cannot hold (ros::TIME_MIN): stamps are shifted by
-// 1000 s, as a robot's wall clock would be.
-inline void sessionToBag(const std::filesystem::path& session, const std::filesystem::path& path, bool compressed) {
-  const mapformat::SessionReader reader(session);
-  constexpr msg::Nanoseconds kShift = 1'000'000'000'000;
-  rosbag::Bag bag(path.string(), rosbag::bagmode::Write);
-  const auto& intrinsics = reader.info().camera;
-  for (const auto& f : reader.frames()) {
-    const ros::Time stamp = ros1::toRosTime(f.stamp_ns + kShift);
-    if (compressed) {
-      sensor_msgs::CompressedImage m;
-      m.header.stamp = stamp;
-      m.format = f.encoding;
-      m.data.assign(f.data.begin(), f.data.end());
-      bag.write("/camera/image_raw/compressed", stamp, m);
-    } else {
-      const cv::Mat image = cv::imdecode(f.data, cv::IMREAD_COLOR);
-      bag.write("/camera/image_raw", stamp, ros1::imageToRos(image, f.stamp_ns + kShift, "camera"));
-    }
-    if (intrinsics) {
-      auto info = cameraInfo(intrinsics->fx, intrinsics->width, intrinsics->height, stamp);
-      info.K[4] = intrinsics->fy;
-      info.K[2] = intrinsics->cx;
-      info.K[5] = intrinsics->cy;
-      bag.write("/camera/camera_info", stamp, info);
-    }
-  }
-  for (const auto& o : reader.odometry()) {
-    auto m = mapformat::toMessage(o);
-    m.stamp_ns += kShift;
-    bag.write("/odom", ros1::toRosTime(m.stamp_ns), ros1::odometryToRos(m, "odom", "base_link"));
-  }
-  for (const auto& s : reader.scans()) {
-    auto m = mapformat::toMessage(s);
-    m.stamp_ns += kShift;
-    bag.write("/scan", ros1::toRosTime(m.stamp_ns), ros1::scanToRos(m, "laser"));
-  }
-  for (const auto& c : reader.commands()) bag.write("/cmd_vel", ros1::toRosTime(c.stamp_ns + kShift), ros1::velocityToRos({c.v, c.omega}));
-  bag.close();
 }
 
 }  // namespace ffi::test

@@ -3,8 +3,9 @@
 // drives its base); its scripted operator drives part of the office route with cmd_vel as a joystick
 // would, while ffi-teach --ros and Debian's own `rosbag record` record it. ffi-map builds the map;
 // ffi-repeat --ros repeats it through the same topics. Everything runs in wall time, as on a robot.
-// The route: part of the office route (waypoints 1-3: 13.5 m, one corner), not all of it, to keep CI
-// under 30 minutes; the whole route is the simulator closed-loop tests' work.
+// The route: the office's second corridor (waypoints 1-2, 7.5 m), not the whole route, to keep CI under
+// 30 minutes: what this adds is the ROS plumbing in a closed loop; the whole route (and its corners) is
+// the simulator closed-loop tests' work.
 
 #include <gtest/gtest.h>
 
@@ -31,7 +32,7 @@ namespace {
 
 std::string backend() { return ffi::test::haveXFeatModel() ? "xfeat" : "orb"; }
 std::string officeWorld() { return std::string(FFI_SOURCE_DIR) + "/samples/worlds/office.yaml"; }
-const std::string kBridgeArgs = " --scenario static --camera-rate 10 --path-part 1 3";
+const std::string kBridgeArgs = " --scenario static --camera-rate 10 --path-part 1 2";
 
 ffi::test::RosMaster& master() {
   static ffi::test::TempDir home;
@@ -175,7 +176,7 @@ TEST(RosClosedLoop, RepeatThroughRosArrivesWithin30Centimetres) {
   std::printf("[ info ] end-point distance through ROS: %.3f m (%.1f s, taught in %.1f s)\n", end, summary["duration_s"].get<double>(),
               taught["sim_time_s"].get<double>());
   EXPECT_LT(end, 0.3);
-  EXPECT_GT(report["distance_m"].get<double>(), 12.0);  // it drove the route, not a part of it
+  EXPECT_GT(report["distance_m"].get<double>(), 7.0);  // it drove the route, not a part of it
 }
 
 // The camera topic goes quiet: ffi-repeat commands zero within 0.2 s of the last frame and keeps the

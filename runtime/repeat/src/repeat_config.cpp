@@ -59,7 +59,7 @@ const FieldTable<ObstacleGridConfig> kGrid{
 const FieldTable<CandidateConfig> kCandidates{
     {"speed", &CandidateConfig::speed, "m/s", 0.01, 5, "fastest of the fixed candidate sets (and the fast speed when not following the teach)"},
     {"follow_taught_speed", &CandidateConfig::follow_taught_speed, "", 0, 0,
-     "true: the fast speed is the taught speed at the tracked keyframe (map odometry over capture times) x taught_speed_gain, at most max_speed, with a candidate set at the wanted speed; false: `speed`"},
+     "true: the fast speed is the taught speed at the tracked keyframe (map odometry over capture times) x taught_speed_gain, at most max_speed, with a candidate set at the wanted speed; false (default, until tracking keeps up at that speed under load: docs/telemetry.md): `speed`"},
     {"taught_speed_gain", &CandidateConfig::taught_speed_gain, "", 0.1, 3, "following the teach: this times the taught speed"},
     {"max_speed", &CandidateConfig::max_speed, "m/s", 0.01, 10,
      "following the teach: never faster (the driver's robot max_speed caps it); to repeat slower than the teach lower this or taught_speed_gain (`speed` shapes only the fixed sets)"},

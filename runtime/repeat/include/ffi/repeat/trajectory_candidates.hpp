@@ -24,7 +24,9 @@ struct CandidateConfig {
   // Following the teach: the wanted speed's fast end is the taught speed at the tracked keyframe (map
   // odometry over capture times) times taught_speed_gain, at most max_speed (the robot's max_speed caps
   // it), and the candidates get a set at the wanted speed itself above the fixed sets below it.
-  bool follow_taught_speed = true;
+  // Off by default: in CI (8.7 decisions/s under load) the faster repeat let the tracker run 13
+  // keyframes ahead on the campus leg and arrive 3.0 m early; on an idle machine it passed every test.
+  bool follow_taught_speed = false;
   double taught_speed_gain = 1.0;
   double max_speed = 1.0;        // m/s
   double slow_speed = 0.1;       // m/s of the slow set; sets in between are spread evenly
