@@ -68,6 +68,7 @@ class SimulatorConnection final : public RobotConnection {
     c.lidar_stops_at_s = spec.lidar_stops_at_s;
     c.charge_compute_time = spec.charge_compute_time;
     c.extra_latency_s = spec.extra_latency_s;
+    c.compute_slowdown = spec.compute_slowdown;
     return c;
   }
   sim::Simulation sim_;

@@ -2,6 +2,8 @@
 
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
+#include <string>
 
 #include "ffi/sim/geometry.hpp"
 
@@ -52,7 +54,7 @@ struct Simulation::Impl {
   void charge() {
     if (!config.charge_compute_time || !wall_mark) return;
     const double busy = std::chrono::duration<double>(std::chrono::steady_clock::now() - *wall_mark).count();
-    advanceTo(base_sim.time() + busy);
+    advanceTo(base_sim.time() + busy * config.compute_slowdown);
     wall_mark.reset();
   }
   void mark() {
@@ -237,7 +239,19 @@ struct Simulation::Impl {
   SimClock clock;
 };
 
-Simulation::Simulation(World world, SimulationConfig config) : impl_(std::make_unique<Impl>(std::move(world), config)) {}
+namespace {
+SimulationConfig validated(SimulationConfig c) {
+  if (!(c.compute_slowdown >= 1.0 && c.compute_slowdown <= 100.0)) {
+    throw std::invalid_argument("simulation: compute_slowdown " + std::to_string(c.compute_slowdown) + " is outside [1, 100]");
+  }
+  if (!(c.extra_latency_s >= 0.0 && c.extra_latency_s <= 10.0)) {
+    throw std::invalid_argument("simulation: extra_latency_s " + std::to_string(c.extra_latency_s) + " is outside [0, 10] s");
+  }
+  return c;
+}
+}  // namespace
+
+Simulation::Simulation(World world, SimulationConfig config) : impl_(std::make_unique<Impl>(std::move(world), validated(config))) {}
 Simulation::~Simulation() = default;
 
 drivers::Camera& Simulation::camera() { return impl_->camera; }

@@ -36,6 +36,7 @@ struct SimulatorRobot {
   std::optional<double> camera_stops_at_s, lidar_stops_at_s;  // fault injection
   bool charge_compute_time = false;             // honest time (ffi/sim/simulation.hpp)
   double extra_latency_s = 0.0;
+  double compute_slowdown = 1.0;                // honest time: a computer this many times slower
 };
 
 struct ReplayRobot {

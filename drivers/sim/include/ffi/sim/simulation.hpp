@@ -10,6 +10,8 @@
 // keeps only its newest frame (older ones are dropped and counted), and a command acts when the
 // computation would have finished on this computer. Results then depend on the computer's speed and
 // are no longer bit-for-bit repeatable; closed-loop tests, the demo and the benchmark run this way.
+// compute_slowdown stands for a slower on-board computer: the measured compute time is charged that
+// many times over (2: a computer half as fast as this one).
 
 #include <memory>
 #include <optional>
@@ -32,6 +34,7 @@ struct SimulationConfig {
   std::optional<double> lidar_stops_at_s;
   bool charge_compute_time = false;  // honest time (see above)
   double extra_latency_s = 0.0;      // honest time: added to every command's delay (s)
+  double compute_slowdown = 1.0;     // honest time: compute time charged this many times over (>= 1)
 };
 
 class Simulation {
