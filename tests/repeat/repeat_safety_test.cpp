@@ -6,6 +6,8 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+
 #include <cmath>
 #include <deque>
 #include <functional>
@@ -498,6 +500,38 @@ TEST(KeyframeTrackerPrediction, ALostTrackerTakesAPlaceOnlyWhenConsecutiveFrames
   }
 }
 
+// Found in CI (twice): on the campus leg the robot waited behind a person, the tracker got lost, and the
+// search, widened to 12 keyframes whatever the robot did, took a place 13 keyframes ahead; arrival was
+// then declared 3.0 m early. A lost robot is stopped: the search reaches as far as the position's
+// uncertainty (relocalise_gate_sigmas standard deviations), which grows with odometry travel.
+TEST(KeyframeTrackerPrediction, ALostRobotThatHasNotMovedIsSearchedForNearWhereItWas) {
+  ffi::vision::OrbExtractor orb;
+  std::vector<cv::Mat> distinct;
+  for (int i = 0; i < 24; ++i) distinct.push_back(ffi::test::texturedScene({640, 480}, 300 + i));
+  MemoryKeyframes route(distinct, orb);  // 0.2 m apart
+  const auto black = orb.detectAndCompute(cv::Mat::zeros(480, 640, CV_8UC1));
+  const auto far_view = orb.detectAndCompute(distinct[4]);  // 8 keyframes behind where it got lost
+  TrackingConfig c;
+  c.lost_after_frames = 2;
+  KeyframeTracker tracker(route, {}, c, 12.0);
+  for (int i = 0; i < 3; ++i) tracker.update(black, {});
+  // Standing still: the search stays at search_window (4) round keyframe 12, however often K4 is seen.
+  for (int i = 0; i < 4; ++i) {
+    const TrackingResult r = tracker.update(far_view, {});
+    EXPECT_FALSE(r.relocalised);
+    EXPECT_EQ(r.state, TrackingState::Lost);
+    EXPECT_EQ(std::count(r.matched.begin(), r.matched.end(), 4u), 0);
+    EXPECT_LE(r.matched.size(), 9u);
+  }
+  // Driving to and fro a keyframe at a time (0.31 keyframes^2 each) makes the position uncertain
+  // enough for three standard deviations to reach 8 keyframes; then K4 is found and confirmed.
+  for (int i = 0; i < 20; ++i) tracker.update(black, BodyMotion{i % 2 ? -0.2 : 0.2, 0.0, 0.0});
+  EXPECT_FALSE(tracker.update(far_view, {}).relocalised);  // found once
+  const TrackingResult found = tracker.update(far_view, {});
+  EXPECT_TRUE(found.relocalised);
+  EXPECT_EQ(found.tracked, 4u);
+}
+
 // -------------------------------------------------------------------------- RepeatLoop::step on fakes
 TEST(RepeatLoopStep, DrivesWithAFreeScanWithinTheAccelerationLimit) {
   LoopRig rig;
@@ -573,13 +607,27 @@ TEST(RepeatLoopStep, LostTrackingStops) {
 }
 
 TEST(RepeatLoopStep, AWallAheadBlocks) {
+  {
+    RepeatConfig c;
+    c.candidates.turn_in_place = false;
+    LoopRig rig(6, c);
+    rig.make();
+    rig.lidar.scans.push_back(wallAhead(0.45));
+    const auto r = rig.stepOn(rig.route.images[0], 0);
+    EXPECT_EQ(r.stop_reason, StopReason::Blocked);
+    EXPECT_EQ(r.free_candidates, 0);
+    EXPECT_TRUE(rig.base.commands.empty());
+  }
+  // Turning on the spot allowed (the default): the robot may turn towards the goal, never drive on.
   LoopRig rig;
   rig.make();
-  rig.lidar.scans.push_back(wallAhead(0.45));
-  const auto r = rig.stepOn(rig.route.images[0], 0);
-  EXPECT_EQ(r.stop_reason, StopReason::Blocked);
-  EXPECT_EQ(r.free_candidates, 0);
-  EXPECT_TRUE(rig.base.commands.empty());
+  for (int k = 0; k < 5; ++k) {
+    rig.lidar.scans.push_back(wallAhead(0.45));
+    const auto r = rig.stepOn(rig.route.images[0], k * 66 * kMs);
+    EXPECT_EQ(r.free_candidates, 0);
+    EXPECT_TRUE(r.stop_reason == StopReason::Blocked || (r.decision == Decision::Drive && r.command.v == 0.0)) << r.stop_detail;
+  }
+  for (const auto& command : rig.base.commands) EXPECT_EQ(command.v, 0.0);
 }
 
 TEST(RepeatLoopStep, ADamagedKeyframeIsAFaultThatStopsTheBase) {

@@ -88,13 +88,16 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
   };
 
   if (!found) {
-    // Local loop detection in a window around l, widening while lost.
-    const int widen = failures_ >= config_.lost_after_frames ? std::min(3, 1 + failures_ / config_.lost_after_frames) : 1;
-    const int w = config_.search_window * widen;
+    // Local loop detection in a window around l; while lost, as wide as the position's uncertainty.
+    int w = config_.search_window;
+    if (failures_ >= config_.lost_after_frames) {
+      const double reach = std::ceil(config_.relocalise_gate_sigmas * std::sqrt(p_));
+      w = static_cast<int>(std::clamp(reach, static_cast<double>(config_.search_window), 3.0 * config_.search_window));
+    }
     const auto lo = static_cast<std::size_t>(std::max(0, static_cast<int>(l) - w));
     const auto hi = std::min(route_.size() - 1, l + static_cast<std::size_t>(w));
     for (std::size_t k = lo; k <= hi; ++k) {
-      if (k == l || k == next) continue;
+      if (std::any_of(matches.begin(), matches.end(), [k](const auto& m) { return m.first == k; })) continue;
       matches.emplace_back(k, matchKeyframe(live, k));
     }
     best = bestOf(matches);

@@ -8,6 +8,7 @@
 #include <pcl/point_types.h>
 
 #include <cmath>
+#include <limits>
 
 namespace ffi::repeat {
 
@@ -22,9 +23,21 @@ bool ObstacleGrid::blocked(double x, double y) const {
   return inflated.at<uchar>(c) != 0;
 }
 
+double ObstacleGrid::distanceAt(double x, double y) const {
+  const cv::Point c = toCell(x, y);
+  if (distance.empty() || c.x < 0 || c.y < 0 || c.x >= distance.cols || c.y >= distance.rows) return std::numeric_limits<double>::infinity();
+  return distance.at<float>(c);
+}
+
+bool ObstacleGrid::escapes(double x, double y, double from_m) const {
+  const double d = distanceAt(x, y);
+  return d > robot_radius_m + 0.5 * cell_m && d >= from_m - 0.5 * cell_m;
+}
+
 ObstacleGrid buildObstacleGrid(const msg::LaserScan& scan, const ObstacleGridConfig& config) {
   ObstacleGrid grid;
   grid.cell_m = config.cell_m;
+  grid.robot_radius_m = config.robot_radius_m;
   const int cells = static_cast<int>(std::lround(config.size_m / config.cell_m)) | 1;
   grid.occupied = cv::Mat::zeros(cells, cells, CV_8U);
 
@@ -79,6 +92,11 @@ ObstacleGrid buildObstacleGrid(const msg::LaserScan& scan, const ObstacleGridCon
   }
   const int r = static_cast<int>(std::ceil((config.robot_radius_m + config.safety_margin_m) / config.cell_m));
   cv::dilate(grid.occupied, grid.inflated, cv::getStructuringElement(cv::MORPH_ELLIPSE, cv::Size(2 * r + 1, 2 * r + 1)));
+  if (grid.points_kept > 0) {
+    cv::Mat free_cells = grid.occupied == 0;
+    cv::distanceTransform(free_cells, grid.distance, cv::DIST_L2, cv::DIST_MASK_PRECISE, CV_32F);
+    grid.distance *= config.cell_m;
+  }
   return grid;
 }
 

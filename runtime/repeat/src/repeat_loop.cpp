@@ -10,6 +10,7 @@
 #include "ffi/repeat/guidance.hpp"
 #include "ffi/repeat/obstacle_grid.hpp"
 #include "ffi/repeat/trajectory_candidates.hpp"
+#include "ffi/repeat/turn_in_place.hpp"
 
 namespace ffi::repeat {
 
@@ -183,6 +184,18 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
       r.goal_deg = motion.goal_deg;
       choice = motion.choice;
     }
+    bool turning = false;
+    if (!detour.active && !choice.best) {
+      if (auto turn = turnTowardsGoal(grid, guidance.goal_deg, config_.candidates, current_)) {
+        choice.best = *turn;
+        turning = true;
+      }
+    }
+    if (turning && !turning_in_place_ && hooks_.log) {
+      hooks_.log("turning on the spot at t = " + timeText(now) + " s: no candidate towards the goal (" + std::to_string(static_cast<int>(std::lround(guidance.goal_deg))) +
+                 " deg) is free");
+    }
+    turning_in_place_ = turning;
     r.detouring = detour.active;
     r.detour_lateral_m = detour.lateral_m;
     in.detouring = detour.active;

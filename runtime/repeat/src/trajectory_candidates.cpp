@@ -67,10 +67,13 @@ CandidateChoice chooseCandidate(const std::vector<Candidate>& candidates, const 
   }
   std::sort(speeds.begin(), speeds.end(), std::greater<>());
   std::vector<std::optional<std::pair<double, const Candidate*>>> best(speeds.size());
+  // Inside the margin already (obstacle_grid.hpp): a path that never gets closer counts as free.
+  const bool inside_margin = grid.blocked(0.0, 0.0);
+  const double here_m = grid.distanceAt(0.0, 0.0);
   for (const Candidate& c : candidates) {
     bool free = true;
     for (const auto& p : c.points) {
-      if (grid.blocked(p[0], p[1])) {
+      if (grid.blocked(p[0], p[1]) && !(inside_margin && grid.escapes(p[0], p[1], here_m))) {
         free = false;
         break;
       }

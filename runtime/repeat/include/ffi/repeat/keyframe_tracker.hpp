@@ -5,9 +5,11 @@
 // live image with K_l and K_{l+1}; the one with more inliers becomes the tracked keyframe. When the
 // inliers fall below a threshold, local loop detection matches a window of keyframes around l (never the
 // whole map); when that keeps failing the tracker is lost (the robot must stop) and keeps searching with
-// a widening window until it finds the route again. When odometry has moved on by stall_probe_keyframes
-// while the tracked keyframe did not advance (outdoors K_l can keep beating K_l+1 with neither near), the
-// keyframes ahead are matched once, and the best of them is taken if it beats K_l and K_l+1. Once lost,
+// a window that widens with the position's uncertainty (relocalise_gate_sigmas standard deviations of
+// the filter, which grows with odometry travel and time since the last match; at least search_window,
+// at most three times it): a robot that stopped where it got lost cannot be 13 keyframes further on.
+// When odometry has moved on by stall_probe_keyframes while the tracked keyframe did not advance
+// (outdoors K_l can keep beating K_l+1 with neither near), the keyframes ahead are matched once, and the best of them is taken if it beats K_l and K_l+1. Once lost,
 // a place found by the widened search is taken only when relocalise_confirm_frames frames in a row find
 // it (or the keyframe after it): at the noise floor a look-alike wins one frame, rarely two.
 
@@ -26,6 +28,7 @@ struct TrackingConfig {
   int lost_after_frames = 10;      // consecutive failed frames before the tracker is lost
   double relocalise_margin = 1.5;  // a place found by search: this x the median inliers of the others matched
   int relocalise_confirm_frames = 2;  // lost: the wide search must find the same place on this many frames in a row
+  double relocalise_gate_sigmas = 3.0;  // lost: the search reaches this many standard deviations of the position
   double stall_probe_keyframes = 2.0;  // odometry moved this far (keyframes) with no advance: match ahead once
   double process_noise = 0.3;      // Kalman: keyframes^2 per keyframe of odometry travel
   double measurement_noise = 0.25; // Kalman: keyframes^2 of a match with 100 inliers (scales 100 / inliers)

@@ -9,6 +9,10 @@
 // beyond range_max, is "no return within range" (free); NaN, -inf or a range below range_min is not a
 // measurement. The grid counts the valid beams (hits and no-returns) so that a scan that says nothing
 // (a covered or failing sensor) is "unknown", never "free".
+//
+// `distance` holds each cell's distance to the nearest filtered point: a robot that has come inside
+// its margin (its own place inflated) may still take a path that never gets closer to anything than it
+// is now and never touches (escapes(); trajectory_candidates.hpp), instead of standing for ever.
 
 #include <opencv2/core.hpp>
 
@@ -32,6 +36,8 @@ struct ObstacleGridConfig {
 struct ObstacleGrid {
   cv::Mat occupied;  // CV_8U, 255 = a filtered LiDAR point in the cell
   cv::Mat inflated;  // CV_8U, 255 = within robot radius + margin of an occupied cell
+  cv::Mat distance;  // CV_32F, metres from the cell to the nearest occupied cell (empty: nothing occupied)
+  double robot_radius_m = 0.3;
   double cell_m = 0.05;
   int points_in = 0, points_kept = 0;  // before and after filtering
   int beams = 0, valid_beams = 0;      // beams of the scan; hits plus no-returns (REP-117)
@@ -39,6 +45,10 @@ struct ObstacleGrid {
   // Robot-frame metres -> cell (x forward is up in the image, y left is left).
   cv::Point toCell(double x, double y) const;
   bool blocked(double x, double y) const;  // inflated; outside the grid counts as free
+  double distanceAt(double x, double y) const;  // to the nearest occupied cell (m); +inf when none or outside
+  // Inside the margin: (x, y) is no closer to anything than `from_m` and the footprint there clears
+  // everything by more than half a cell (the grid's resolution is the tolerance of both).
+  bool escapes(double x, double y, double from_m) const;
 };
 
 ObstacleGrid buildObstacleGrid(const msg::LaserScan& scan, const ObstacleGridConfig& config);

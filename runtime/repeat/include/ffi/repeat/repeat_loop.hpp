@@ -101,6 +101,7 @@ class RepeatLoop {
   Velocity current_;  // what the base was last told
   int frames_ = 0;
   bool arrived_ = false;
+  bool turning_in_place_ = false;  // the last cycle turned on the spot (turn_in_place.hpp)
   std::size_t tracked_ = 0;
   StopReason last_stop_ = StopReason::None;
   int safety_stops_ = 0;

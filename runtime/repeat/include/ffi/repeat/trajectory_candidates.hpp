@@ -5,7 +5,8 @@
 // candidate commands this cycle is one control period's step towards its target, so every command is
 // reachable from the current velocity within one cycle, and the collision check covers the path the
 // robot really drives (a robot turning left keeps turning left for a moment). Candidates
-// whose points fall on inflated obstacle cells are removed; the rest are scored against the goal
+// whose points fall on inflated obstacle cells are removed (a robot already inside its margin keeps the
+// candidates that never get closer to anything than it is: ObstacleGrid::escapes); the rest are scored against the goal
 // direction with the paper's S = 1 - sqrt(sqrt(0.005 * theta_a)), theta_a = |theta_g - theta_p| in
 // degrees (theta_p: direction of the candidate's end point). No free candidate: stop.
 
@@ -42,6 +43,11 @@ struct CandidateConfig {
   // A free candidate ending more than this far from the goal direction is not taken: a detour that
   // turns the camera away from the route loses the keyframes, so the robot waits for the way to clear.
   double max_goal_deviation_deg = 25.0;
+  // No moving candidate towards the goal and the goal at least turn_in_place_min_goal_deg to one side:
+  // turn on the spot towards it (turn_in_place.hpp).
+  bool turn_in_place = true;
+  double turn_in_place_min_goal_deg = 5.0;
+  double turn_in_place_rate = 0.4;  // rad/s
   double max_accel = 0.8;          // m/s^2, the robot's (the driver's robot geometry overrides it)
   double max_turn_accel = 3.0;     // rad/s^2
   double control_period_s = 0.0667;  // one control cycle: how far a command may move per cycle
