@@ -10,6 +10,8 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
+#include <cmath>
 #include <fstream>
 #include <optional>
 #include <sstream>
@@ -101,6 +103,18 @@ void expectArrived(const nlohmann::json& summary, double max_end_distance_m) {
   reportTrackingAndDuration(summary);
 }
 
+// How far the robot may roll after a stop at `stop_t`: braking from the fastest speed commanded in the
+// second before it at the office robot's 0.8 m/s^2, after the base's 50 ms latency and up to one
+// 150 ms cycle at that speed, plus 5 cm of odometry and slip noise (0.18 m from 0.4 m/s; the robot
+// follows the taught speed, up to 0.6 m/s there: 0.39 m).
+double stoppingDistanceBound(const std::vector<CycleRecord>& records, double stop_t) {
+  double v = 0.0;
+  for (const auto& rec : records) {
+    if (rec.t <= stop_t && rec.t > stop_t - 1.0) v = std::max(v, std::abs(rec.command.v));
+  }
+  return v * v / (2.0 * 0.8) + v * (0.05 + 0.15) + 0.05;
+}
+
 }  // namespace
 
 namespace {
@@ -161,7 +175,9 @@ TEST(ClosedLoop, OfficeRouteEndsWithin30Centimetres) {
   std::printf("[ info ] closed loop with %s features\n", backend().c_str());
   const auto map = officeMap();
   ffi::test::TempDir out;
-  const auto summary = repeatRun(map, world(), "--scenario static", out);
+  // The defaults, but a stalled run fails after 400 s instead of 600 (it arrives in 120 to 260 s).
+  std::ofstream(out / "cap.yaml") << "repeat: {max_duration_s: 400}\n";
+  const auto summary = repeatRun(map, world(), "--scenario static --config " + (out / "cap.yaml").string(), out);
   expectArrived(summary, 0.3);
   for (const char* file : {"telemetry.jsonl", "config.yaml", "repeat.log"}) {
     EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
@@ -213,7 +229,9 @@ TEST(ClosedLoop, CameraThatStopsStopsTheRobotWithinAControlCycle) {
   // The robot then stands still.
   const auto& last = records.back();
   ASSERT_TRUE(at_stop.ground_truth && last.ground_truth);
-  EXPECT_LT(std::hypot(last.ground_truth->x - at_stop.ground_truth->x, last.ground_truth->y - at_stop.ground_truth->y), 0.2);  // braking at 0.8 m/s^2 from 0.4 m/s after 50 ms latency: 0.12 m
+  const double rolled = std::hypot(last.ground_truth->x - at_stop.ground_truth->x, last.ground_truth->y - at_stop.ground_truth->y);
+  std::printf("[ info ] rolled %.3f m after the stop (bound %.3f m)\n", rolled, stoppingDistanceBound(records, stop_t));
+  EXPECT_LT(rolled, stoppingDistanceBound(records, stop_t));
   std::ifstream log(out / "repeat.log");
   std::stringstream text;
   text << log.rdbuf();
@@ -239,7 +257,9 @@ TEST(ClosedLoop, LidarThatStopsStopsTheRobot) {
   EXPECT_LE(first_stale->t, stops_at + 0.5 + 0.2);
   EXPECT_FALSE(drove_after) << "drove again without a LiDAR";
   ASSERT_TRUE(first_stale->ground_truth && records.back().ground_truth);
-  EXPECT_LT(std::hypot(records.back().ground_truth->x - first_stale->ground_truth->x, records.back().ground_truth->y - first_stale->ground_truth->y), 0.2);
+  const double rolled = std::hypot(records.back().ground_truth->x - first_stale->ground_truth->x, records.back().ground_truth->y - first_stale->ground_truth->y);
+  std::printf("[ info ] rolled %.3f m after the stop (bound %.3f m)\n", rolled, stoppingDistanceBound(records, first_stale->t));
+  EXPECT_LT(rolled, stoppingDistanceBound(records, first_stale->t));
 }
 
 TEST(ClosedLoop, TwoSegmentRouteStitchedAtAJunctionEndsWithin30Centimetres) {

@@ -84,3 +84,13 @@ TEST(TaughtSpeed, IsTheOdometryDistanceOverTheCaptureTimeSpanAroundTheKeyframe) 
   for (auto& p : poses) p.stamp_ns = 0;
   EXPECT_FALSE(taughtSpeed(PoseOnlyKeyframes(poses), 5));
 }
+
+// The goal was measured in an image latency_s old; the robot has turned by turn_rate x latency_s since.
+TEST(LatencyCompensatedGoal, IsTheGoalLessTheTurnMadeSinceTheImage) {
+  // 30 degrees left, turning left at 0.5 rad/s for 0.2 s: 0.1 rad = 5.73 degrees of it already done.
+  EXPECT_NEAR(latencyCompensatedGoalDeg(30.0, 0.5, 0.2), 30.0 - 0.1 * 180.0 / M_PI, 1e-9);
+  // Turning right while the goal is left: the goal has moved further left.
+  EXPECT_NEAR(latencyCompensatedGoalDeg(30.0, -0.5, 0.2), 30.0 + 0.1 * 180.0 / M_PI, 1e-9);
+  EXPECT_DOUBLE_EQ(latencyCompensatedGoalDeg(-12.0, 0.0, 0.3), -12.0);  // not turning
+  EXPECT_DOUBLE_EQ(latencyCompensatedGoalDeg(-12.0, 0.8, -1.0), -12.0); // a stamp from the future is no latency
+}

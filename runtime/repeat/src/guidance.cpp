@@ -51,6 +51,10 @@ std::optional<double> taughtSpeed(const KeyframeSource& route, std::size_t at, i
   return distance / seconds;
 }
 
+double latencyCompensatedGoalDeg(double goal_deg, double turn_rate, double latency_s) {
+  return goal_deg - turn_rate * std::max(0.0, latency_s) * 180.0 / M_PI;
+}
+
 GuidanceResult guide(const TrackingResult& tracking, int image_width_px, const KeyframeSource& route,
                      const MotionProbabilityConfig& probability, const CandidateConfig& c) {
   GuidanceResult g;

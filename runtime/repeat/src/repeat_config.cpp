@@ -61,7 +61,7 @@ const FieldTable<ObstacleGridConfig> kGrid{
 const FieldTable<CandidateConfig> kCandidates{
     {"speed", &CandidateConfig::speed, "m/s", 0.01, 5, "fastest of the fixed candidate sets (and the fast speed when not following the teach)"},
     {"follow_taught_speed", &CandidateConfig::follow_taught_speed, "", 0, 0,
-     "true: the fast speed is the taught speed at the tracked keyframe (map odometry over capture times) x taught_speed_gain, at most max_speed, with a candidate set at the wanted speed; false (default, until tracking keeps up at that speed under load: docs/telemetry.md): `speed`"},
+     "true (default): the fast speed is the taught speed at the tracked keyframe (map odometry over capture times) x taught_speed_gain, at most max_speed, with a candidate set at the wanted speed; false: `speed`"},
     {"taught_speed_gain", &CandidateConfig::taught_speed_gain, "", 0.1, 3, "following the teach: this times the taught speed"},
     {"max_speed", &CandidateConfig::max_speed, "m/s", 0.01, 10,
      "following the teach: never faster (the driver's robot max_speed caps it); to repeat slower than the teach lower this or taught_speed_gain (`speed` shapes only the fixed sets)"},
@@ -80,6 +80,8 @@ const FieldTable<CandidateConfig> kCandidates{
     {"max_goal_deviation_deg", &CandidateConfig::max_goal_deviation_deg, "deg", 1, 180,
      "a free candidate whose end point lies further than this from the goal direction is not taken; with none left the robot stops "
      "and waits (`no_candidate_towards_route`): a detour that turns the camera away from the route loses the keyframes"},
+    {"compensate_latency", &CandidateConfig::compensate_latency, "", 0, 0,
+     "true (default): the goal direction is taken less the turn the robot makes between the image's capture and the command (last turn rate x (image age + computation)), which damps the heading oscillation at low decision rates; false: the goal as measured (the paper)"},
     {"turn_in_place", &CandidateConfig::turn_in_place, "", 0, 0,
      "true (default): with no moving candidate towards the goal, the goal at least turn_in_place_min_goal_deg to one side and the robot's own "
      "place free, turn on the spot towards the goal (a robot that overshot a corner next to a wall otherwise waits for ever); false: wait"},

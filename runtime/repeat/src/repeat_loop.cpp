@@ -140,7 +140,10 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     }
     r.probability = guidance.decision.probability;
     r.event = static_cast<int>(guidance.decision.event);
-    r.goal_deg = guidance.goal_deg;
+    const double goal_deg = config_.candidates.compensate_latency
+                                ? latencyCompensatedGoalDeg(guidance.goal_deg, current_.omega, in.camera_age_s + msSince(t0) / 1000.0)
+                                : guidance.goal_deg;
+    r.goal_deg = goal_deg;
     r.wanted_speed = std::min(guidance.wanted_speed, safetySpeedLimit(in.lidar_configured, tracking.state, config_.safety));
 
     // Local planning: the newest scan -> grid -> candidates reachable from the current velocity.
@@ -157,7 +160,7 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     const auto t3 = Stopwatch::now();
     const auto candidates = sampleCandidates(config_.candidates, current_,
                                              config_.candidates.follow_taught_speed ? std::optional(r.wanted_speed) : std::nullopt);
-    CandidateChoice choice = chooseCandidate(candidates, grid, guidance.goal_deg, r.wanted_speed, config_.candidates.max_goal_deviation_deg);
+    CandidateChoice choice = chooseCandidate(candidates, grid, goal_deg, r.wanted_speed, config_.candidates.max_goal_deviation_deg);
     // A bounded detour when the way towards the route stays blocked and tracking is confident.
     DetourInputs detour_in;
     detour_in.t_s = r.t;
@@ -186,13 +189,13 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     }
     bool turning = false;
     if (!detour.active && !choice.best) {
-      if (auto turn = turnTowardsGoal(grid, guidance.goal_deg, config_.candidates, current_)) {
+      if (auto turn = turnTowardsGoal(grid, goal_deg, config_.candidates, current_)) {
         choice.best = *turn;
         turning = true;
       }
     }
     if (turning && !turning_in_place_ && hooks_.log) {
-      hooks_.log("turning on the spot at t = " + timeText(now) + " s: no candidate towards the goal (" + std::to_string(static_cast<int>(std::lround(guidance.goal_deg))) +
+      hooks_.log("turning on the spot at t = " + timeText(now) + " s: no candidate towards the goal (" + std::to_string(static_cast<int>(std::lround(goal_deg))) +
                  " deg) is free");
     }
     turning_in_place_ = turning;

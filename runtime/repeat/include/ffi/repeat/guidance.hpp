@@ -36,6 +36,13 @@ double distanceToRouteEnd(const KeyframeSource& route, std::size_t from, double 
 // the keyframes within `window` of it in its segment; empty where that span is not positive (no stamps).
 std::optional<double> taughtSpeed(const KeyframeSource& route, std::size_t at, int window = 2);
 
+// The goal direction when the command acts (not in the paper): the flows were measured in an image
+// `latency_s` old (its age when the loop took it plus the computation so far), and the robot has been
+// turning at `turn_rate` (rad/s, the last command) since, so the goal has moved by that much the other
+// way. Without this, at 4 decisions/s the heading oscillated ever wider (+-45 degree goals) and left the
+// office route.
+double latencyCompensatedGoalDeg(double goal_deg, double turn_rate, double latency_s);
+
 // The largest heading change of the taught route within `lookahead_m` after keyframe `from` (degrees);
 // stops at a segment boundary (another odometry frame).
 double upcomingTurnDeg(const KeyframeSource& route, std::size_t from, double lookahead_m);

@@ -25,9 +25,9 @@ struct CandidateConfig {
   // Following the teach: the wanted speed's fast end is the taught speed at the tracked keyframe (map
   // odometry over capture times) times taught_speed_gain, at most max_speed (the robot's max_speed caps
   // it), and the candidates get a set at the wanted speed itself above the fixed sets below it.
-  // Off by default: in CI (8.7 decisions/s under load) the faster repeat let the tracker run 13
-  // keyframes ahead on the campus leg and arrive 3.0 m early; on an idle machine it passed every test.
-  bool follow_taught_speed = false;
+  // On by default since the lost tracker's search is bounded by its uncertainty (keyframe_tracker.hpp):
+  // the 13-keyframe jump that made the campus leg arrive 3.0 m early happened with it off as well.
+  bool follow_taught_speed = true;
   double taught_speed_gain = 1.0;
   double max_speed = 1.0;        // m/s
   double slow_speed = 0.1;       // m/s of the slow set; sets in between are spread evenly
@@ -46,6 +46,7 @@ struct CandidateConfig {
   // No moving candidate towards the goal and the goal at least turn_in_place_min_goal_deg to one side:
   // turn on the spot towards it (turn_in_place.hpp).
   bool turn_in_place = true;
+  bool compensate_latency = true;  // the goal less the turn made since the image was captured (guidance.hpp)
   double turn_in_place_min_goal_deg = 5.0;
   double turn_in_place_rate = 0.4;  // rad/s
   double max_accel = 0.8;          // m/s^2, the robot's (the driver's robot geometry overrides it)
