@@ -105,8 +105,8 @@ void expectArrived(const nlohmann::json& summary, double max_end_distance_m) {
 
 // How far the robot may roll after a stop at `stop_t`: braking from the fastest speed commanded in the
 // second before it at the office robot's 0.8 m/s^2, after the base's 50 ms latency and up to one
-// 150 ms cycle at that speed, plus 5 cm of odometry and slip noise (0.18 m from 0.4 m/s; the robot
-// follows the taught speed, up to 0.6 m/s there: 0.39 m).
+// 150 ms cycle at that speed, plus 5 cm of odometry and slip noise (0.23 m from 0.4 m/s; the robot
+// follows the taught speed, up to 0.6 m/s there: 0.40 m).
 double stoppingDistanceBound(const std::vector<CycleRecord>& records, double stop_t) {
   double v = 0.0;
   for (const auto& rec : records) {

@@ -33,11 +33,11 @@ ObstacleGrid wallAhead(double distance_m) {
 TEST(TurnInPlace, FacingAWallWithTheGoalToOneSideItTurnsOnTheSpotTowardsTheGoal) {
   const ObstacleGrid grid = wallAhead(0.5);  // inflated by 0.4 m: every forward candidate is blocked, the robot's place is not
   const CandidateConfig config;
-  const auto candidates = sampleCandidates(config, {0.1, 0.0});
+  const auto candidates = sampleCandidates(config, {0.05, 0.0});
   const auto moving = chooseCandidate(candidates, grid, 50.0, 0.4, config.max_goal_deviation_deg);
   ASSERT_FALSE(moving.best.has_value());
 
-  const auto left = turnTowardsGoal(grid, 50.0, config, {0.1, 0.0});
+  const auto left = turnTowardsGoal(grid, 50.0, config, {0.05, 0.0});  // creeping: within one cycle's braking
   ASSERT_TRUE(left.has_value());
   EXPECT_EQ(left->v, 0.0);
   EXPECT_DOUBLE_EQ(left->omega, config.turn_in_place_rate);
@@ -48,6 +48,8 @@ TEST(TurnInPlace, FacingAWallWithTheGoalToOneSideItTurnsOnTheSpotTowardsTheGoal)
   EXPECT_NEAR(turnTowardsGoal(grid, 20.0, config, {})->end_direction_deg, 20.0, 1e-9);
   EXPECT_TRUE(turnTowardsGoal(grid, -13.0, config, {}).has_value());  // the office corner: a wall ahead, the goal 13 deg to the side
 
+  // Still rolling at 0.3 m/s: stop first (only the robot's own place is checked for a turn).
+  EXPECT_FALSE(turnTowardsGoal(grid, 50.0, config, {0.3, 0.0}).has_value());
   const auto right = turnTowardsGoal(grid, -30.0, config, {0.0, 0.3});
   ASSERT_TRUE(right.has_value());
   EXPECT_LT(right->omega, 0.0);
@@ -62,7 +64,7 @@ TEST(TurnInPlace, AGoalNearlyAheadABlockedPlaceOrTheOptionOffMeanWaiting) {
   EXPECT_FALSE(turnTowardsGoal(grid, -config.turn_in_place_min_goal_deg + 0.1, config, {}).has_value());
   EXPECT_FALSE(turnTowardsGoal(grid, std::nan(""), config, {}).has_value());
   // Inside radius + margin but touching nothing: turning on the spot gets it no closer.
-  EXPECT_TRUE(turnTowardsGoal(wallAhead(0.37), 50.0, config, {}).has_value());
+  EXPECT_TRUE(turnTowardsGoal(wallAhead(0.42), 50.0, config, {}).has_value());
   config.turn_in_place = false;
   EXPECT_FALSE(turnTowardsGoal(grid, 50.0, config, {}).has_value());
   // The turn rate never exceeds the candidates' largest.
@@ -72,22 +74,22 @@ TEST(TurnInPlace, AGoalNearlyAheadABlockedPlaceOrTheOptionOffMeanWaiting) {
 }
 
 // Found in the office at 1.3x the compute time: the robot overshot a corner of the 1.2 m walkway and
-// stood 0.43 m from the wall (inside radius 0.3 + margin 0.1), its own place inflated, every candidate
+// stood 0.43 m from a desk corner (inside radius 0.3 + margin 0.1), its own place inflated, every candidate
 // "blocked", for the rest of the run. Inside the margin a path that never gets closer to anything and
 // never touches is free.
 TEST(TurnInPlace, InsideTheMarginOnlyPathsThatGetNoCloserAreFree) {
-  ffi::msg::LaserScan wall;  // a wall along the robot's left, 0.37 m from its centre
+  ffi::msg::LaserScan wall;  // a wall along the robot's left, 0.42 m from its centre
   wall.angle_min = -M_PI;
   wall.angle_increment = M_PI / 360;
   wall.range_min = 0.05;
   wall.range_max = 10;
   for (int i = 0; i < 720; ++i) {
     const double a = wall.angle_min + i * wall.angle_increment;
-    wall.ranges.push_back(std::sin(a) > 0.05 ? static_cast<float>(0.37 / std::sin(a)) : std::numeric_limits<float>::infinity());
+    wall.ranges.push_back(std::sin(a) > 0.05 ? static_cast<float>(0.42 / std::sin(a)) : std::numeric_limits<float>::infinity());
   }
   const ObstacleGrid grid = buildObstacleGrid(wall, {});
   ASSERT_TRUE(grid.blocked(0.0, 0.0));
-  EXPECT_NEAR(grid.distanceAt(0.0, 0.0), 0.37, 0.05);
+  EXPECT_NEAR(grid.distanceAt(0.0, 0.0), 0.42, 0.05);
   EXPECT_FALSE(grid.escapes(0.3, 0.1, grid.distanceAt(0.0, 0.0)));   // towards the wall
   EXPECT_TRUE(grid.escapes(0.3, 0.0, grid.distanceAt(0.0, 0.0)));    // along it
   EXPECT_TRUE(grid.escapes(0.3, -0.2, grid.distanceAt(0.0, 0.0)));   // away from it
@@ -105,7 +107,7 @@ TEST(TurnInPlace, InsideTheMarginOnlyPathsThatGetNoCloserAreFree) {
   // Turning on the spot there touches nothing: allowed; touching the wall (0.31 m, within a cell of the
   // 0.3 m radius; no self-hit margin so that the LiDAR sees it): nothing moves.
   EXPECT_TRUE(turnTowardsGoal(grid, 30.0, config, {}).has_value());
-  for (auto& r : wall.ranges) r *= 0.31f / 0.37f;
+  for (auto& r : wall.ranges) r *= 0.31f / 0.42f;
   ObstacleGridConfig no_self_margin;
   no_self_margin.self_margin_m = 0.0;
   const ObstacleGrid touching = buildObstacleGrid(wall, no_self_margin);

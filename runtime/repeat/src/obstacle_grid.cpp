@@ -31,7 +31,8 @@ double ObstacleGrid::distanceAt(double x, double y) const {
 
 bool ObstacleGrid::escapes(double x, double y, double from_m) const {
   const double d = distanceAt(x, y);
-  return d > robot_radius_m + 0.5 * cell_m && d >= from_m - 0.5 * cell_m;
+  // Cell-centre distances can overstate the true one by up to a cell diagonal.
+  return d > robot_radius_m + std::sqrt(2.0) * cell_m && d >= from_m;
 }
 
 ObstacleGrid buildObstacleGrid(const msg::LaserScan& scan, const ObstacleGridConfig& config) {

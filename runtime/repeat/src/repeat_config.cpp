@@ -81,7 +81,7 @@ const FieldTable<CandidateConfig> kCandidates{
      "a free candidate whose end point lies further than this from the goal direction is not taken; with none left the robot stops "
      "and waits (`no_candidate_towards_route`): a detour that turns the camera away from the route loses the keyframes"},
     {"compensate_latency", &CandidateConfig::compensate_latency, "", 0, 0,
-     "true (default): the goal direction is taken less the turn the robot makes between the image's capture and the command (last turn rate x (image age + computation)), which damps the heading oscillation at low decision rates; false: the goal as measured (the paper)"},
+     "true (default): the goal direction is taken less the turn the robot makes between the image's capture and the command (last turn rate x (robot clock - the image's capture stamp)), which damps the heading oscillation at low decision rates; false: the goal as measured (the paper)"},
     {"turn_in_place", &CandidateConfig::turn_in_place, "", 0, 0,
      "true (default): with no moving candidate towards the goal, the goal at least turn_in_place_min_goal_deg to one side and the robot's own "
      "place free, turn on the spot towards the goal (a robot that overshot a corner next to a wall otherwise waits for ever); false: wait"},

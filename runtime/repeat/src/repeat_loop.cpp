@@ -141,7 +141,7 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     r.probability = guidance.decision.probability;
     r.event = static_cast<int>(guidance.decision.event);
     const double goal_deg = config_.candidates.compensate_latency
-                                ? latencyCompensatedGoalDeg(guidance.goal_deg, current_.omega, in.camera_age_s + msSince(t0) / 1000.0)
+                                ? latencyCompensatedGoalDeg(guidance.goal_deg, current_.omega, seconds(devices_.clock.now() - frame.stamp_ns))
                                 : guidance.goal_deg;
     r.goal_deg = goal_deg;
     r.wanted_speed = std::min(guidance.wanted_speed, safetySpeedLimit(in.lidar_configured, tracking.state, config_.safety));

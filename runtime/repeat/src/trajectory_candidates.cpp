@@ -67,13 +67,15 @@ CandidateChoice chooseCandidate(const std::vector<Candidate>& candidates, const 
   }
   std::sort(speeds.begin(), speeds.end(), std::greater<>());
   std::vector<std::optional<std::pair<double, const Candidate*>>> best(speeds.size());
-  // Inside the margin already (obstacle_grid.hpp): a path that never gets closer counts as free.
+  // Inside the margin already (obstacle_grid.hpp): a path of the slowest set that never gets closer
+  // counts as free.
   const bool inside_margin = grid.blocked(0.0, 0.0);
   const double here_m = grid.distanceAt(0.0, 0.0);
   for (const Candidate& c : candidates) {
     bool free = true;
+    const bool may_escape = inside_margin && !speeds.empty() && c.v <= speeds.back() + 1e-9;
     for (const auto& p : c.points) {
-      if (grid.blocked(p[0], p[1]) && !(inside_margin && grid.escapes(p[0], p[1], here_m))) {
+      if (grid.blocked(p[0], p[1]) && !(may_escape && grid.escapes(p[0], p[1], here_m))) {
         free = false;
         break;
       }

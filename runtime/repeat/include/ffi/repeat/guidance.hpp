@@ -37,7 +37,8 @@ double distanceToRouteEnd(const KeyframeSource& route, std::size_t from, double 
 std::optional<double> taughtSpeed(const KeyframeSource& route, std::size_t at, int window = 2);
 
 // The goal direction when the command acts (not in the paper): the flows were measured in an image
-// `latency_s` old (its age when the loop took it plus the computation so far), and the robot has been
+// `latency_s` old (the robot clock now minus its capture stamp: its age plus the computation so far,
+// charged time in the simulator), and the robot has been
 // turning at `turn_rate` (rad/s, the last command) since, so the goal has moved by that much the other
 // way. Without this, at 4 decisions/s the heading oscillated ever wider (+-45 degree goals) and left the
 // office route.

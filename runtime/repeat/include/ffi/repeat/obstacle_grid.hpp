@@ -47,7 +47,7 @@ struct ObstacleGrid {
   bool blocked(double x, double y) const;  // inflated; outside the grid counts as free
   double distanceAt(double x, double y) const;  // to the nearest occupied cell (m); +inf when none or outside
   // Inside the margin: (x, y) is no closer to anything than `from_m` and the footprint there clears
-  // everything by more than half a cell (the grid's resolution is the tolerance of both).
+  // everything by more than a cell diagonal (cell-centre distances can overstate the true one by that).
   bool escapes(double x, double y, double from_m) const;
 };
 

@@ -6,7 +6,7 @@
 // reachable from the current velocity within one cycle, and the collision check covers the path the
 // robot really drives (a robot turning left keeps turning left for a moment). Candidates
 // whose points fall on inflated obstacle cells are removed (a robot already inside its margin keeps the
-// candidates that never get closer to anything than it is: ObstacleGrid::escapes); the rest are scored against the goal
+// slowest set's candidates that never get closer to anything than it is: ObstacleGrid::escapes); the rest are scored against the goal
 // direction with the paper's S = 1 - sqrt(sqrt(0.005 * theta_a)), theta_a = |theta_g - theta_p| in
 // degrees (theta_p: direction of the candidate's end point). No free candidate: stop.
 
