@@ -187,7 +187,7 @@ TEST(KeyframeTracker, FollowsASyntheticRouteAndRelocalisesInAWindow) {
   EXPECT_LT(route.featureLoads(), 30);  // features were loaded on demand, each about once
   // A route through two places (keyframes 0-5 in one, 6-11 in another). Tracking in the second place, the
   // view jumps back to the first while odometry says nothing moved: K_l and K_l+1 do not match, local
-  // loop detection finds the keyframe in its window.
+  // loop detection finds the keyframe in its window (2 keyframes each side while the position is certain).
   const cv::Mat place_a = ffi::test::texturedScene({640 + 6 * 30 + 40, 500}, 31);
   const cv::Mat place_b = ffi::test::texturedScene({640 + 6 * 30 + 40, 500}, 32);
   std::vector<cv::Mat> two;
@@ -196,8 +196,8 @@ TEST(KeyframeTracker, FollowsASyntheticRouteAndRelocalisesInAWindow) {
   writeRouteMap(dir / "two.ffimap", two, orb);
   const auto two_map = ffi::mapformat::MapStore::open(dir / "two.ffimap");
   RouteKeyframes two_route(two_map, "");
-  KeyframeTracker jumpy(two_route, estimator, {}, 7.0);
-  EXPECT_EQ(jumpy.update(orb.detectAndCompute(two[7]), {}).tracked, 7u);
+  KeyframeTracker jumpy(two_route, estimator, {}, 6.0);
+  EXPECT_EQ(jumpy.update(orb.detectAndCompute(two[6]), {}).tracked, 6u);
   const auto r = jumpy.update(orb.detectAndCompute(two[4]), {});
   EXPECT_TRUE(r.relocalised);
   EXPECT_EQ(r.tracked, 4u);

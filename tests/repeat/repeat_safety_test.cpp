@@ -355,14 +355,14 @@ TEST(KeyframeTrackerRelocalisation, SteersByTheKeyframesFoundNotByThoseThatFaile
   for (int i = 0; i < 6; ++i) images.push_back(ffi::test::window(place_a, 30 * i));
   for (int i = 0; i < 6; ++i) images.push_back(ffi::test::window(place_b, 30 * i));
   MemoryKeyframes route(images, orb);
-  KeyframeTracker tracker(route, {}, {}, 7.0);
-  tracker.update(orb.detectAndCompute(images[7]), {});
+  KeyframeTracker tracker(route, {}, {}, 6.0);
+  tracker.update(orb.detectAndCompute(images[6]), {});
   const auto r = tracker.update(orb.detectAndCompute(images[4]), {});  // the view jumps back to place A
   ASSERT_TRUE(r.relocalised);
   ASSERT_EQ(r.tracked, 4u);
   ASSERT_EQ(r.flows.size(), 2u);
   // f(I | K4) for the same view is about 0; f(I | K5), 30 px further along, is about -30 px. The failed
-  // K7 / K8 of place B gave no flow at all.
+  // K6 / K7 of place B gave no flow at all.
   ASSERT_TRUE(r.flows[0].has_value());
   ASSERT_TRUE(r.flows[1].has_value());
   EXPECT_LT(std::abs(*r.flows[0]), 3.0);
@@ -530,6 +530,18 @@ TEST(KeyframeTrackerPrediction, ALostRobotThatHasNotMovedIsSearchedForNearWhereI
   const TrackingResult found = tracker.update(far_view, {});
   EXPECT_TRUE(found.relocalised);
   EXPECT_EQ(found.tracked, 4u);
+  // Found in the next CI run: not yet lost, close behind a person, the searching tracker took a
+  // keyframe 8 back at 59 inliers against 24 and stayed behind until the robot had driven past the end.
+  // Searching with a certain position looks 2 keyframes each side.
+  TrackingConfig patient;  // lost after 10 frames
+  KeyframeTracker confident(route, {}, patient, 12.0);
+  for (int i = 0; i < 5; ++i) confident.update(orb.detectAndCompute(distinct[12]), {});
+  for (int i = 0; i < 5; ++i) {
+    const TrackingResult r = confident.update(far_view, {});
+    EXPECT_FALSE(r.relocalised);
+    EXPECT_EQ(r.state, TrackingState::Searching);
+    EXPECT_EQ(std::count(r.matched.begin(), r.matched.end(), 4u), 0);
+  }
 }
 
 // -------------------------------------------------------------------------- RepeatLoop::step on fakes

@@ -88,12 +88,10 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
   };
 
   if (!found) {
-    // Local loop detection in a window around l; while lost, as wide as the position's uncertainty.
-    int w = config_.search_window;
-    if (failures_ >= config_.lost_after_frames) {
-      const double reach = std::ceil(config_.relocalise_gate_sigmas * std::sqrt(p_));
-      w = static_cast<int>(std::clamp(reach, static_cast<double>(config_.search_window), 3.0 * config_.search_window));
-    }
+    // Local loop detection in a window around l as wide as the position's uncertainty: a robot that
+    // has not moved is not searched for far away, however well a look-alike matches.
+    const double reach = std::ceil(config_.relocalise_gate_sigmas * std::sqrt(p_));
+    const int w = static_cast<int>(std::clamp(reach, 2.0, 3.0 * config_.search_window));
     const auto lo = static_cast<std::size_t>(std::max(0, static_cast<int>(l) - w));
     const auto hi = std::min(route_.size() - 1, l + static_cast<std::size_t>(w));
     for (std::size_t k = lo; k <= hi; ++k) {

@@ -18,7 +18,7 @@ const FieldTable<RepeatConfig> kTop{
 const FieldTable<TrackingConfig> kTracking{
     {"min_inliers", &TrackingConfig::min_inliers, "matches", 5, 10000, "fewer verified matches with K_l and K_l+1: local loop detection"},
     {"search_window", &TrackingConfig::search_window, "keyframes", 1, 100,
-     "local loop detection: keyframes on each side of l (while lost widened with the position's uncertainty, up to 3x)"},
+     "local loop detection searches at most 3 x this many keyframes on each side of l (the window is the position's uncertainty: relocalise_gate_sigmas)"},
     {"lost_after_frames", &TrackingConfig::lost_after_frames, "frames", 1, 1000,
      "consecutive failed frames before tracking counts as lost (the robot stops)"},
     {"relocalise_margin", &TrackingConfig::relocalise_margin, "", 1, 100,
@@ -26,7 +26,7 @@ const FieldTable<TrackingConfig> kTracking{
     {"relocalise_confirm_frames", &TrackingConfig::relocalise_confirm_frames, "frames", 1, 100,
      "once lost, the widened search must find the same place (or the keyframe after it) on this many frames in a row; 1: the first find is taken"},
     {"relocalise_gate_sigmas", &TrackingConfig::relocalise_gate_sigmas, "sigmas", 0.5, 100,
-     "once lost, the search reaches this many standard deviations of the filtered position (its uncertainty grows with odometry travel and time since the last match), at least search_window and at most 3x it: a robot stopped where it got lost is not searched for far away"},
+     "local loop detection (searching or lost) reaches this many standard deviations of the filtered position (its uncertainty grows with odometry travel and frames since the last match), at least 2 and at most 3 x search_window keyframes: a robot standing still is not searched for far away"},
     {"stall_probe_keyframes", &TrackingConfig::stall_probe_keyframes, "keyframes", 0.5, 1000,
      "odometry moved this far with no advance of the tracked keyframe: the search_window keyframes ahead are matched once"},
     {"process_noise", &TrackingConfig::process_noise, "keyframes^2 per keyframe", 0.001, 100, "Kalman prediction noise of the odometry travel"},

@@ -4,10 +4,10 @@
 // edge (odometry_travel.hpp) and corrected by matching the
 // live image with K_l and K_{l+1}; the one with more inliers becomes the tracked keyframe. When the
 // inliers fall below a threshold, local loop detection matches a window of keyframes around l (never the
-// whole map); when that keeps failing the tracker is lost (the robot must stop) and keeps searching with
-// a window that widens with the position's uncertainty (relocalise_gate_sigmas standard deviations of
-// the filter, which grows with odometry travel and time since the last match; at least search_window,
-// at most three times it): a robot that stopped where it got lost cannot be 13 keyframes further on.
+// whole map) as wide as the position's uncertainty (relocalise_gate_sigmas standard deviations of the
+// filter, which grows with odometry travel and frames since the last match; at least 2 keyframes, at
+// most 3 x search_window); when that keeps failing the tracker is lost (the robot must stop) and keeps
+// searching: a robot standing behind a person cannot be 13 keyframes further on, nor 8 back.
 // When odometry has moved on by stall_probe_keyframes while the tracked keyframe did not advance
 // (outdoors K_l can keep beating K_l+1 with neither near), the keyframes ahead are matched once, and the best of them is taken if it beats K_l and K_l+1. Once lost,
 // a place found by the widened search is taken only when relocalise_confirm_frames frames in a row find
@@ -24,11 +24,11 @@ namespace ffi::repeat {
 
 struct TrackingConfig {
   int min_inliers = 30;            // fewer verified matches with K_l and K_{l+1}: local loop detection
-  int search_window = 4;           // local loop detection: keyframes on each side of l
+  int search_window = 4;           // local loop detection: at most 3 x this many keyframes on each side of l
   int lost_after_frames = 10;      // consecutive failed frames before the tracker is lost
   double relocalise_margin = 1.5;  // a place found by search: this x the median inliers of the others matched
   int relocalise_confirm_frames = 2;  // lost: the wide search must find the same place on this many frames in a row
-  double relocalise_gate_sigmas = 3.0;  // lost: the search reaches this many standard deviations of the position
+  double relocalise_gate_sigmas = 3.0;  // the search reaches this many standard deviations of the position
   double stall_probe_keyframes = 2.0;  // odometry moved this far (keyframes) with no advance: match ahead once
   double process_noise = 0.3;      // Kalman: keyframes^2 per keyframe of odometry travel
   double measurement_noise = 0.25; // Kalman: keyframes^2 of a match with 100 inliers (scales 100 / inliers)
