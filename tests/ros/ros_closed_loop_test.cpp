@@ -1,11 +1,9 @@
 // Closed loop through ROS 1, with a real rosmaster and the real executables: ffi-sim-ros puts the
 // simulator behind topics (camera Image and CompressedImage, CameraInfo, LaserScan, Odometry; cmd_vel
-// drives its base); its scripted operator drives part of the office route with cmd_vel as a joystick
-// would, while ffi-teach --ros and Debian's own `rosbag record` record it. ffi-map builds the map;
-// ffi-repeat --ros repeats it through the same topics. Everything runs in wall time, as on a robot.
-// The route: the office's second corridor (waypoints 1-2, 7.5 m), not the whole route, to keep CI under
-// 30 minutes: what this adds is the ROS plumbing in a closed loop; the whole route (and its corners) is
-// the simulator closed-loop tests' work.
+// drives its base); its scripted operator drives the whole office route (30.5 m, four corners and a
+// 1.2 m walkway) with cmd_vel as a joystick would, while ffi-teach --ros and Debian's own `rosbag record`
+// record it. ffi-map builds the map; ffi-repeat --ros repeats it through the same topics. Everything
+// runs in wall time, as on a robot: the loop's compute time is what a robot would see.
 
 #include <gtest/gtest.h>
 
@@ -32,7 +30,7 @@ namespace {
 
 std::string backend() { return ffi::test::haveXFeatModel() ? "xfeat" : "orb"; }
 std::string officeWorld() { return std::string(FFI_SOURCE_DIR) + "/samples/worlds/office.yaml"; }
-const std::string kBridgeArgs = " --scenario static --camera-rate 10 --path-part 1 2";
+const std::string kBridgeArgs = " --scenario static --camera-rate 10";
 
 ffi::test::RosMaster& master() {
   static ffi::test::TempDir home;
@@ -63,7 +61,7 @@ std::filesystem::path rosTeach() {
     BackgroundProcess bridge(std::string(FFI_SIM_ROS_EXE) + " --world " + officeWorld() + kBridgeArgs + " --operator --wait-for-subscribers 2 --wait-timeout 30 --report " +
                                  (d / "teach_report.json").string(),
                              d / "bridge.log");
-    const auto bridge_exit = bridge.waitFor(180s);
+    const auto bridge_exit = bridge.waitFor(300s);
     ASSERT_TRUE(bridge_exit) << "the operator did not finish: " << readText(d / "bridge.log");
     ASSERT_EQ(*bridge_exit, 0) << readText(d / "bridge.log");
     std::this_thread::sleep_for(500ms);
@@ -161,8 +159,8 @@ TEST(RosClosedLoop, RepeatThroughRosArrivesWithin30Centimetres) {
   const auto d = rosTeach();
   ffi::test::TempDir dir;
   const auto bridge = startBridge("--report " + (dir / "report.json").string(), dir);
-  const auto repeat = startRepeat(d / "ros.ffimap", 150, dir);
-  const auto exit = repeat->waitFor(240s);
+  const auto repeat = startRepeat(d / "ros.ffimap", 300, dir);
+  const auto exit = repeat->waitFor(360s);
   ASSERT_TRUE(exit) << "ffi-repeat did not end";
   bridge->signal(SIGINT);
   ASSERT_TRUE(bridge->waitFor(20s)) << readText(dir / "bridge.log");
@@ -176,7 +174,7 @@ TEST(RosClosedLoop, RepeatThroughRosArrivesWithin30Centimetres) {
   std::printf("[ info ] end-point distance through ROS: %.3f m (%.1f s, taught in %.1f s)\n", end, summary["duration_s"].get<double>(),
               taught["sim_time_s"].get<double>());
   EXPECT_LT(end, 0.3);
-  EXPECT_GT(report["distance_m"].get<double>(), 7.0);  // it drove the route, not a part of it
+  EXPECT_GT(report["distance_m"].get<double>(), 0.9 * taught["distance_m"].get<double>());  // it drove the route, not a part of it
 }
 
 // The camera topic goes quiet: ffi-repeat commands zero within 0.2 s of the last frame and keeps the
