@@ -83,6 +83,7 @@ ffi_add_gtest(vision_tests
           vision/extractor_errors_test.cpp
           vision/matcher_test.cpp
           vision/vision_config_test.cpp
+          vision/shift_scale_ransac_test.cpp
   LIBS ffi::vision opencv_imgcodecs)
 
 if(FFI_BUILD_BENCHMARKS)
@@ -91,6 +92,10 @@ if(FFI_BUILD_BENCHMARKS)
   target_link_libraries(vision_benchmark PRIVATE ffi::vision benchmark::benchmark ffi_warnings)
   target_include_directories(vision_benchmark PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(vision_benchmark PRIVATE FFI_SHARED_DIR_DEFAULT="${FFI_SHARED_DIR}")
+  add_executable(verifier_comparison benchmarks/verifier_comparison.cpp)
+  target_link_libraries(verifier_comparison PRIVATE ffi::vision CLI11::CLI11 opencv_imgcodecs ffi_warnings)
+  target_include_directories(verifier_comparison PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(verifier_comparison PRIVATE FFI_SHARED_DIR_DEFAULT="${FFI_SHARED_DIR}")
 endif()
 
 ffi_add_gtest(toolkit_tests

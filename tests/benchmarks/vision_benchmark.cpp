@@ -7,6 +7,7 @@
 #include <opencv2/core.hpp>
 
 #include <memory>
+#include <string>
 
 #include "ffi/vision/feature_flow.hpp"
 #include "ffi/vision/feature_matcher.hpp"
@@ -123,24 +124,39 @@ const RealMatches& realMatches() {
   return m;
 }
 
-void RansacFundamental(benchmark::State& state, RansacMethod method) {
-  const auto& m = realMatches();
+// The verifiers measured: the default (fundamental, classic RANSAC), OpenCV's USAC, the shift-scale
+// consensus alone, and the shift-scale pre-filter before USAC.
+VerifierConfig verifier(const std::string& name) {
   VerifierConfig config;
-  config.method = method;
+  if (name == "usac") config.method = RansacMethod::Usac;
+  if (name == "shift_scale_24px") {
+    config.model = GeometricModel::ShiftScale;
+    config.shift_scale_threshold_px = 24;
+  }
+  if (name == "prefilter_24px_usac") {
+    config.shift_scale_prefilter = true;
+    config.shift_scale_threshold_px = 24;
+    config.method = RansacMethod::Usac;
+  }
+  return config;
+}
+
+void RansacFundamental(benchmark::State& state, const std::string& name) {
+  const auto& m = realMatches();
+  const VerifierConfig config = verifier(name);
   for (auto _ : state) benchmark::DoNotOptimize(verifyMatches(m.q.keypoints, m.r.keypoints, m.matches, config));
   state.counters["matches"] = static_cast<double>(m.matches.size());
 }
 
 // The same matches with 60 % of them replaced by random pairs: the inlier ratio of seasonal change.
-void RansacFundamental40PercentInliers(benchmark::State& state, RansacMethod method) {
+void RansacFundamental40PercentInliers(benchmark::State& state, const std::string& name) {
   const auto& m = realMatches();
   std::vector<FeatureMatch> noisy = m.matches;
   cv::RNG rng(7);
   for (std::size_t i = 0; i < noisy.size(); ++i) {
     if (i % 5 >= 2) noisy[i].reference = rng.uniform(0, static_cast<int>(m.r.size()));
   }
-  VerifierConfig config;
-  config.method = method;
+  const VerifierConfig config = verifier(name);
   std::size_t inliers = 0;
   for (auto _ : state) inliers = verifyMatches(m.q.keypoints, m.r.keypoints, noisy, config).size();
   state.counters["matches"] = static_cast<double>(noisy.size());
@@ -170,10 +186,14 @@ BENCHMARK(XFeatExtractWhole)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(OrbExtraction)->Unit(benchmark::kMillisecond);
 BENCHMARK(Matching1000x1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(MatchingOrb1000x1000)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(RansacFundamental, ransac, RansacMethod::Ransac)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(RansacFundamental, usac, RansacMethod::Usac)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, ransac, RansacMethod::Ransac)->Unit(benchmark::kMillisecond);
-BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, usac, RansacMethod::Usac)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(RansacFundamental, ransac, std::string("ransac"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(RansacFundamental, usac, std::string("usac"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(RansacFundamental, shift_scale_24px, std::string("shift_scale_24px"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(RansacFundamental, prefilter_24px_usac, std::string("prefilter_24px_usac"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, ransac, std::string("ransac"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, usac, std::string("usac"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, shift_scale_24px, std::string("shift_scale_24px"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, prefilter_24px_usac, std::string("prefilter_24px_usac"))->Unit(benchmark::kMillisecond);
 BENCHMARK(RansacHomography)->Unit(benchmark::kMillisecond);
 BENCHMARK(FlowStatistics)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

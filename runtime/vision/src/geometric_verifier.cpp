@@ -6,14 +6,11 @@
 
 namespace ffi::vision {
 
-std::vector<int> verifyMatches(const std::vector<cv::Point2f>& query_points, const std::vector<cv::Point2f>& reference_points,
+namespace {
+
+std::vector<int> opencvInliers(const std::vector<cv::Point2f>& query_points, const std::vector<cv::Point2f>& reference_points,
                                const std::vector<FeatureMatch>& matches, const VerifierConfig& config) {
   std::vector<int> inliers;
-  if (config.model == GeometricModel::None) {
-    inliers.resize(matches.size());
-    std::iota(inliers.begin(), inliers.end(), 0);
-    return inliers;
-  }
   const std::size_t needed = config.model == GeometricModel::Fundamental ? 8 : 4;
   if (matches.size() < needed) return inliers;
   std::vector<cv::Point2f> q, r;
@@ -29,8 +26,8 @@ std::vector<int> verifyMatches(const std::vector<cv::Point2f>& query_points, con
   // inliers whatever ran before on this thread.
   cv::theRNG() = cv::RNG(0x5eed5eedULL);
   const auto fit = [&](bool usac) {
-    const int method = config.model == GeometricModel::Fundamental ? (usac ? int(cv::USAC_FAST) : int(cv::FM_RANSAC))
-                                                                   : (usac ? int(cv::USAC_FAST) : int(cv::RANSAC));
+    const int classic = config.model == GeometricModel::Fundamental ? int(cv::FM_RANSAC) : int(cv::RANSAC);
+    const int method = usac ? int(cv::USAC_FAST) : classic;
     try {
       if (config.model == GeometricModel::Fundamental) {
         model = cv::findFundamentalMat(r, q, method, config.ransac_threshold_px, config.confidence, config.max_iterations, mask);
@@ -49,6 +46,37 @@ std::vector<int> verifyMatches(const std::vector<cv::Point2f>& query_points, con
   for (std::size_t i = 0; i < mask.size(); ++i) {
     if (mask[i]) inliers.push_back(static_cast<int>(i));
   }
+  return inliers;
+}
+
+}  // namespace
+
+ShiftScaleConfig shiftScaleConfig(const VerifierConfig& config) {
+  ShiftScaleConfig s;
+  s.threshold_px = config.shift_scale_threshold_px;
+  s.min_scale = config.shift_scale_min_scale;
+  s.confidence = config.confidence;
+  s.max_iterations = config.max_iterations;
+  return s;
+}
+
+std::vector<int> verifyMatches(const std::vector<cv::Point2f>& query_points, const std::vector<cv::Point2f>& reference_points,
+                               const std::vector<FeatureMatch>& matches, const VerifierConfig& config) {
+  if (config.model == GeometricModel::None) {
+    std::vector<int> all(matches.size());
+    std::iota(all.begin(), all.end(), 0);
+    return all;
+  }
+  if (config.model == GeometricModel::ShiftScale) {
+    return fitShiftScaleRansac(query_points, reference_points, matches, shiftScaleConfig(config)).inliers;
+  }
+  if (!config.shift_scale_prefilter) return opencvInliers(query_points, reference_points, matches, config);
+  const ShiftScaleFit consensus = fitShiftScaleRansac(query_points, reference_points, matches, shiftScaleConfig(config));
+  std::vector<FeatureMatch> kept;
+  kept.reserve(consensus.inliers.size());
+  for (const int i : consensus.inliers) kept.push_back(matches[static_cast<std::size_t>(i)]);
+  std::vector<int> inliers = opencvInliers(query_points, reference_points, kept, config);
+  for (int& i : inliers) i = consensus.inliers[static_cast<std::size_t>(i)];  // back to indices into `matches`
   return inliers;
 }
 

@@ -14,7 +14,8 @@ namespace {
 const std::map<std::string, Backend> kBackends{{"auto", Backend::Auto}, {"xfeat", Backend::XFeat}, {"orb", Backend::Orb}};
 const std::map<std::string, FitMode> kFits{{"letterbox", FitMode::Letterbox}, {"stretch", FitMode::Stretch}, {"tiles", FitMode::Tiles}};
 const std::map<std::string, GeometricModel> kModels{
-    {"fundamental", GeometricModel::Fundamental}, {"homography", GeometricModel::Homography}, {"none", GeometricModel::None}};
+    {"fundamental", GeometricModel::Fundamental}, {"homography", GeometricModel::Homography}, {"shift_scale", GeometricModel::ShiftScale},
+    {"none", GeometricModel::None}};
 const std::map<std::string, RansacMethod> kMethods{{"ransac", RansacMethod::Ransac}, {"usac", RansacMethod::Usac}};
 const std::map<std::string, FlowStatistic> kStatistics{
     {"mean", FlowStatistic::Mean}, {"median", FlowStatistic::Median}, {"mode", FlowStatistic::Mode}};
@@ -52,13 +53,21 @@ const FieldTable<MatcherConfig> kMatcher{
     {"max_hamming", &MatcherConfig::max_hamming, "bits", 0, 512, "binary descriptors: largest Hamming distance of a match"},
 };
 const FieldTable<VerifierConfig> kVerifier{
-    {"model", enumMember(&VerifierConfig::model, kModels), "", 0, 0, "RANSAC model; `none` keeps all mutual matches"},
+    {"model", enumMember(&VerifierConfig::model, kModels), "", 0, 0,
+     "RANSAC model: `fundamental` (epipolar), `homography`, `shift_scale` (u_r = s u_q + t, a level ground camera: 2 matches per "
+     "hypothesis, docs/vision.md); `none` keeps all mutual matches"},
     {"method", enumMember(&VerifierConfig::method, kMethods), "", 0, 0,
      "`ransac`: OpenCV's classic RANSAC; `usac`: OpenCV's USAC_FAST, 4.2 ms instead of 43 ms at 40 % inliers but about a third more "
      "inliers on wrong pairs too (docs/vision.md)"},
     {"ransac_threshold_px", &VerifierConfig::ransac_threshold_px, "px", 0.1, 100, "largest epipolar / reprojection distance of an inlier"},
     {"confidence", &VerifierConfig::confidence, "", 0.5, 0.999999, "RANSAC confidence"},
     {"max_iterations", &VerifierConfig::max_iterations, "", 1, 1000000, "RANSAC iteration cap"},
+    {"shift_scale_threshold_px", &VerifierConfig::shift_scale_threshold_px, "px", 0.1, 100,
+     "shift-scale consensus: largest distance of an inlier from the point the model predicts (it also absorbs parallax)"},
+    {"shift_scale_min_scale", &VerifierConfig::shift_scale_min_scale, "", 0.1, 1,
+     "shift-scale consensus: hypotheses scaling by less than this or more than its inverse are not scored"},
+    {"shift_scale_prefilter", &VerifierConfig::shift_scale_prefilter, "", 0, 0,
+     "fundamental / homography: fit only the matches of the shift-scale consensus (fewer outliers, so RANSAC stops early)"},
 };
 const FieldTable<FlowConfig> kFlow{
     {"histogram_bin_px", &FlowConfig::histogram_bin_px, "px", 0.1, 100, "bin width of the displacement histogram (mode)"},

@@ -1,17 +1,23 @@
 #pragma once
 // RANSAC on the matched point pairs: the inliers are what the feature flow is computed from.
+// Models: the fundamental matrix (OpenCV, any static scene and motion), a homography (OpenCV), or the
+// shift-and-scale of a level ground camera (shift_scale_ransac.hpp: 2 matches per hypothesis, a disc
+// instead of an epipolar band, so cheap at low inlier ratios and strict on unrelated images). The
+// shift-scale consensus can also pre-filter the matches of a fundamental / homography fit.
 
 #include <opencv2/core.hpp>
 
 #include <vector>
 
 #include "ffi/vision/feature_matcher.hpp"
+#include "ffi/vision/shift_scale_ransac.hpp"
 
 namespace ffi::vision {
 
 enum class GeometricModel {
   Fundamental,  // epipolar geometry: any static scene, any motion
   Homography,   // plane or pure rotation: stricter, fewer inliers on deep scenes
+  ShiftScale,   // u_r = s u_q + t: a level camera turning and driving on the ground (far scene)
   None,         // keep every mutual match
 };
 
@@ -26,10 +32,18 @@ struct VerifierConfig {
   double ransac_threshold_px = 3.0;  // maximum reprojection / epipolar distance of an inlier (pixels)
   double confidence = 0.999;         // RANSAC confidence
   int max_iterations = 2000;         // RANSAC iterations
+  // Shift-scale consensus (model shift_scale, or the pre-filter): its own inlier distance, since it
+  // tolerates the parallax the epipolar constraint absorbs.
+  double shift_scale_threshold_px = 8.0;  // (px) largest distance of an inlier from its predicted point
+  double shift_scale_min_scale = 0.6;     // hypotheses scaling by less than this or more than its inverse are not scored
+  bool shift_scale_prefilter = false;     // fundamental / homography: fit only the shift-scale consensus
 };
 
-// Returns the indices (into `matches`) of the inliers. Fewer matches than the model needs (8 for a
-// fundamental matrix, 4 for a homography) gives no inliers.
+// The shift-scale part of a verifier config.
+ShiftScaleConfig shiftScaleConfig(const VerifierConfig& config);
+
+// Returns the indices (into `matches`) of the inliers, ascending. Fewer matches than the model needs (8
+// for a fundamental matrix, 4 for a homography, 2 for shift-scale) gives no inliers.
 std::vector<int> verifyMatches(const std::vector<cv::Point2f>& query_points, const std::vector<cv::Point2f>& reference_points,
                                const std::vector<FeatureMatch>& matches, const VerifierConfig& config);
 
