@@ -5,7 +5,8 @@
 //   2. resident memory of the repeat runtime on a map of 2 000 keyframes against the same run on the
 //      route's own map, each measured in a child process (peak RSS, VmHWM).
 //
-//   repeat_benchmark [--work DIR] [--map MAP --world WORLD] [--long-keyframes 2000] [--memory-seconds 30]
+//   repeat_benchmark [--work DIR] [--map MAP --world WORLD [--scenario S]] [--config repeat.yaml]
+//                    [--long-keyframes 2000] [--memory-seconds 30] [--skip-memory]
 //
 // Without --map it teaches the office route (10 Hz) and builds its map in DIR first (XFeat where the
 // model is found, ORB otherwise), which takes about two minutes.
@@ -19,8 +20,10 @@
 #include <iostream>
 #include <map>
 
+#include "ffi/config/yaml_section.hpp"
 #include "ffi/mapformat/map_store.hpp"
 #include "ffi/repeat/map_vision.hpp"
+#include "ffi/repeat/repeat_config.hpp"
 #include "ffi/repeat/repeat_loop.hpp"
 #include "ffi/repeat/route_keyframes.hpp"
 #include "ffi/robot/robot_factory.hpp"
@@ -48,19 +51,32 @@ struct RepeatRun {
   double wall_s = 0.0;
 };
 
-// One closed-loop repeat of `map_file` in `world_file` (static scenario), wired as ffi-repeat wires it
-// (the robot factory; the compute time charged to simulated time unless `frozen_time`).
-RepeatRun repeatInSimulator(const fs::path& map_file, const fs::path& world_file, double max_duration_s, bool frozen_time) {
+struct RunRequest {
+  fs::path map_file, world_file, config_file;  // config_file: a repeat YAML as ffi-repeat --config reads it ("": defaults)
+  std::string scenario = "static";
+  double max_duration_s = 600.0;                // unless the config file sets repeat.max_duration_s
+  bool frozen_time = false;
+};
+
+// One closed-loop repeat, wired as ffi-repeat wires it (the robot factory; the compute time charged to
+// simulated time unless `frozen_time`).
+RepeatRun repeatInSimulator(const RunRequest& request) {
   ffi::repeat::RepeatConfig config;
-  config.max_duration_s = max_duration_s;
+  config.max_duration_s = request.max_duration_s;
+  YAML::Node user_yaml;
+  if (!request.config_file.empty()) {
+    user_yaml = ffi::config::loadYamlFile(request.config_file);
+    config = ffi::repeat::repeatConfigFromYaml(user_yaml, request.config_file.string());
+  }
+  const fs::path& map_file = request.map_file;
   const auto map = ffi::mapformat::MapStore::open(map_file);
-  config.vision = ffi::repeat::visionForMap(config.vision, YAML::Node(), map.info(), map_file.string());
+  config.vision = ffi::repeat::visionForMap(config.vision, user_yaml, map.info(), map_file.string());
   auto extractor = ffi::vision::makeExtractor(config.vision);
   ffi::repeat::RouteKeyframes keyframes(map, "");
   ffi::robot::SimulatorRobot spec;
-  spec.world = world_file;
-  spec.scenario = "static";
-  spec.charge_compute_time = !frozen_time;
+  spec.world = request.world_file;
+  spec.scenario = request.scenario;
+  spec.charge_compute_time = !request.frozen_time;
   if (const auto& g = keyframes.header(0).ground_truth) spec.start = ffi::sim::Pose{g->x, g->y, g->theta};
   auto robot = ffi::robot::openRobot(spec);
   const auto g = *robot->geometry();
@@ -121,13 +137,17 @@ std::map<std::string, double> childMemoryRun(const fs::path& map, const fs::path
 int main(int argc, char** argv) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
   CLI::App app{"repeat_benchmark: per-stage latency, decisions per second and memory of the repeat loop"};
-  fs::path work = fs::temp_directory_path() / "ffi-repeat-benchmark", map_file, world_file, memory_run;
+  fs::path work = fs::temp_directory_path() / "ffi-repeat-benchmark", map_file, world_file, memory_run, config_file;
+  std::string scenario = "static";
   int long_keyframes = 2000;
   double memory_seconds = 30.0;
-  bool frozen_time = false;
+  bool frozen_time = false, skip_memory = false;
   app.add_option("--work", work, "folder for the taught session and the maps")->capture_default_str();
   app.add_option("--map", map_file, "an existing map of --world's route (default: teach and build the office route)");
   app.add_option("--world", world_file, "simulator world of --map");
+  app.add_option("--scenario", scenario, "the world's scenario to repeat in (e.g. winter on michigan_park.yaml)")->capture_default_str();
+  app.add_option("--config", config_file, "repeat configuration YAML, as ffi-repeat --config reads it")->check(CLI::ExistingFile);
+  app.add_flag("--skip-memory", skip_memory, "only the closed-loop run, not the two memory runs");
   app.add_option("--long-keyframes", long_keyframes, "keyframes of the long map for the memory measurement")->capture_default_str();
   app.add_option("--memory-seconds", memory_seconds, "simulated seconds of repeat in each memory run")->capture_default_str();
   app.add_option("--memory-run", memory_run, "(internal) repeat MAP for --memory-seconds and print peak memory");
@@ -136,7 +156,7 @@ int main(int argc, char** argv) {
   try {
     if (!memory_run.empty()) {
       const long before = procStatusKb("VmRSS");
-      const auto run = repeatInSimulator(memory_run, world_file, memory_seconds, frozen_time);
+      const auto run = repeatInSimulator({memory_run, world_file, {}, "static", memory_seconds, frozen_time});
       std::printf("rss_before_kb %ld\nrss_after_kb %ld\npeak_rss_kb %ld\nframes %d\nfinal_keyframe %zu\n", before, procStatusKb("VmRSS"),
                   procStatusKb("VmHWM"), run.outcome.frames, run.outcome.final_keyframe);
       return 0;
@@ -158,9 +178,9 @@ int main(int argc, char** argv) {
       return 2;
     }
 
-    std::cout << "repeating " << map_file.string() << " in closed loop"
+    std::cout << "repeating " << map_file.string() << " in closed loop (scenario " << scenario << ")"
               << (frozen_time ? ", every frame (frozen time)" : ", compute time charged to simulated time") << " ..." << std::endl;
-    const auto run = repeatInSimulator(map_file, world_file, 600.0, frozen_time);
+    const auto run = repeatInSimulator({map_file, world_file, config_file, scenario, 600.0, frozen_time});
     const auto map = ffi::mapformat::MapStore::open(map_file);
     const auto summary = ffi::toolkit::summarizeTelemetry(run.records);
     std::size_t matched = 0;
@@ -181,6 +201,7 @@ int main(int argc, char** argv) {
                 summary.decisions_per_s, 1000.0 / summary.timings.at("total").p95_ms,
                 run.outcome.duration_s > 0 ? run.outcome.frames / run.outcome.duration_s : 0.0, static_cast<double>(run.outcome.frames) / run.wall_s);
 
+    if (skip_memory) return 0;
     const fs::path long_map = work / "long.ffimap";
     std::cout << "\nwriting a map of " << long_keyframes << " keyframes ..." << std::endl;
     writeLongMap(map_file, long_map, long_keyframes);

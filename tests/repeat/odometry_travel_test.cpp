@@ -94,3 +94,78 @@ TEST(LatencyCompensatedGoal, IsTheGoalLessTheTurnMadeSinceTheImage) {
   EXPECT_DOUBLE_EQ(latencyCompensatedGoalDeg(-12.0, 0.0, 0.3), -12.0);  // not turning
   EXPECT_DOUBLE_EQ(latencyCompensatedGoalDeg(-12.0, 0.8, -1.0), -12.0); // a stamp from the future is no latency
 }
+
+namespace {
+
+// A corridor of keyframes 0.2 m apart along +x (0..5, 1 m), a turn on the spot of 90 degrees left in
+// three keyframes (6..8 at x = 1.0: +30, +60, +90 deg), then on along +y (9, 10); 0.5 m/s taught.
+PoseOnlyKeyframes cornerRoute() {
+  std::vector<TaughtPose> poses;
+  std::int64_t t = 1'000'000'000;
+  for (int i = 0; i <= 5; ++i, t += 400'000'000) poses.push_back({1, 0.2 * i, 0.0, 0.0, t});
+  for (int k = 1; k <= 3; ++k, t += 400'000'000) poses.push_back({1, 1.0, 0.0, k * M_PI / 6, t});
+  for (int k = 1; k <= 2; ++k, t += 400'000'000) poses.push_back({1, 1.0, 0.2 * k, M_PI / 2, t});
+  return PoseOnlyKeyframes(poses);
+}
+
+TrackingResult straightAheadAt(std::size_t keyframe) {
+  TrackingResult tracking;
+  tracking.tracked = keyframe;
+  tracking.flows = {0.0, 0.0};  // p(straight) = 1: the flow says nothing about turning
+  return tracking;
+}
+
+}  // namespace
+
+// The taught route's turn ahead and the distance to a corner, by hand on cornerRoute().
+TEST(TaughtRouteAhead, SignedTurnAndDistanceToTheCorner) {
+  const PoseOnlyKeyframes route = cornerRoute();
+  // From keyframe 4 (x = 0.8): 0.2 m to keyframe 5, then the turn on the spot adds no distance, so all of
+  // it is within 0.3 m: +90 deg; keyframe 9 is 0.4 m away, beyond.
+  EXPECT_NEAR(upcomingSignedTurnDeg(route, 4, 0.3), 90.0, 1e-9);
+  // From keyframe 2 (x = 0.4) within 0.3 m only keyframe 3: no turn.
+  EXPECT_NEAR(upcomingSignedTurnDeg(route, 2, 0.3), 0.0, 1e-9);
+  // Within the turn, from keyframe 6 (+30 deg): the rest of it, +60.
+  EXPECT_NEAR(upcomingSignedTurnDeg(route, 6, 0.3), 60.0, 1e-9);
+  EXPECT_NEAR(upcomingSignedTurnDeg(route, 10, 0.3), 0.0, 1e-9);  // the last keyframe
+  // The first keyframe turned by more than 25 deg from keyframe 2 is keyframe 6, 0.6 m of odometry away.
+  ASSERT_TRUE(distanceToCorner(route, 2, 0.8, 25.0));
+  EXPECT_NEAR(*distanceToCorner(route, 2, 0.8, 25.0), 0.6, 1e-9);
+  EXPECT_FALSE(distanceToCorner(route, 2, 0.5, 25.0));  // not within 0.5 m
+  EXPECT_FALSE(distanceToCorner(route, 8, 0.8, 25.0));  // after the corner, straight on
+}
+
+// guide(): the taught turn ahead is added to the goal (turn_feedforward), and with corner_decel the
+// slow-down before a corner is a braking profile, sqrt(slow^2 + 2 a d), not slow_speed all the way.
+TEST(TaughtRouteAhead, FeedForwardAndBrakingProfileInTheGuidance) {
+  const PoseOnlyKeyframes route = cornerRoute();
+  const MotionProbabilityConfig probability;
+  CandidateConfig c;  // slow_speed 0.1; corner_lookahead_m 0.8
+  c.follow_taught_speed = false;  // fast = speed = 0.4 m/s
+  // Defaults: no feed-forward; 0.6 m before the corner, slow_speed.
+  GuidanceResult g = guide(straightAheadAt(2), 640, route, probability, c);
+  EXPECT_DOUBLE_EQ(g.goal_deg, 0.0);
+  EXPECT_DOUBLE_EQ(g.wanted_speed, 0.1);
+  // Braking at 0.3 m/s^2: sqrt(0.01 + 2 * 0.3 * 0.6) = 0.6083, above the fast 0.4: 0.4.
+  c.corner_decel = 0.3;
+  g = guide(straightAheadAt(2), 640, route, probability, c);
+  EXPECT_NEAR(g.wanted_speed, 0.4, 1e-9);
+  // From keyframe 4, 0.2 m before it: sqrt(0.01 + 0.12) = 0.3606.
+  g = guide(straightAheadAt(4), 640, route, probability, c);
+  EXPECT_NEAR(g.wanted_speed, std::sqrt(0.13), 1e-9);
+  // At the route's end (keyframe 9, 0.2 m from the last): the same profile.
+  g = guide(straightAheadAt(9), 640, route, probability, c);
+  EXPECT_NEAR(g.wanted_speed, std::sqrt(0.13), 1e-9);
+  // Feed-forward: from keyframe 4 the whole turn (+90) is within 0.3 m; from 6, the remaining +60.
+  c.turn_feedforward = true;
+  g = guide(straightAheadAt(4), 640, route, probability, c);
+  EXPECT_NEAR(g.feedforward_deg, 90.0, 1e-9);
+  EXPECT_NEAR(g.goal_deg, 90.0, 1e-9);
+  g = guide(straightAheadAt(6), 640, route, probability, c);
+  EXPECT_NEAR(g.goal_deg, 60.0, 1e-9);
+  // The flow's own goal is added and the sum clamped to 90 deg: a flow of +60 px (left, goal about +43)
+  // on top of +90 is 90.
+  TrackingResult left = straightAheadAt(4);
+  left.flows = {60.0, 60.0};
+  EXPECT_DOUBLE_EQ(guide(left, 640, route, probability, c).goal_deg, 90.0);
+}

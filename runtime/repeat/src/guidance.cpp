@@ -20,6 +20,34 @@ double upcomingTurnDeg(const KeyframeSource& route, std::size_t from, double loo
   return largest;
 }
 
+std::optional<double> distanceToCorner(const KeyframeSource& route, std::size_t from, double up_to_m, double turn_deg) {
+  if (from >= route.size()) return std::nullopt;
+  const TaughtPose start = route.taughtPose(from);
+  double travelled = 0.0;
+  for (std::size_t i = from; i + 1 < route.size(); ++i) {
+    const TaughtPose a = route.taughtPose(i), b = route.taughtPose(i + 1);
+    if (b.segment_id != start.segment_id) break;
+    travelled += std::hypot(b.x - a.x, b.y - a.y);
+    if (travelled > up_to_m) break;
+    if (std::abs(msg::wrapAngle(b.theta - start.theta)) * 180.0 / M_PI > turn_deg) return travelled;
+  }
+  return std::nullopt;
+}
+
+double upcomingSignedTurnDeg(const KeyframeSource& route, std::size_t from, double lookahead_m) {
+  if (from >= route.size()) return 0.0;
+  const TaughtPose start = route.taughtPose(from);
+  double travelled = 0.0, turn = 0.0;
+  for (std::size_t i = from; i + 1 < route.size(); ++i) {
+    const TaughtPose a = route.taughtPose(i), b = route.taughtPose(i + 1);
+    if (b.segment_id != start.segment_id) break;
+    travelled += std::hypot(b.x - a.x, b.y - a.y);
+    if (travelled > lookahead_m) break;
+    turn = msg::wrapAngle(b.theta - start.theta) * 180.0 / M_PI;
+  }
+  return turn;
+}
+
 double distanceToRouteEnd(const KeyframeSource& route, std::size_t from, double up_to_m) {
   double travelled = 0.0;
   for (std::size_t i = from; i + 1 < route.size() && travelled < up_to_m; ++i) {
@@ -60,6 +88,10 @@ GuidanceResult guide(const TrackingResult& tracking, int image_width_px, const K
   GuidanceResult g;
   g.decision = motionProbability(tracking.flows, image_width_px, probability);
   g.goal_deg = goalDirectionDeg(g.decision, probability);
+  if (c.turn_feedforward) {
+    g.feedforward_deg = upcomingSignedTurnDeg(route, tracking.tracked, c.turn_feedforward_lookahead_m);
+    g.goal_deg = std::clamp(g.goal_deg + g.feedforward_deg, -90.0, 90.0);
+  }
   const double straight = g.decision.valid ? g.decision.probability[0] : 0.0;
   double fast = c.speed;
   if (c.follow_taught_speed) {
@@ -68,10 +100,19 @@ GuidanceResult guide(const TrackingResult& tracking, int image_width_px, const K
   }
   g.wanted_speed = c.slow_speed + (fast - c.slow_speed) * straight;
   g.upcoming_turn_deg = upcomingTurnDeg(route, tracking.tracked, c.corner_lookahead_m);
+  const double to_end = distanceToRouteEnd(route, tracking.tracked, c.corner_lookahead_m);
+  if (c.corner_decel > 0.0) {
+    const auto braking = [&](double d) { return std::sqrt(c.slow_speed * c.slow_speed + 2.0 * c.corner_decel * d); };
+    if (const auto d = distanceToCorner(route, tracking.tracked, c.corner_lookahead_m, c.corner_turn_deg)) {
+      g.wanted_speed = std::min(g.wanted_speed, braking(*d));
+    }
+    if (to_end < c.corner_lookahead_m) g.wanted_speed = std::min(g.wanted_speed, braking(to_end));
+    return g;
+  }
   if (g.upcoming_turn_deg > c.corner_turn_deg) g.wanted_speed = c.slow_speed;
   // The end of the route is approached like a corner: at slow_speed within corner_lookahead_m of it, so
   // that the stop at the last keyframe does not overshoot (the taught speed may be high).
-  if (distanceToRouteEnd(route, tracking.tracked, c.corner_lookahead_m) < c.corner_lookahead_m) g.wanted_speed = c.slow_speed;
+  if (to_end < c.corner_lookahead_m) g.wanted_speed = c.slow_speed;
   return g;
 }
 

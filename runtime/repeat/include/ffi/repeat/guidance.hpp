@@ -7,6 +7,13 @@
 // [slow_speed, max_speed] (follow_taught_speed; `speed` where the map has no usable capture times or
 // following is off); and slow_speed where the taught odometry shows a corner, or the route's end, within
 // corner_lookahead_m (slow down before a corner, not in it; stop at the end without overshooting).
+// With corner_decel > 0 (not in the paper) the slow-down is a braking profile instead: at taught
+// distance d from the corner (the first keyframe turned by more than corner_turn_deg from the tracked
+// one) or from the route's end, at most sqrt(slow_speed^2 + 2 corner_decel d).
+// With turn_feedforward (not in the paper) the goal direction also gets the taught route's own turn
+// ahead of the tracked keyframe, upcomingSignedTurnDeg(turn_feedforward_lookahead_m), the sum clamped
+// to +-90 degrees: the flow steers towards the next keyframe, the feed-forward towards where the teach
+// was heading a little further on.
 
 #include <optional>
 
@@ -22,6 +29,7 @@ struct GuidanceResult {
   double goal_deg = 0.0;           // left positive
   double wanted_speed = 0.0;       // m/s
   double upcoming_turn_deg = 0.0;  // largest taught heading change within the look-ahead
+  double feedforward_deg = 0.0;    // taught turn added to the goal (turn_feedforward), left positive
   std::optional<double> taught_speed;  // m/s at the tracked keyframe
 };
 
@@ -47,5 +55,14 @@ double latencyCompensatedGoalDeg(double goal_deg, double turn_rate, double laten
 // The largest heading change of the taught route within `lookahead_m` after keyframe `from` (degrees);
 // stops at a segment boundary (another odometry frame).
 double upcomingTurnDeg(const KeyframeSource& route, std::size_t from, double lookahead_m);
+
+// The taught odometry distance from keyframe `from` to the first keyframe after it whose heading differs
+// from its own by more than `turn_deg`, if there is one within `up_to_m` (same segment).
+std::optional<double> distanceToCorner(const KeyframeSource& route, std::size_t from, double up_to_m, double turn_deg);
+
+// The taught heading of the last keyframe within `lookahead_m` (odometry distance) after keyframe
+// `from`, less that of `from` (degrees, left positive, wrapped to (-180, 180]); keyframes of a turn on
+// the spot add no distance, so all of them count. Stops at a segment boundary; 0 at the route's end.
+double upcomingSignedTurnDeg(const KeyframeSource& route, std::size_t from, double lookahead_m);
 
 }  // namespace ffi::repeat
