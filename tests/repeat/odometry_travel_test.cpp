@@ -142,7 +142,9 @@ TEST(TaughtRouteAhead, FeedForwardAndBrakingProfileInTheGuidance) {
   const MotionProbabilityConfig probability;
   CandidateConfig c;  // slow_speed 0.1; corner_lookahead_m 0.8
   c.follow_taught_speed = false;  // fast = speed = 0.4 m/s
-  // Defaults: no feed-forward; 0.6 m before the corner, slow_speed.
+  // The paper's guidance: no feed-forward; 0.6 m before the corner, slow_speed.
+  c.turn_feedforward = false;
+  c.corner_decel = 0.0;
   GuidanceResult g = guide(straightAheadAt(2), 640, route, probability, c);
   EXPECT_DOUBLE_EQ(g.goal_deg, 0.0);
   EXPECT_DOUBLE_EQ(g.wanted_speed, 0.1);
