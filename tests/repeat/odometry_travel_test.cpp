@@ -133,6 +133,12 @@ TEST(TaughtRouteAhead, SignedTurnAndDistanceToTheCorner) {
   EXPECT_NEAR(*distanceToCorner(route, 2, 0.8, 25.0), 0.6, 1e-9);
   EXPECT_FALSE(distanceToCorner(route, 2, 0.5, 25.0));  // not within 0.5 m
   EXPECT_FALSE(distanceToCorner(route, 8, 0.8, 25.0));  // after the corner, straight on
+  // A U-turn on the spot in four steps of 45.025 deg: +180.1, its own way, not wrapped to -179.9.
+  std::vector<TaughtPose> u{{1, 0.0, 0.0, 0.0}};
+  for (int k = 1; k <= 4; ++k) u.push_back({1, 0.0, 0.0, k * 45.025 * M_PI / 180.0});
+  EXPECT_NEAR(upcomingSignedTurnDeg(PoseOnlyKeyframes(u), 0, 0.3), 180.1, 1e-9);
+  for (auto& p : u) p.theta = -p.theta;
+  EXPECT_NEAR(upcomingSignedTurnDeg(PoseOnlyKeyframes(u), 0, 0.3), -180.1, 1e-9);
 }
 
 // guide(): the taught turn ahead is added to the goal (turn_feedforward), and with corner_decel the
@@ -165,9 +171,31 @@ TEST(TaughtRouteAhead, FeedForwardAndBrakingProfileInTheGuidance) {
   EXPECT_NEAR(g.goal_deg, 90.0, 1e-9);
   g = guide(straightAheadAt(6), 640, route, probability, c);
   EXPECT_NEAR(g.goal_deg, 60.0, 1e-9);
-  // The flow's own goal is added and the sum clamped to 90 deg: a flow of +60 px (left, goal about +43)
-  // on top of +90 is 90.
+  // The flow's own goal is added: a flow of -60 px (right: about -44.5 deg) on top of +90 is about +45.5.
+  TrackingResult right = straightAheadAt(4);
+  right.flows = {-60.0, -60.0};
+  const double flow_goal = goalDirectionDeg(motionProbability(right.flows, 640, probability), probability);
+  EXPECT_LT(flow_goal, -44.0);
+  EXPECT_NEAR(guide(right, 640, route, probability, c).goal_deg, 90.0 + flow_goal, 1e-9);
+  // The sum is clamped to 90 deg: a flow of +60 px (left) on top of +90 is 90.
   TrackingResult left = straightAheadAt(4);
   left.flows = {60.0, 60.0};
   EXPECT_DOUBLE_EQ(guide(left, 640, route, probability, c).goal_deg, 90.0);
+}
+
+// The braking profile looks ahead as far as braking from the fast speed takes: at 1.0 m/s and
+// 0.3 m/s^2, (1 - 0.01) / 0.6 = 1.65 m, so a corner 1.2 m ahead already caps the speed at
+// sqrt(0.01 + 0.6 * 1.2) = 0.854 m/s (the 0.8 m look-ahead alone would not see it).
+TEST(TaughtRouteAhead, TheBrakingProfileStartsFarEnoughAheadForTheFastSpeed) {
+  std::vector<TaughtPose> poses;
+  for (int i = 0; i <= 12; ++i) poses.push_back({1, 0.1 * i, 0.0, 0.0});
+  poses.push_back({1, 1.2, 0.0, M_PI / 2});  // keyframe 13: a turn on the spot 1.2 m from keyframe 0
+  for (int k = 1; k <= 20; ++k) poses.push_back({1, 1.2, 0.1 * k, M_PI / 2});
+  const PoseOnlyKeyframes route(poses);
+  CandidateConfig c;
+  c.follow_taught_speed = false;
+  c.speed = 1.0;
+  c.corner_decel = 0.3;
+  const GuidanceResult g = guide(straightAheadAt(0), 640, route, MotionProbabilityConfig{}, c);
+  EXPECT_NEAR(g.wanted_speed, std::sqrt(0.01 + 0.6 * 1.2), 1e-9);
 }

@@ -51,7 +51,7 @@ std::string readText(const std::filesystem::path& file) {
 // The teach through ROS, made once per build folder: teach.ffisession (ffi-teach --ros), teach.bag
 // (rosbag record), teach_report.json (the bridge's ground truth), ros.ffimap (built from the session).
 std::filesystem::path rosTeach() {
-  return ffi::test::sharedFixture("office-ros-teach-" + backend(), [](const std::filesystem::path& d) {
+  return ffi::test::sharedFixture("office-ros-whole-route-teach-" + backend(), [](const std::filesystem::path& d) {
     master();
     BackgroundProcess teach(std::string(FFI_TEACH_EXE) + " --ros -o " + (d / "teach.ffisession").string(), d / "teach.log");
     BackgroundProcess bag("rosbag record -O " + (d / "teach.bag").string() +

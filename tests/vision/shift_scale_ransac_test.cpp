@@ -5,6 +5,9 @@
 
 #include <opencv2/core.hpp>
 
+#include <algorithm>
+#include <limits>
+
 #include "ffi/vision/geometric_verifier.hpp"
 #include "ffi/vision/shift_scale_ransac.hpp"
 #include "ffi/vision/vision_config.hpp"
@@ -99,6 +102,58 @@ TEST(ShiftScaleRansac, AsTheVerifiersModelAndPreFilter) {
   v.model = GeometricModel::ShiftScale;
   const Pairs one = makePairs(1, 5, 1.0, {0, 0});
   EXPECT_TRUE(verifyMatches(one.q, one.r, one.matches, v).empty());
+}
+
+// The pre-filter decides what a homography is fitted to: 60 % of the matches follow a 10-degree
+// rotation about the image centre (a homography, not a shift and scale), 40 % a shift and scale. A
+// homography alone takes the larger, rotated set; after the pre-filter, only the shift-scale set.
+TEST(ShiftScaleRansac, ThePreFilterKeepsOnlyTheShiftScaleConsensusForTheHomography) {
+  Pairs p = makePairs(300, 2, 1.05, {-20.0, 3.0});
+  std::vector<int> rotated;
+  const double c = std::cos(10.0 * CV_PI / 180.0), s = std::sin(10.0 * CV_PI / 180.0);
+  for (int i = 0; i < 300; ++i) {
+    if (i % 5 < 2) continue;
+    const cv::Point2f d = p.q[static_cast<std::size_t>(i)] - cv::Point2f(320, 240);
+    p.r[static_cast<std::size_t>(i)] = cv::Point2f(static_cast<float>(320 + c * d.x - s * d.y), static_cast<float>(240 + s * d.x + c * d.y));
+    rotated.push_back(i);
+  }
+  // How many of `wanted` the inliers hold, and how many others (where the two motions meet, near the
+  // one point they map alike, a few matches fit both).
+  const auto split = [](const std::vector<int>& inliers, const std::vector<int>& wanted) {
+    std::pair<int, int> in_other{0, 0};
+    for (const int i : inliers) ++(std::binary_search(wanted.begin(), wanted.end(), i) ? in_other.first : in_other.second);
+    return in_other;
+  };
+  VerifierConfig v;
+  v.model = GeometricModel::Homography;
+  const auto alone = split(verifyMatches(p.q, p.r, p.matches, v), rotated);
+  EXPECT_EQ(alone.first, 180);
+  EXPECT_LE(alone.second, 5);
+  v.shift_scale_prefilter = true;
+  const auto filtered = split(verifyMatches(p.q, p.r, p.matches, v), p.truth);
+  EXPECT_EQ(filtered.first, 120);
+  EXPECT_LE(filtered.second, 5);
+}
+
+// Non-finite coordinates are outliers, never part of a model, and do not spoil the scoring of the rest.
+TEST(ShiftScaleRansac, NonFinitePointsAreOutliers) {
+  Pairs p = makePairs(200, 3, 0.97, {8.0, -1.0});
+  const float nan = std::numeric_limits<float>::quiet_NaN();
+  std::vector<int> truth;
+  for (const int i : p.truth) {
+    if (i % 10 == 0) {
+      p.q[static_cast<std::size_t>(i)].x = nan;
+    } else {
+      truth.push_back(i);
+    }
+  }
+  p.r[1].y = std::numeric_limits<float>::infinity();  // index 1 follows the model: now it does not
+  truth.erase(std::find(truth.begin(), truth.end(), 1));
+  const ShiftScaleFit fit = fitShiftScaleRansac(p.q, p.r, p.matches, ShiftScaleConfig{});
+  ASSERT_TRUE(fit.found);
+  EXPECT_NEAR(fit.model.scale, 0.97, 1e-5);
+  EXPECT_EQ(fit.inliers, truth);
+  EXPECT_FALSE(fitShiftScaleLeastSquares(p.q, p.r, p.matches, {0, 3}).found);  // 0 has a NaN point
 }
 
 TEST(ShiftScaleRansac, ItsKeysLoadFromYamlAndBadValuesAreRefused) {

@@ -43,7 +43,9 @@ double upcomingSignedTurnDeg(const KeyframeSource& route, std::size_t from, doub
     if (b.segment_id != start.segment_id) break;
     travelled += std::hypot(b.x - a.x, b.y - a.y);
     if (travelled > lookahead_m) break;
-    turn = msg::wrapAngle(b.theta - start.theta) * 180.0 / M_PI;
+    // Step by step, so that a U-turn on the spot (180 degrees or a little more within the look-ahead)
+    // stays a turn its own way instead of wrapping to the other side.
+    turn += msg::wrapAngle(b.theta - a.theta) * 180.0 / M_PI;
   }
   return turn;
 }
@@ -100,15 +102,18 @@ GuidanceResult guide(const TrackingResult& tracking, int image_width_px, const K
   }
   g.wanted_speed = c.slow_speed + (fast - c.slow_speed) * straight;
   g.upcoming_turn_deg = upcomingTurnDeg(route, tracking.tracked, c.corner_lookahead_m);
-  const double to_end = distanceToRouteEnd(route, tracking.tracked, c.corner_lookahead_m);
   if (c.corner_decel > 0.0) {
+    // Look at least as far as braking from the fast speed takes, so that the profile starts above it.
+    const double lookahead = std::max(c.corner_lookahead_m, (fast * fast - c.slow_speed * c.slow_speed) / (2.0 * c.corner_decel));
     const auto braking = [&](double d) { return std::sqrt(c.slow_speed * c.slow_speed + 2.0 * c.corner_decel * d); };
-    if (const auto d = distanceToCorner(route, tracking.tracked, c.corner_lookahead_m, c.corner_turn_deg)) {
+    if (const auto d = distanceToCorner(route, tracking.tracked, lookahead, c.corner_turn_deg)) {
       g.wanted_speed = std::min(g.wanted_speed, braking(*d));
     }
-    if (to_end < c.corner_lookahead_m) g.wanted_speed = std::min(g.wanted_speed, braking(to_end));
+    const double to_end = distanceToRouteEnd(route, tracking.tracked, lookahead);
+    if (to_end < lookahead) g.wanted_speed = std::min(g.wanted_speed, braking(to_end));
     return g;
   }
+  const double to_end = distanceToRouteEnd(route, tracking.tracked, c.corner_lookahead_m);
   if (g.upcoming_turn_deg > c.corner_turn_deg) g.wanted_speed = c.slow_speed;
   // The end of the route is approached like a corner: at slow_speed within corner_lookahead_m of it, so
   // that the stop at the last keyframe does not overshoot (the taught speed may be high).

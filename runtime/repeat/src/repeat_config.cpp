@@ -78,8 +78,8 @@ const FieldTable<CandidateConfig> kCandidates{
     {"corner_lookahead_m", &CandidateConfig::corner_lookahead_m, "m", 0, 20, "look this far ahead on the taught route (odometry)..."},
     {"corner_turn_deg", &CandidateConfig::corner_turn_deg, "deg", 0, 180, "...and drive at slow_speed where it turns by more than this"},
     {"corner_decel", &CandidateConfig::corner_decel, "m/s^2", 0, 10,
-     "> 0 (default 0.3): a braking profile before a corner or the route's end, at most sqrt(slow_speed^2 + 2 corner_decel d) at taught "
-     "distance d from the corner's first turning keyframe (or the last keyframe); 0: slow_speed over the whole look-ahead (the "
+     "> 0: a braking profile before a corner or the route's end, at most sqrt(slow_speed^2 + 2 corner_decel d) at taught "
+     "distance d from the corner's first turning keyframe (or the last keyframe); 0 (default): slow_speed over the whole look-ahead (the "
      "paper's rule; without turn_feedforward the braking profile overshot an office corner)"},
     {"max_goal_deviation_deg", &CandidateConfig::max_goal_deviation_deg, "deg", 1, 180,
      "a free candidate whose end point lies further than this from the goal direction is not taken; with none left the robot stops "
@@ -87,9 +87,9 @@ const FieldTable<CandidateConfig> kCandidates{
     {"compensate_latency", &CandidateConfig::compensate_latency, "", 0, 0,
      "true (default): the goal direction is taken less the turn the robot makes between the image's capture and the command (last turn rate x (robot clock - the image's capture stamp)), which damps the heading oscillation at low decision rates; false: the goal as measured (the paper)"},
     {"turn_feedforward", &CandidateConfig::turn_feedforward, "", 0, 0,
-     "true (default): the goal direction plus the taught route's turn from the tracked keyframe to the last keyframe within "
+     "true: the goal direction plus the taught route's turn from the tracked keyframe to the last keyframe within "
      "turn_feedforward_lookahead_m (map odometry), so a corner taught as a turn on the spot is turned at once instead of one "
-     "keyframe's flow at a time (clamped to +-90 deg); false: the flow alone (the paper)"},
+     "keyframe's flow at a time (clamped to +-90 deg; use with corner_decel 0.3; docs/telemetry.md); false (default): the flow alone (the paper)"},
     {"turn_feedforward_lookahead_m", &CandidateConfig::turn_feedforward_lookahead_m, "m", 0, 5,
      "taught distance ahead whose turn the feed-forward adds (keyframes of a turn on the spot count 0 m)"},
     {"turn_in_place", &CandidateConfig::turn_in_place, "", 0, 0,

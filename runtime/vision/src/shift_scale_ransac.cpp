@@ -31,8 +31,12 @@ Score scoreOf(const std::vector<PointPair>& pairs, const ShiftScaleModel& model,
   for (std::size_t i = 0; i < pairs.size(); ++i) {
     const cv::Point2d d = pairs[i].r - (model.scale * pairs[i].q + model.shift);
     const double d2 = d.dot(d);
-    if (d2 <= t2) s.inliers.push_back(static_cast<int>(i));
-    s.cost += std::min(d2, t2);
+    if (d2 <= t2) {
+      s.inliers.push_back(static_cast<int>(i));
+      s.cost += d2;
+    } else {
+      s.cost += t2;  // NaN (a non-finite point) counts as an outlier too
+    }
   }
   return s;
 }
@@ -53,7 +57,7 @@ ShiftScaleFit leastSquares(const std::vector<PointPair>& pairs, const std::vecto
     qr += dq.dot(dr);
     qq += dq.dot(dq);
   }
-  if (qq <= 1e-9) return fit;
+  if (!(qq > 1e-9) || !std::isfinite(qr) || !std::isfinite(mr.x + mr.y + mq.x + mq.y)) return fit;
   fit.found = true;
   fit.model.scale = qr / qq;
   fit.model.shift = mr - fit.model.scale * mq;
@@ -104,7 +108,7 @@ ShiftScaleFit fitShiftScaleRansac(const std::vector<cv::Point2f>& query_points, 
     if (p_good >= 1.0) {
       needed = draw + 1;
     } else if (p_good > 0.0) {
-      const double k = std::log(1.0 - config.confidence) / std::log(1.0 - p_good);
+      const double k = std::log1p(-config.confidence) / std::log1p(-p_good);
       needed = static_cast<int>(std::min<double>(config.max_iterations, std::ceil(k)));
     }
   }

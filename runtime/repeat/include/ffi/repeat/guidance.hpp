@@ -9,7 +9,8 @@
 // corner_lookahead_m (slow down before a corner, not in it; stop at the end without overshooting).
 // With corner_decel > 0 (not in the paper) the slow-down is a braking profile instead: at taught
 // distance d from the corner (the first keyframe turned by more than corner_turn_deg from the tracked
-// one) or from the route's end, at most sqrt(slow_speed^2 + 2 corner_decel d).
+// one) or from the route's end, at most sqrt(slow_speed^2 + 2 corner_decel d), looking ahead at least
+// as far as braking from the fast speed takes, (fast^2 - slow^2) / (2 corner_decel).
 // With turn_feedforward (not in the paper) the goal direction also gets the taught route's own turn
 // ahead of the tracked keyframe, upcomingSignedTurnDeg(turn_feedforward_lookahead_m), the sum clamped
 // to +-90 degrees: the flow steers towards the next keyframe, the feed-forward towards where the teach
@@ -60,9 +61,11 @@ double upcomingTurnDeg(const KeyframeSource& route, std::size_t from, double loo
 // from its own by more than `turn_deg`, if there is one within `up_to_m` (same segment).
 std::optional<double> distanceToCorner(const KeyframeSource& route, std::size_t from, double up_to_m, double turn_deg);
 
-// The taught heading of the last keyframe within `lookahead_m` (odometry distance) after keyframe
-// `from`, less that of `from` (degrees, left positive, wrapped to (-180, 180]); keyframes of a turn on
-// the spot add no distance, so all of them count. Stops at a segment boundary; 0 at the route's end.
+// The taught route's turn from keyframe `from` to the last keyframe within `lookahead_m` (odometry
+// distance) after it: the sum of the wrapped heading steps between consecutive keyframes (degrees,
+// left positive; a U-turn on the spot is about +-180 its own way, not wrapped to the other side).
+// Keyframes of a turn on the spot add no distance, so all of them count. Stops at a segment boundary;
+// 0 at the route's end.
 double upcomingSignedTurnDeg(const KeyframeSource& route, std::size_t from, double lookahead_m);
 
 }  // namespace ffi::repeat

@@ -43,7 +43,7 @@ struct CandidateConfig {
   // > 0: instead of slow_speed over the whole look-ahead, a braking profile towards the corner (or the
   // route's end) at distance d: sqrt(slow_speed^2 + 2 corner_decel d) (guidance.hpp). Without the
   // feed-forward it made the office robot overshoot a corner into the walkway's desks and stall.
-  double corner_decel = 0.3;       // m/s^2
+  double corner_decel = 0.0;       // m/s^2 (0.3 with turn_feedforward)
   // A free candidate ending more than this far from the goal direction is not taken: a detour that
   // turns the camera away from the route loses the keyframes, so the robot waits for the way to clear.
   double max_goal_deviation_deg = 25.0;
@@ -53,9 +53,10 @@ struct CandidateConfig {
   bool compensate_latency = true;  // the goal less the turn made since the image was captured (guidance.hpp)
   // The goal plus the taught route's own turn within turn_feedforward_lookahead_m after the tracked
   // keyframe (guidance.hpp): a corner taught as a turn on the spot is turned at once, not one
-  // keyframe's flow at a time. On by default with corner_decel (2026-12-17: the office repeat went from
-  // 1.64-1.81 to 1.21 times the teach's duration; docs/telemetry.md).
-  bool turn_feedforward = true;
+  // keyframe's flow at a time. Opt-in with corner_decel = 0.3 (2026-12-17: the office repeat went from
+  // 1.76 to 1.21 times the teach's duration locally, but in CI the campus leg with the person then
+  // drove 3.16 m past the end with the tracker 13 keyframes behind; docs/telemetry.md).
+  bool turn_feedforward = false;
   double turn_feedforward_lookahead_m = 0.3;
   double turn_in_place_min_goal_deg = 5.0;
   double turn_in_place_rate = 0.4;  // rad/s
