@@ -141,6 +141,7 @@ ffi_add_gtest(repeat_tests
           repeat/odometry_travel_test.cpp
           repeat/tracking_lag_test.cpp
           repeat/turn_in_place_test.cpp
+          repeat/stuck_recovery_test.cpp
   LIBS ffi::repeat ffi::vision)
 
 if(FFI_BUILD_BENCHMARKS)

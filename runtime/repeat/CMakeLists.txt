@@ -5,6 +5,7 @@ ffi_library(repeat SOURCES
   src/motion_probability.cpp
   src/obstacle_grid.cpp
   src/trajectory_candidates.cpp
+  src/stuck_recovery.cpp
   src/turn_in_place.cpp
   src/odometry_travel.cpp
   src/route_keyframes.cpp

@@ -91,8 +91,9 @@ struct FakeBase final : ffi::drivers::Base {
     ++stops;
     last = {};
   }
-  std::optional<ffi::msg::Odometry> odometry() override { return std::nullopt; }
+  std::optional<ffi::msg::Odometry> odometry() override { return odom; }
   std::string describe() const override { return "fake base"; }
+  std::optional<ffi::msg::Odometry> odom;  // none: a base without odometry
 };
 
 struct FakeClock final : ffi::drivers::Clock {
@@ -640,6 +641,63 @@ TEST(RepeatLoopStep, AWallAheadBlocks) {
     EXPECT_TRUE(r.stop_reason == StopReason::Blocked || (r.decision == Decision::Drive && r.command.v == 0.0)) << r.stop_detail;
   }
   for (const auto& command : rig.base.commands) EXPECT_EQ(command.v, 0.0);
+}
+
+// The office walkway's stall: the robot stands in front of a wall with nothing free ahead and cannot
+// turn (the goal straight ahead). With odometry it backs off after recovery.stuck_after_s, straight and
+// slowly, then drives on no faster than the slowest set; without odometry (progress cannot be measured)
+// it only waits.
+TEST(RepeatLoopStep, StuckInFrontOfAWallItBacksOffAfterStuckAfterSeconds) {
+  LoopRig rig;
+  rig.base.odom = ffi::msg::Odometry{};
+  rig.make();
+  CycleRecord r;
+  int k = 0;
+  const auto stepAt = [&](double x) {
+    rig.base.odom->x = x;
+    rig.lidar.scans.push_back(wallAhead(0.42));
+    r = rig.stepOn(rig.route.images[0], k++ * 100 * kMs);
+  };
+  for (; k < 30;) {
+    stepAt(0.0);
+    ASSERT_FALSE(r.backing_off) << r.t;
+    ASSERT_GE(r.command.v, 0.0);
+  }
+  double omega_before = 0.0;
+  while (!r.backing_off && k < 31 + 10) {
+    omega_before = r.command.omega;  // turning on the spot towards a goal a few degrees to one side, or stopped
+    stepAt(0.0);
+  }
+  ASSERT_TRUE(r.backing_off);
+  EXPECT_NEAR(r.t, rig.config.recovery.stuck_after_s, 0.15);
+  EXPECT_EQ(r.decision, Decision::Drive) << r.stop_detail;
+  EXPECT_LT(r.command.v, 0.0);
+  EXPECT_LE(std::abs(r.command.omega), std::max(0.0, std::abs(omega_before) - 0.9 * rig.config.candidates.max_turn_accel * rig.config.candidates.control_period_s));  // braking the turn
+  EXPECT_GE(r.command.v, -rig.config.recovery.backoff_speed);
+  ASSERT_FALSE(rig.log.empty());
+  EXPECT_NE(rig.log.back().find("backing off"), std::string::npos) << rig.log.back();
+  stepAt(-0.15);
+  EXPECT_TRUE(r.backing_off);
+  // Backed off 0.3 m, and the wall moved back with it: forward again, at most at the slowest set.
+  rig.base.odom->x = -0.3;
+  rig.lidar.scans.push_back(openScan());
+  r = rig.stepOn(rig.route.images[0], k++ * 100 * kMs);
+  EXPECT_FALSE(r.backing_off);
+  EXPECT_NE(rig.log.back().find("back-off ended"), std::string::npos) << rig.log.back();
+  rig.lidar.scans.push_back(openScan());
+  r = rig.stepOn(rig.route.images[0], k++ * 100 * kMs);
+  EXPECT_EQ(r.decision, Decision::Drive) << r.stop_detail;
+  EXPECT_GT(r.command.v, 0.0);
+  EXPECT_LE(r.wanted_speed, rig.config.candidates.slow_speed + 1e-12);
+
+  LoopRig blind;  // no odometry
+  blind.make();
+  for (int i = 0; i < 60; ++i) {
+    blind.lidar.scans.push_back(wallAhead(0.42));
+    const auto b = blind.stepOn(blind.route.images[0], i * 100 * kMs);
+    EXPECT_FALSE(b.backing_off);
+    EXPECT_GE(b.command.v, 0.0);
+  }
 }
 
 TEST(RepeatLoopStep, ADamagedKeyframeIsAFaultThatStopsTheBase) {

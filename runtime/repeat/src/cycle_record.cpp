@@ -110,6 +110,7 @@ json toJson(const CycleRecord& r) {
                     {"usable_candidates", r.usable_candidates},
                     {"candidates", r.candidates}};
   j["detour"] = {{"active", r.detouring}, {"lateral_m", r.detour_lateral_m}};
+  j["backing_off"] = r.backing_off;
   j["decision"] = toString(r.decision);
   j["stop_reason"] = toString(r.stop_reason);
   j["stop_detail"] = r.stop_detail;
@@ -164,6 +165,7 @@ CycleRecord cycleRecordFromJson(const json& j) {
   const Reader d(in.at("detour"));
   r.detouring = d.get<bool>("active");
   r.detour_lateral_m = d.get<double>("lateral_m");
+  r.backing_off = in.optional<bool>("backing_off").value_or(false);  // added within version 2: older files have none
   r.decision = enumFrom(in.get<std::string>("decision"), kDecisions, "decision");
   r.stop_reason = enumFrom(in.get<std::string>("stop_reason"), kAllStopReasons, "stop_reason");
   r.stop_detail = in.get<std::string>("stop_detail");

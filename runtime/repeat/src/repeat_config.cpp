@@ -125,6 +125,21 @@ const FieldTable<DetourConfig> kDetour{
      "stopped too close to go round (no candidate towards the lane) while facing along the route: back off straight, the way behind checked free by the LiDAR, at most this far behind where the detour began; 0: never (a LiDAR that does not see behind)"},
 };
 
+const FieldTable<RecoveryConfig> kRecovery{
+    {"enabled", &RecoveryConfig::enabled, "", 0, 0,
+     "true (default): stuck (no progress for stuck_after_s, no moving candidate towards the goal, inside the margin or nothing free at all), "
+     "back off straight, the way behind checked by the LiDAR (a robot that overshot a corner under load stood next to a desk for minutes); false: wait"},
+    {"stuck_after_s", &RecoveryConfig::stuck_after_s, "s", 0.5, 600, "no progress for this long before backing off"},
+    {"progress_m", &RecoveryConfig::progress_m, "m", 0.005, 1, "odometry travel since the last progress that counts as progress"},
+    {"progress_turn_deg", &RecoveryConfig::progress_turn_deg, "deg", 1, 180,
+     "net turn since the last progress that counts as progress (a taught turn on the spot; turning back and forth does not count)"},
+    {"backoff_m", &RecoveryConfig::backoff_m, "m", 0.05, 2, "how far a back-off goes (odometry) before the robot tries again"},
+    {"backoff_speed", &RecoveryConfig::backoff_speed, "m/s", 0.01, 1, "speed backwards"},
+    {"cautious_m", &RecoveryConfig::cautious_m, "m", 0, 20, "after a back-off, drive at most at candidates.slow_speed for this far (0: no caution)"},
+    {"rear_fov_deg", &RecoveryConfig::rear_fov_deg, "deg", 10, 360,
+     "back off only when the scan covers this wide a sector straight behind the robot (a LiDAR that does not see behind never backs off)"},
+};
+
 const FieldTable<SafetyConfig> kSafety{
     {"camera_timeout_s", &SafetyConfig::camera_timeout_s, "s", 0.01, 5, "no camera frame for this long: stop (`camera_stale`)"},
     {"lidar_timeout_s", &SafetyConfig::lidar_timeout_s, "s", 0.01, 5, "no LiDAR scan for this long: stop (`lidar_stale`)"},
@@ -153,6 +168,7 @@ void forEachSection(Config& c, Visitor&& visit) {
   visit("grid", c.grid, kGrid);
   visit("candidates", c.candidates, kCandidates);
   visit("detour", c.detour, kDetour);
+  visit("recovery", c.recovery, kRecovery);
   visit("safety", c.safety, kSafety);
   visit("end", c.end, kEnd);
 }

@@ -9,6 +9,7 @@
 #include "ffi/repeat/detour_motion.hpp"
 #include "ffi/repeat/guidance.hpp"
 #include "ffi/repeat/obstacle_grid.hpp"
+#include "ffi/repeat/stuck_recovery.hpp"
 #include "ffi/repeat/trajectory_candidates.hpp"
 #include "ffi/repeat/turn_in_place.hpp"
 
@@ -43,7 +44,7 @@ RepeatLoop::RepeatLoop(KeyframeSource& route, vision::FeatureExtractor& extracto
     : route_(route), config_(config), devices_(devices), hooks_(std::move(hooks)), shadow_(shadow),
       localisation_(route, extractor, config.vision.estimator, config.tracking),
       arrival_(config.end.scale_ratio_reached, config.end.confirm_frames),
-      detour_(config.detour, config.candidates.max_goal_deviation_deg) {
+      detour_(config.detour, config.candidates.max_goal_deviation_deg), recovery_(config.recovery) {
   validate(config_);
   if (config_.safety.use_lidar && !devices_.lidar) {
     throw std::invalid_argument("no LiDAR: repeating without obstacle avoidance must be chosen explicitly (--no-lidar or repeat.safety.use_lidar: false)");
@@ -145,6 +146,8 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
                                 : guidance.goal_deg;
     r.goal_deg = goal_deg;
     r.wanted_speed = std::min(guidance.wanted_speed, safetySpeedLimit(in.lidar_configured, tracking.state, config_.safety));
+    recovery_.updateCaution(odometry_);
+    if (recovery_.cautious()) r.wanted_speed = std::min(r.wanted_speed, config_.candidates.slow_speed);  // after a back-off
 
     // Local planning: the newest scan -> grid -> candidates reachable from the current velocity.
     const auto t2 = Stopwatch::now();
@@ -187,6 +190,34 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
       r.goal_deg = motion.goal_deg;
       choice = motion.choice;
     }
+    // Stuck (stuck_recovery.hpp): back off to where the robot came from.
+    RecoveryInputs recovery_in;
+    recovery_in.t_s = r.t;
+    if (odometry) recovery_in.odometry = odometry_;  // this cycle's sample only
+    recovery_in.moving_candidate = choice.best.has_value();
+    recovery_in.cornered = grid.blocked(0.0, 0.0) || choice.free == 0;
+    recovery_in.suspended = paused_ || detour.active || tracking.state == TrackingState::Lost;
+    const auto back_off = config_.recovery.enabled && scan_ && in.lidar_configured
+                              ? backOffCandidate(grid, *scan_, config_.recovery, config_.candidates, current_)
+                              : std::nullopt;
+    recovery_in.way_back_free = back_off.has_value();
+    const RecoveryPlan recovery = recovery_.update(recovery_in);
+    if (recovery.started && hooks_.log) {
+      char why[160];
+      std::snprintf(why, sizeof why, "backing off at t = %s s: stuck for %.1f s with no candidate towards the goal (%d deg) free", timeText(now).c_str(),
+                    recovery.stuck_s, static_cast<int>(std::lround(goal_deg)));
+      hooks_.log(why);
+    }
+    if (recovery.ended && hooks_.log) {
+      char what[96];
+      std::snprintf(what, sizeof what, "back-off ended at t = %s s after %.2f m", timeText(now).c_str(), recovery.backed_off_m);
+      hooks_.log(what);
+    }
+    if (recovery.backing_off) {
+      choice.best = *back_off;
+      r.goal_deg = 180.0;
+    }
+    r.backing_off = recovery.backing_off;
     bool turning = false;
     if (!detour.active && !choice.best) {
       if (auto turn = turnTowardsGoal(grid, goal_deg, config_.candidates, current_)) {

@@ -70,6 +70,7 @@ struct CycleRecord {
   int free_candidates = 0, usable_candidates = 0, candidates = 0;
   bool detouring = false;              // the detour planner widened the allowed deviation
   double detour_lateral_m = 0.0;       // sideways offset from the route during a detour (odometry)
+  bool backing_off = false;            // stuck: backing off (stuck_recovery.hpp)
 
   // Decision.
   Decision decision = Decision::Stop;

@@ -13,6 +13,7 @@
 #include "ffi/repeat/motion_probability.hpp"
 #include "ffi/repeat/obstacle_grid.hpp"
 #include "ffi/repeat/safety_supervisor.hpp"
+#include "ffi/repeat/stuck_recovery.hpp"
 #include "ffi/repeat/trajectory_candidates.hpp"
 #include "ffi/vision/vision_config.hpp"
 
@@ -29,6 +30,7 @@ struct RepeatConfig {
   ObstacleGridConfig grid;
   CandidateConfig candidates;
   DetourConfig detour;
+  RecoveryConfig recovery;
   SafetyConfig safety;
   EndOfRouteConfig end;
   vision::VisionConfig vision;

@@ -4,7 +4,8 @@
 //   localisation (features + keyframe tracking with the odometry motion model)
 //   guidance     (flow window -> movement probability -> goal direction, wanted speed, corners)
 //   planning     (LiDAR -> obstacle grid -> trajectory candidates under the acceleration limits; a
-//                 bounded detour round an obstacle that stays in the way, detour_planner.hpp)
+//                 bounded detour round an obstacle that stays in the way, detour_planner.hpp; turning
+//                 on the spot, turn_in_place.hpp; backing off when stuck, stuck_recovery.hpp)
 //   arrival      (last keyframe reached and confirmed)
 // and hands what it learnt to the SafetySupervisor, which alone decides drive or stop. Any exception in a
 // stage is a fault: the base is stopped, the record says why, and run() ends with RepeatStatus::Fault.
@@ -22,6 +23,7 @@
 #include "ffi/repeat/keyframe_source.hpp"
 #include "ffi/repeat/localisation.hpp"
 #include "ffi/repeat/repeat_config.hpp"
+#include "ffi/repeat/stuck_recovery.hpp"
 #include "ffi/vision/feature_extractor.hpp"
 
 namespace ffi::repeat {
@@ -90,6 +92,7 @@ class RepeatLoop {
   Localisation localisation_;
   ArrivalDetector arrival_;
   DetourPlanner detour_;
+  StuckRecovery recovery_;
   bool detour_route_clear_ = false;  // the detour's lane last cycle was the route itself
   std::optional<msg::Pose2D> odometry_;  // the newest odometry pose
   std::atomic<bool> paused_{false};
