@@ -85,10 +85,10 @@ std::filesystem::path rosTeach(const std::string& name, const std::string& bridg
 std::filesystem::path wholeRouteTeach() { return rosTeach("office-ros-whole-route-teach", kWholeRoute); }
 std::filesystem::path corridorTeach() { return rosTeach("office-ros-corridor-teach", kCorridor); }
 
-// The simulated robot behind the topics, starting where the corridor's teach started; `extra`: more
-// ffi-sim-ros options.
-std::unique_ptr<BackgroundProcess> startBridge(const std::string& extra, const ffi::test::TempDir& dir) {
-  return std::make_unique<BackgroundProcess>(std::string(FFI_SIM_ROS_EXE) + " --world " + officeWorld() + kCorridor +
+// The simulated robot behind the topics, starting where the teach of `route` (kWholeRoute or kCorridor)
+// started; `extra`: more ffi-sim-ros options.
+std::unique_ptr<BackgroundProcess> startBridge(const std::string& route, const std::string& extra, const ffi::test::TempDir& dir) {
+  return std::make_unique<BackgroundProcess>(std::string(FFI_SIM_ROS_EXE) + " --world " + officeWorld() + route +
                                                  " --wait-for-subscribers 1 --wait-timeout 60 " + extra,
                                              dir / "bridge.log");
 }
@@ -167,7 +167,7 @@ TEST(RosClosedLoop, RepeatThroughRosArrivesWithin30Centimetres) {
   master();
   const auto d = corridorTeach();
   ffi::test::TempDir dir;
-  const auto bridge = startBridge("--report " + (dir / "report.json").string(), dir);
+  const auto bridge = startBridge(kCorridor, "--report " + (dir / "report.json").string(), dir);
   const auto repeat = startRepeat(d / "ros.ffimap", 150, dir);
   const auto exit = repeat->waitFor(240s);
   ASSERT_TRUE(exit) << "ffi-repeat did not end";
@@ -192,7 +192,7 @@ TEST(RosClosedLoop, CameraTopicThatStopsStopsTheRobotWithin200Milliseconds) {
   master();
   const auto d = corridorTeach();
   ffi::test::TempDir dir;
-  const auto bridge = startBridge("--camera-stops-at 6 --duration 12 --report " + (dir / "report.json").string(), dir);
+  const auto bridge = startBridge(kCorridor, "--camera-stops-at 6 --duration 12 --report " + (dir / "report.json").string(), dir);
   const auto repeat = startRepeat(d / "ros.ffimap", 9, dir);
   const auto exit = repeat->waitFor(60s);
   ASSERT_TRUE(exit) << "ffi-repeat did not end";
@@ -218,7 +218,7 @@ TEST(RosClosedLoop, StatusPathAndPauseOnTopics) {
   master();
   const auto d = corridorTeach();
   ffi::test::TempDir dir;
-  const auto bridge = startBridge("--duration 20", dir);
+  const auto bridge = startBridge(kCorridor, "--duration 20", dir);
   const auto repeat = startRepeat(d / "ros.ffimap", 16, dir);
   BackgroundProcess status("rostopic echo -n 3 /ffi_vtr/status", dir / "status.txt");
   BackgroundProcess path("rostopic echo -n 3 /ffi_vtr/path", dir / "path.txt");
