@@ -142,6 +142,7 @@ ffi_add_gtest(repeat_tests
           repeat/tracking_lag_test.cpp
           repeat/turn_in_place_test.cpp
           repeat/stuck_recovery_test.cpp
+          repeat/heading_damper_test.cpp
   LIBS ffi::repeat ffi::vision)
 
 if(FFI_BUILD_BENCHMARKS)

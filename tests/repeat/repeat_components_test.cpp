@@ -118,6 +118,42 @@ TEST(TrajectoryCandidates, DetoursFurtherThanTheDeviationLimitAreNotTaken) {
   EXPECT_NEAR(left.best->end_direction_deg, 40.0, 10.0);
 }
 
+// The keeping-clear term: a wall along the left, 0.62 m from the robot's centre (0.32 m beyond its
+// radius), the goal 25 deg towards it, at 0.4 m/s. The paper's score turns towards the wall; with clearance_weight
+// 0.5 (clearance_ref_m 0.3) the paths that would come within 0.3 m of it lose score: the paper's choice
+// (0.24 rad/s, down to 0.15 m from the wall) gives way to a straighter one that keeps 0.3 m; both are free.
+TEST(TrajectoryCandidates, TheKeepingClearTermPrefersPathsThatStayClear) {
+  ffi::msg::LaserScan wall;
+  wall.angle_min = -M_PI;
+  wall.angle_increment = M_PI / 360;
+  wall.range_min = 0.05;
+  wall.range_max = 10;
+  for (int i = 0; i < 720; ++i) {
+    const double a = wall.angle_min + i * wall.angle_increment;
+    wall.ranges.push_back(std::sin(a) > 0.05 ? static_cast<float>(0.62 / std::sin(a)) : std::numeric_limits<float>::infinity());
+  }
+  const ObstacleGrid grid = buildObstacleGrid(wall, {});
+  ASSERT_FALSE(grid.blocked(0.0, 0.0));
+  const CandidateConfig config;
+  const auto candidates = sampleCandidates(config, {0.4, 0.0});
+  const auto plain = chooseCandidate(candidates, grid, 25.0, 0.4, 30.0);
+  ASSERT_TRUE(plain.best);
+  EXPECT_GT(plain.best->omega, 0.0);
+  const auto clear = chooseCandidate(candidates, grid, 25.0, 0.4, 30.0, {}, {0.5, 0.3});
+  ASSERT_TRUE(clear.best);
+  EXPECT_LT(clear.best->omega, plain.best->omega);
+  EXPECT_GT(candidateClearance(*clear.best, grid), candidateClearance(*plain.best, grid));
+  EXPECT_LT(candidateClearance(*plain.best, grid), 0.3);
+  EXPECT_EQ(clear.free, plain.free);  // it ranks, it never blocks
+  // Nothing near: the term costs nothing and the choice is the paper's.
+  const ObstacleGrid empty = buildObstacleGrid(ffi::msg::LaserScan{}, {});
+  const auto open = chooseCandidate(candidates, empty, 12.0, 0.1, 30.0, {}, {0.5, 0.3});
+  const auto paper = chooseCandidate(candidates, empty, 12.0, 0.1, 30.0);
+  ASSERT_TRUE(open.best && paper.best);
+  EXPECT_DOUBLE_EQ(open.best->omega, paper.best->omega);
+  EXPECT_DOUBLE_EQ(open.score, paper.score);
+}
+
 TEST(ObstacleGrid, FiltersNaNSelfHitsAndIsolatedReturns) {
   ffi::msg::LaserScan scan;
   scan.angle_min = 0.0;

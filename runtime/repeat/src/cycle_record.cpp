@@ -111,6 +111,7 @@ json toJson(const CycleRecord& r) {
                     {"candidates", r.candidates}};
   j["detour"] = {{"active", r.detouring}, {"lateral_m", r.detour_lateral_m}};
   j["backing_off"] = r.backing_off;
+  j["goal_gain"] = r.goal_gain;
   j["decision"] = toString(r.decision);
   j["stop_reason"] = toString(r.stop_reason);
   j["stop_detail"] = r.stop_detail;
@@ -166,6 +167,7 @@ CycleRecord cycleRecordFromJson(const json& j) {
   r.detouring = d.get<bool>("active");
   r.detour_lateral_m = d.get<double>("lateral_m");
   r.backing_off = in.optional<bool>("backing_off").value_or(false);  // added within version 2: older files have none
+  r.goal_gain = in.optional<double>("goal_gain").value_or(1.0);
   r.decision = enumFrom(in.get<std::string>("decision"), kDecisions, "decision");
   r.stop_reason = enumFrom(in.get<std::string>("stop_reason"), kAllStopReasons, "stop_reason");
   r.stop_detail = in.get<std::string>("stop_detail");

@@ -98,10 +98,26 @@ const FieldTable<CandidateConfig> kCandidates{
     {"turn_in_place_min_goal_deg", &CandidateConfig::turn_in_place_min_goal_deg, "deg", 0, 180,
      "turn on the spot only for a goal at least this far to one side (a goal nearly ahead, a person in the way, means wait)"},
     {"turn_in_place_rate", &CandidateConfig::turn_in_place_rate, "rad/s", 0.01, 10, "turn rate on the spot (at most max_turn_rate)"},
+    {"clearance_weight", &CandidateConfig::clearance_weight, "", 0, 10,
+     "keeping clear: a free candidate whose swept points come within clearance_ref_m of anything (beyond the robot's radius) loses this "
+     "times (1 - clearance / clearance_ref_m) of its score (the paper's score is 0 to 1), so the robot keeps to the middle of a narrow passage; 0: the paper's score alone"},
+    {"clearance_ref_m", &CandidateConfig::clearance_ref_m, "m", 0.01, 5, "clearance beyond the robot's radius below which the keeping-clear term applies"},
     {"max_accel", &CandidateConfig::max_accel, "m/s^2", 0.01, 20,
      "acceleration limit: a command moves at most this times control_period_s from the current speed (the driver's geometry overrides it)"},
     {"max_turn_accel", &CandidateConfig::max_turn_accel, "rad/s^2", 0.01, 50, "turn acceleration limit, likewise"},
     {"control_period_s", &CandidateConfig::control_period_s, "s", 0.005, 1, "one control cycle, for the acceleration limits"},
+};
+
+const FieldTable<HeadingDamperConfig> kDamping{
+    {"enabled", &HeadingDamperConfig::enabled, "", 0, 0,
+     "true: when the goal direction swings from one side to the other (reversals_to_damp times within window_s), its gain is cut, and grows "
+     "back while it stays calm (the loop's latency made the goal swing about once a second; runtime/repeat/heading_damper.hpp); false (default): the goal as guided"},
+    {"min_goal_deg", &HeadingDamperConfig::min_goal_deg, "deg", 0, 90, "goals smaller than this either side do not count towards a swing"},
+    {"reversals_to_damp", &HeadingDamperConfig::reversals_to_damp, "", 1, 100, "this many reversals of the goal's side..."},
+    {"window_s", &HeadingDamperConfig::window_s, "s", 0.1, 60, "...within this long cut the gain"},
+    {"cut_factor", &HeadingDamperConfig::cut_factor, "", 0.05, 0.99, "the goal's gain is multiplied by this at each cut"},
+    {"min_gain", &HeadingDamperConfig::min_gain, "", 0.05, 1, "the gain never goes below this"},
+    {"recover_s", &HeadingDamperConfig::recover_s, "s", 0.1, 600, "this long without a reversal raises the gain by 1 / cut_factor, up to 1"},
 };
 
 const FieldTable<DetourConfig> kDetour{
@@ -167,6 +183,7 @@ void forEachSection(Config& c, Visitor&& visit) {
   visit("probability", c.probability, kProbability);
   visit("grid", c.grid, kGrid);
   visit("candidates", c.candidates, kCandidates);
+  visit("damping", c.damping, kDamping);
   visit("detour", c.detour, kDetour);
   visit("recovery", c.recovery, kRecovery);
   visit("safety", c.safety, kSafety);

@@ -44,7 +44,7 @@ RepeatLoop::RepeatLoop(KeyframeSource& route, vision::FeatureExtractor& extracto
     : route_(route), config_(config), devices_(devices), hooks_(std::move(hooks)), shadow_(shadow),
       localisation_(route, extractor, config.vision.estimator, config.tracking),
       arrival_(config.end.scale_ratio_reached, config.end.confirm_frames),
-      detour_(config.detour, config.candidates.max_goal_deviation_deg), recovery_(config.recovery) {
+      detour_(config.detour, config.candidates.max_goal_deviation_deg), recovery_(config.recovery), damper_(config.damping) {
   validate(config_);
   if (config_.safety.use_lidar && !devices_.lidar) {
     throw std::invalid_argument("no LiDAR: repeating without obstacle avoidance must be chosen explicitly (--no-lidar or repeat.safety.use_lidar: false)");
@@ -141,9 +141,11 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     }
     r.probability = guidance.decision.probability;
     r.event = static_cast<int>(guidance.decision.event);
-    const double goal_deg = config_.candidates.compensate_latency
+    double goal_deg = config_.candidates.compensate_latency
                                 ? latencyCompensatedGoalDeg(guidance.goal_deg, current_.omega, seconds(devices_.clock.now() - frame.stamp_ns))
                                 : guidance.goal_deg;
+    goal_deg = damper_.update(r.t, goal_deg);  // heading_damper.hpp (off by default)
+    r.goal_gain = damper_.gain();
     r.goal_deg = goal_deg;
     r.wanted_speed = std::min(guidance.wanted_speed, safetySpeedLimit(in.lidar_configured, tracking.state, config_.safety));
     recovery_.updateCaution(odometry_);
@@ -163,7 +165,8 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     const auto t3 = Stopwatch::now();
     const auto candidates = sampleCandidates(config_.candidates, current_,
                                              config_.candidates.follow_taught_speed ? std::optional(r.wanted_speed) : std::nullopt);
-    CandidateChoice choice = chooseCandidate(candidates, grid, goal_deg, r.wanted_speed, config_.candidates.max_goal_deviation_deg);
+    CandidateChoice choice = chooseCandidate(candidates, grid, goal_deg, r.wanted_speed, config_.candidates.max_goal_deviation_deg, {},
+                                             {config_.candidates.clearance_weight, config_.candidates.clearance_ref_m});
     // A bounded detour when the way towards the route stays blocked and tracking is confident.
     DetourInputs detour_in;
     detour_in.t_s = r.t;

@@ -56,8 +56,15 @@ double candidateScore(double goal_direction_deg, double end_direction_deg) {
   return 1.0 - std::sqrt(std::sqrt(0.005 * theta_a));
 }
 
+double candidateClearance(const Candidate& candidate, const ObstacleGrid& grid) {
+  double nearest = grid.distanceAt(0.0, 0.0);
+  for (const auto& p : candidate.points) nearest = std::min(nearest, grid.distanceAt(p[0], p[1]));
+  return nearest - grid.robot_radius_m;
+}
+
 CandidateChoice chooseCandidate(const std::vector<Candidate>& candidates, const ObstacleGrid& grid, double goal_direction_deg,
-                                double speed, double max_deviation_deg, const std::function<bool(const Candidate&)>& allowed) {
+                                double speed, double max_deviation_deg, const std::function<bool(const Candidate&)>& allowed,
+                                ClearanceTerm clearance) {
   CandidateChoice choice;
   choice.total = static_cast<int>(candidates.size());
   // Best free candidate per speed set.
@@ -86,7 +93,10 @@ CandidateChoice chooseCandidate(const std::vector<Candidate>& candidates, const 
     if (allowed && !allowed(c)) continue;
     ++choice.usable;
     const auto level = static_cast<std::size_t>(std::find(speeds.begin(), speeds.end(), c.v) - speeds.begin());
-    const double s = candidateScore(goal_direction_deg, c.end_direction_deg);
+    double s = candidateScore(goal_direction_deg, c.end_direction_deg);
+    if (clearance.weight > 0.0 && clearance.ref_m > 0.0) {
+      s -= clearance.weight * std::max(0.0, 1.0 - candidateClearance(c, grid) / clearance.ref_m);
+    }
     if (!best[level] || s > best[level]->first) best[level] = std::pair{s, &c};
   }
   // The fastest set not faster than `speed`, then slower ones; never a set faster than `speed` (a speed

@@ -71,6 +71,7 @@ struct CycleRecord {
   bool detouring = false;              // the detour planner widened the allowed deviation
   double detour_lateral_m = 0.0;       // sideways offset from the route during a detour (odometry)
   bool backing_off = false;            // stuck: backing off (stuck_recovery.hpp)
+  double goal_gain = 1.0;              // the heading damper's gain on the goal (heading_damper.hpp)
 
   // Decision.
   Decision decision = Decision::Stop;

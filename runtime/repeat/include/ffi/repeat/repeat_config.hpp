@@ -9,6 +9,7 @@
 #include <string>
 
 #include "ffi/repeat/detour_planner.hpp"
+#include "ffi/repeat/heading_damper.hpp"
 #include "ffi/repeat/keyframe_tracker.hpp"
 #include "ffi/repeat/motion_probability.hpp"
 #include "ffi/repeat/obstacle_grid.hpp"
@@ -29,6 +30,7 @@ struct RepeatConfig {
   MotionProbabilityConfig probability;
   ObstacleGridConfig grid;
   CandidateConfig candidates;
+  HeadingDamperConfig damping;
   DetourConfig detour;
   RecoveryConfig recovery;
   SafetyConfig safety;

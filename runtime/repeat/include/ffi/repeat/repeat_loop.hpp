@@ -20,6 +20,7 @@
 #include "ffi/repeat/arrival_detector.hpp"
 #include "ffi/repeat/cycle_record.hpp"
 #include "ffi/repeat/detour_planner.hpp"
+#include "ffi/repeat/heading_damper.hpp"
 #include "ffi/repeat/keyframe_source.hpp"
 #include "ffi/repeat/localisation.hpp"
 #include "ffi/repeat/repeat_config.hpp"
@@ -93,6 +94,7 @@ class RepeatLoop {
   ArrivalDetector arrival_;
   DetourPlanner detour_;
   StuckRecovery recovery_;
+  HeadingDamper damper_;
   bool detour_route_clear_ = false;  // the detour's lane last cycle was the route itself
   std::optional<msg::Pose2D> odometry_;  // the newest odometry pose
   std::atomic<bool> paused_{false};

@@ -60,6 +60,12 @@ struct CandidateConfig {
   double turn_feedforward_lookahead_m = 0.3;
   double turn_in_place_min_goal_deg = 5.0;
   double turn_in_place_rate = 0.4;  // rad/s
+  // Keeping clear (not in the paper; DWB's obstacle critics): a free candidate whose swept points come
+  // within clearance_ref_m of anything (beyond the robot's radius) loses clearance_weight x (1 - its
+  // clearance / clearance_ref_m) of its score, so the robot keeps to the middle of a narrow passage
+  // instead of drifting against one side until nothing forward is free. 0: the paper's score alone.
+  double clearance_weight = 0.0;
+  double clearance_ref_m = 0.3;
   double max_accel = 0.8;          // m/s^2, the robot's (the driver's robot geometry overrides it)
   double max_turn_accel = 3.0;     // rad/s^2
   double control_period_s = 0.0667;  // one control cycle: how far a command may move per cycle
@@ -90,8 +96,15 @@ double candidateScore(double goal_direction_deg, double end_direction_deg);  // 
 // The best free candidate at `speed` (m/s) within `max_deviation_deg` of the goal direction, falling back
 // to slower sets when every such candidate at that speed is blocked.
 // `allowed` (optional) removes candidates for other reasons (a detour's corridor); they count as not usable.
+// `clearance`: the keeping-clear term (CandidateConfig::clearance_weight, clearance_ref_m); none: off.
+struct ClearanceTerm {
+  double weight = 0.0;
+  double ref_m = 0.3;
+};
 CandidateChoice chooseCandidate(const std::vector<Candidate>& candidates, const ObstacleGrid& grid, double goal_direction_deg,
                                 double speed, double max_deviation_deg = 180.0,
-                                const std::function<bool(const Candidate&)>& allowed = {});
+                                const std::function<bool(const Candidate&)>& allowed = {}, ClearanceTerm clearance = {});
+// The smallest clearance (m beyond the robot's radius) of a candidate's swept points; +inf with nothing near.
+double candidateClearance(const Candidate& candidate, const ObstacleGrid& grid);
 
 }  // namespace ffi::repeat
