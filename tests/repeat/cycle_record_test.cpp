@@ -37,6 +37,8 @@ CycleRecord sample() {
   r.stop_detail = "40 free candidates, none towards the route";
   r.timings_ms = {40, 5, 2, 8, 1, 0.1, 55};
   r.ground_truth = GroundTruthSample{1, 2, 0.3, 0.4};
+  r.backing_off = true;
+  r.goal_gain = 0.6;
   return r;
 }
 
@@ -61,6 +63,14 @@ TEST(CycleRecord, RoundTripsThroughItsSerialiser) {
   EXPECT_EQ(back.trackedInliers(), 44);
   EXPECT_EQ(back.bestInliers(), 44);
   EXPECT_FALSE(back.flows[1].has_value());
+  EXPECT_TRUE(back.backing_off);
+  EXPECT_DOUBLE_EQ(back.goal_gain, 0.6);
+  // Written before the back-off and the damper existed (same version): read as "not backing off", gain 1.
+  auto older = j;
+  older.erase("backing_off");
+  older.erase("goal_gain");
+  EXPECT_FALSE(cycleRecordFromJson(older).backing_off);
+  EXPECT_DOUBLE_EQ(cycleRecordFromJson(older).goal_gain, 1.0);
   // A cycle without a frame keeps its empty optionals.
   CycleRecord stale;
   stale.stop_reason = StopReason::CameraStale;

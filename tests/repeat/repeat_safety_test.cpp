@@ -690,6 +690,32 @@ TEST(RepeatLoopStep, StuckInFrontOfAWallItBacksOffAfterStuckAfterSeconds) {
   EXPECT_GT(r.command.v, 0.0);
   EXPECT_LE(r.wanted_speed, rig.config.candidates.slow_speed + 1e-12);
 
+  // Paused or the LiDAR gone stale in the middle of a back-off: the supervisor stops the base, and the
+  // back-off is over.
+  for (const bool pause : {true, false}) {
+    LoopRig other;
+    other.base.odom = ffi::msg::Odometry{};
+    auto& loop = other.make();
+    CycleRecord o;
+    int n = 0;
+    while (!o.backing_off && n < 45) {
+      other.lidar.scans.push_back(wallAhead(0.42));
+      o = other.stepOn(other.route.images[0], n++ * 100 * kMs);
+    }
+    ASSERT_TRUE(o.backing_off);
+    if (pause) {
+      loop.setPaused(true);
+      other.lidar.scans.push_back(wallAhead(0.42));
+    }  // else: no scan, and 0.6 s later it is stale
+    o = other.stepOn(other.route.images[0], (n + 5) * 100 * kMs);
+    EXPECT_EQ(o.decision, Decision::Stop);
+    EXPECT_EQ(o.stop_reason, pause ? StopReason::Paused : StopReason::LidarStale);
+    EXPECT_DOUBLE_EQ(other.base.last.v, 0.0);
+    if (pause) {
+      EXPECT_FALSE(o.backing_off);
+    }
+  }
+
   LoopRig blind;  // no odometry
   blind.make();
   for (int i = 0; i < 60; ++i) {

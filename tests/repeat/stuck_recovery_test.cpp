@@ -172,15 +172,91 @@ TEST(StuckRecoveryMotion, ALidarThatDoesNotSeeBehindNeverBacksOff) {
     const double a = front.angle_min + i * front.angle_increment;
     front.ranges.push_back(std::abs(a - 0.5) < 0.5 ? static_cast<float>(0.35 / std::cos(a - 0.5)) : std::numeric_limits<float>::infinity());
   }
-  EXPECT_FALSE(scanSeesBehind(front, 90.0));
+  EXPECT_FALSE(scanSeesBehind(front, 90.0, 0.3));
   EXPECT_FALSE(backOffCandidate(buildObstacleGrid(front, {}), front, {}, {}, {}).has_value());
-  EXPECT_TRUE(scanSeesBehind(deskCornerAhead(), 90.0));
-  EXPECT_TRUE(scanSeesBehind(deskCornerAhead(), 360.0));  // -180..+179 deg, one beam per degree
+  EXPECT_TRUE(scanSeesBehind(deskCornerAhead(), 90.0, 0.3));
+  EXPECT_TRUE(scanSeesBehind(deskCornerAhead(), 360.0, 0.3));  // -180..+179 deg, one beam per degree
   // A scan given as 0..2 pi sees behind too; a broken one sees nothing.
   ffi::msg::LaserScan turned = deskCornerAhead();
   turned.angle_min = 0.0;
-  EXPECT_TRUE(scanSeesBehind(turned, 90.0));
+  EXPECT_TRUE(scanSeesBehind(turned, 90.0, 0.3));
   turned.angle_increment = std::nan("");
-  EXPECT_FALSE(scanSeesBehind(turned, 90.0));
-  EXPECT_FALSE(scanSeesBehind(ffi::msg::LaserScan{}, 90.0));
+  EXPECT_FALSE(scanSeesBehind(turned, 90.0, 0.3));
+  EXPECT_FALSE(scanSeesBehind(ffi::msg::LaserScan{}, 90.0, 0.3));
+}
+
+TEST(StuckRecoveryMotion, ARearThatIsMaskedOrHiddenByTheRobotItselfIsNotSeen) {
+  const RecoveryConfig config;
+  const CandidateConfig candidates;
+  // The rear quarter NaN (a masked sector or a failing part of the sensor): the grid there is empty,
+  // which is not "free".
+  const auto masked = makeScan([](double a) {
+    if (std::abs(std::remainder(a - M_PI, 2.0 * M_PI)) < 50.0 * M_PI / 180.0) return std::nan("");
+    return std::abs(a - 0.5) < 0.5 ? 0.42 / std::cos(a - 0.5) : kInf;
+  });
+  EXPECT_FALSE(scanSeesBehind(masked, config.rear_fov_deg, 0.3));
+  EXPECT_FALSE(backOffCandidate(buildObstacleGrid(masked, {}), masked, config, candidates, {}).has_value());
+  // The robot's own mast 0.2 m behind the sensor stops the rear beams: hidden, not seen.
+  const auto mast = makeScan([](double a) { return std::abs(std::remainder(a - M_PI, 2.0 * M_PI)) < 1.0 ? 0.2 : kInf; });
+  EXPECT_FALSE(scanSeesBehind(mast, config.rear_fov_deg, 0.3));
+  // A few dropped beams (5 of 91) are fine.
+  int k = 0;
+  const auto dropouts = makeScan([&k](double a) {
+    const bool behind = std::abs(std::remainder(a - M_PI, 2.0 * M_PI)) <= 45.0 * M_PI / 180.0;
+    return behind && k++ % 18 == 0 ? std::nan("") : kInf;
+  });
+  EXPECT_TRUE(scanSeesBehind(dropouts, config.rear_fov_deg, 0.3));
+}
+
+TEST(StuckRecovery, TheStuckClockRunsOnlyWhileEveryConditionHolds) {
+  StuckRecovery recovery({});
+  // A minute waiting behind a person at a distance (not cornered), then cornered: 3 s more before a back-off.
+  for (double t = 0.0; t < 60.0; t += 0.5) {
+    RecoveryInputs in = stuckAt(t);
+    in.cornered = false;
+    ASSERT_FALSE(recovery.update(in).backing_off);
+  }
+  EXPECT_FALSE(recovery.update(stuckAt(60.0)).backing_off);  // the clock runs from 59.5 s, the last uncornered cycle
+  EXPECT_FALSE(recovery.update(stuckAt(62.0)).backing_off);
+  // A usable moving candidate on one cycle restarts it too.
+  RecoveryInputs moving = stuckAt(62.1);
+  moving.moving_candidate = true;
+  EXPECT_FALSE(recovery.update(moving).backing_off);
+  EXPECT_FALSE(recovery.update(stuckAt(65.0)).backing_off);
+  EXPECT_TRUE(recovery.update(stuckAt(65.2)).backing_off);
+}
+
+TEST(StuckRecovery, AtMostMaxBackoffsInADeadEndAndEachEndsInTime) {
+  const RecoveryConfig config;
+  StuckRecovery recovery(config);
+  double t = 0.0;
+  int backoffs = 0;
+  // Stuck at x = 0 again and again: each back-off goes 0.3 m, the robot drives back to the same place.
+  for (int round = 0; round < 6; ++round) {
+    for (double until = t + 3.2; t < until; t += 0.1) {
+      const RecoveryPlan plan = recovery.update(stuckAt(t));
+      if (plan.started) ++backoffs;
+      if (plan.backing_off) break;
+    }
+    if (recovery.backingOff()) {
+      recovery.update(stuckAt(t += 0.1, {-0.3, 0.0, 0.0}));
+      ASSERT_FALSE(recovery.backingOff());
+    }
+    recovery.update(stuckAt(t += 0.1, {0.0, 0.0, 0.0}));
+  }
+  EXPECT_EQ(backoffs, config.max_backoffs);
+  // Once it has got on (1 m beyond where the series began), a new series may start.
+  for (double x = 0.0; x <= 1.2; x += 0.1) recovery.update(stuckAt(t += 0.1, {x, 0.0, 0.0}));
+  bool again = false;
+  for (double until = t + 3.5; t < until && !again; t += 0.1) again = recovery.update(stuckAt(t, {1.2, 0.0, 0.0})).backing_off;
+  EXPECT_TRUE(again);
+
+  // Odometry frozen during a back-off (a wheel slipping in place, a stuck driver): it ends after twice
+  // the time it should take, plus 1 s (7 s at 0.3 m and 0.1 m/s).
+  StuckRecovery frozen(config);
+  double u = 0.0;
+  for (; u <= 3.05; u += 0.1) frozen.update(stuckAt(u));
+  ASSERT_TRUE(frozen.backingOff());
+  for (; u < 3.0 + 6.9; u += 0.1) ASSERT_TRUE(frozen.update(stuckAt(u)).backing_off) << u;
+  EXPECT_FALSE(frozen.update(stuckAt(u + 0.2)).backing_off);
 }

@@ -11,7 +11,7 @@ double HeadingDamper::update(double t_s, double goal_deg) {
     started_ = true;
     calm_since_ = t_s;
   }
-  const int side = goal_deg >= config_.min_goal_deg ? 1 : goal_deg <= -config_.min_goal_deg ? -1 : 0;
+  const int side = goal_deg > config_.min_goal_deg ? 1 : goal_deg < -config_.min_goal_deg ? -1 : 0;
   if (side != 0) {
     if (last_side_ != 0 && side != last_side_) {
       reversals_.push_back(t_s);

@@ -112,7 +112,7 @@ const FieldTable<HeadingDamperConfig> kDamping{
     {"enabled", &HeadingDamperConfig::enabled, "", 0, 0,
      "true: when the goal direction swings from one side to the other (reversals_to_damp times within window_s), its gain is cut, and grows "
      "back while it stays calm (the loop's latency made the goal swing about once a second; runtime/repeat/heading_damper.hpp); false (default): the goal as guided"},
-    {"min_goal_deg", &HeadingDamperConfig::min_goal_deg, "deg", 0, 90, "goals smaller than this either side do not count towards a swing"},
+    {"min_goal_deg", &HeadingDamperConfig::min_goal_deg, "deg", 0.5, 90, "goals smaller than this either side do not count towards a swing"},
     {"reversals_to_damp", &HeadingDamperConfig::reversals_to_damp, "", 1, 100, "this many reversals of the goal's side..."},
     {"window_s", &HeadingDamperConfig::window_s, "s", 0.1, 60, "...within this long cut the gain"},
     {"cut_factor", &HeadingDamperConfig::cut_factor, "", 0.05, 0.99, "the goal's gain is multiplied by this at each cut"},
@@ -152,8 +152,10 @@ const FieldTable<RecoveryConfig> kRecovery{
     {"backoff_m", &RecoveryConfig::backoff_m, "m", 0.05, 2, "how far a back-off goes (odometry) before the robot tries again"},
     {"backoff_speed", &RecoveryConfig::backoff_speed, "m/s", 0.01, 1, "speed backwards"},
     {"cautious_m", &RecoveryConfig::cautious_m, "m", 0, 20, "after a back-off, drive at most at candidates.slow_speed for this far (0: no caution)"},
-    {"rear_fov_deg", &RecoveryConfig::rear_fov_deg, "deg", 10, 360,
-     "back off only when the scan covers this wide a sector straight behind the robot (a LiDAR that does not see behind never backs off)"},
+    {"rear_fov_deg", &RecoveryConfig::rear_fov_deg, "deg", 60, 360,
+     "back off only when the scan covers this wide a sector straight behind the robot with 90 % of its beams valid (a LiDAR that does not see behind, or whose rear is masked, never backs off)"},
+    {"max_backoffs", &RecoveryConfig::max_backoffs, "", 1, 100, "at most this many back-offs before the robot has got backoff_series_m from where the first began (in a dead end it then waits)"},
+    {"backoff_series_m", &RecoveryConfig::backoff_series_m, "m", 0.1, 100, "distance from where a series of back-offs began that ends the series"},
 };
 
 const FieldTable<SafetyConfig> kSafety{
@@ -241,6 +243,10 @@ void validate(const RepeatConfig& c) {
       refuse(std::string(key) + " = " + config::shortDecimal(cap) + " is below repeat.candidates.slow_speed = " +
              config::shortDecimal(c.candidates.slow_speed) + ", the slowest candidate set; lower slow_speed or raise the cap");
     }
+  }
+  if (c.recovery.backoff_speed > c.candidates.slow_speed) {
+    refuse("repeat.recovery.backoff_speed = " + config::shortDecimal(c.recovery.backoff_speed) + " is faster than repeat.candidates.slow_speed = " +
+           config::shortDecimal(c.candidates.slow_speed) + ": backing off blind to the goal must not be faster than the slowest set");
   }
   if (c.detour.done_lateral_m >= c.detour.max_lateral_m) {
     refuse("repeat.detour.done_lateral_m = " + config::shortDecimal(c.detour.done_lateral_m) + " is not below repeat.detour.max_lateral_m = " +

@@ -173,7 +173,8 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     detour_in.odometry = odometry_;
     detour_in.confident = tracking.state == TrackingState::Tracking && tracking.tracked_flow &&
                           tracking.tracked_flow->flow.inliers >= config_.detour.min_inliers;
-    detour_in.blocked_towards_route = !choice.best;  // nothing usable towards the route, whether or not anything is free
+    // Nothing usable towards the route, whether or not anything is free; a back-off under way (stuck_recovery.hpp) holds the detour's clock.
+    detour_in.blocked_towards_route = !choice.best && !recovery_.backingOff();
     detour_in.free_towards_route = choice.best.has_value();
     detour_in.route_clear = detour_route_clear_;
     detour_in.lost = tracking.state == TrackingState::Lost;
@@ -196,7 +197,7 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     // Stuck (stuck_recovery.hpp): back off to where the robot came from.
     RecoveryInputs recovery_in;
     recovery_in.t_s = r.t;
-    if (odometry) recovery_in.odometry = odometry_;  // this cycle's sample only
+    recovery_in.odometry = odometry_;  // the newest valid sample (a ROS base hands each message out once)
     recovery_in.moving_candidate = choice.best.has_value();
     recovery_in.cornered = grid.blocked(0.0, 0.0) || choice.free == 0;
     recovery_in.suspended = paused_ || detour.active || tracking.state == TrackingState::Lost;

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <functional>
+#include <limits>
 
 namespace ffi::repeat {
 
@@ -57,7 +58,7 @@ double candidateScore(double goal_direction_deg, double end_direction_deg) {
 }
 
 double candidateClearance(const Candidate& candidate, const ObstacleGrid& grid) {
-  double nearest = grid.distanceAt(0.0, 0.0);
+  double nearest = std::numeric_limits<double>::infinity();  // the swept points only: a path away from a near wall gains
   for (const auto& p : candidate.points) nearest = std::min(nearest, grid.distanceAt(p[0], p[1]));
   return nearest - grid.robot_radius_m;
 }

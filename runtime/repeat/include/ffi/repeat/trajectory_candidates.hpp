@@ -104,7 +104,8 @@ struct ClearanceTerm {
 CandidateChoice chooseCandidate(const std::vector<Candidate>& candidates, const ObstacleGrid& grid, double goal_direction_deg,
                                 double speed, double max_deviation_deg = 180.0,
                                 const std::function<bool(const Candidate&)>& allowed = {}, ClearanceTerm clearance = {});
-// The smallest clearance (m beyond the robot's radius) of a candidate's swept points; +inf with nothing near.
+// The smallest clearance (m beyond the robot's radius) of a candidate's swept points (not the robot's
+// place now); +inf with nothing near.
 double candidateClearance(const Candidate& candidate, const ObstacleGrid& grid);
 
 }  // namespace ffi::repeat
