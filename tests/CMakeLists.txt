@@ -143,6 +143,7 @@ ffi_add_gtest(repeat_tests
           repeat/turn_in_place_test.cpp
           repeat/stuck_recovery_test.cpp
           repeat/heading_damper_test.cpp
+          repeat/heading_controller_test.cpp
   LIBS ffi::repeat ffi::vision)
 
 if(FFI_BUILD_BENCHMARKS)

@@ -12,6 +12,7 @@ ffi_library(repeat SOURCES
   src/keyframe_tracker.cpp
   src/localisation.cpp
   src/guidance.cpp
+  src/heading_controller.cpp
   src/heading_damper.cpp
   src/detour_planner.cpp
   src/detour_motion.cpp

@@ -39,6 +39,8 @@ CycleRecord sample() {
   r.ground_truth = GroundTruthSample{1, 2, 0.3, 0.4};
   r.backing_off = true;
   r.goal_gain = 0.6;
+  r.heading_error_deg = -2.5;
+  r.steering_gain_per_s = 1.5;
   return r;
 }
 
@@ -65,10 +67,14 @@ TEST(CycleRecord, RoundTripsThroughItsSerialiser) {
   EXPECT_FALSE(back.flows[1].has_value());
   EXPECT_TRUE(back.backing_off);
   EXPECT_DOUBLE_EQ(back.goal_gain, 0.6);
+  EXPECT_DOUBLE_EQ(back.heading_error_deg.value_or(0.0), -2.5);
+  EXPECT_DOUBLE_EQ(back.steering_gain_per_s.value_or(0.0), 1.5);
   // Written before the back-off and the damper existed (same version): read as "not backing off", gain 1.
   auto older = j;
   older.erase("backing_off");
   older.erase("goal_gain");
+  older.erase("steering");
+  EXPECT_FALSE(cycleRecordFromJson(older).heading_error_deg.has_value());
   EXPECT_FALSE(cycleRecordFromJson(older).backing_off);
   EXPECT_DOUBLE_EQ(cycleRecordFromJson(older).goal_gain, 1.0);
   // A cycle without a frame keeps its empty optionals.
@@ -78,6 +84,7 @@ TEST(CycleRecord, RoundTripsThroughItsSerialiser) {
   EXPECT_FALSE(s.frame.has_value());
   EXPECT_FALSE(s.state.has_value());
   EXPECT_FALSE(s.ground_truth.has_value());
+  EXPECT_FALSE(s.heading_error_deg.has_value());
 }
 
 TEST(CycleRecord, ForeignOrDamagedRecordsAreRefusedNamingTheField) {

@@ -17,6 +17,7 @@
 
 #include "ffi/config/yaml_section.hpp"
 #include "ffi/repeat/cycle_record.hpp"
+#include "ffi/repeat/heading_controller.hpp"
 #include "ffi/repeat/keyframe_tracker.hpp"
 #include "ffi/repeat/obstacle_grid.hpp"
 #include "ffi/repeat/repeat_config.hpp"
@@ -563,6 +564,40 @@ TEST(RepeatLoopStep, DrivesWithAFreeScanWithinTheAccelerationLimit) {
   EXPECT_EQ(toJson(back), toJson(r));
 }
 
+// The goal comes from the proportional steering (heading_controller.hpp) by default, with its error and
+// gain in the telemetry; with steering.proportional off it is the movement probability's goal.
+TEST(RepeatLoopStep, TheGoalIsTheProportionalSteeringsUnlessItIsOff) {
+  for (const bool proportional : {true, false}) {
+    RepeatConfig c;
+    c.steering.proportional = proportional;
+    LoopRig rig(6, c);
+    rig.make();
+    CycleRecord r;
+    for (int k = 0; k < 3; ++k) {
+      rig.lidar.scans.push_back(openScan());
+      r = rig.stepOn(ffi::test::window(rig.route.scene, 45), k * 100 * kMs);  // between K_1 and K_2
+    }
+    ASSERT_TRUE(std::any_of(r.flows.begin(), r.flows.end(), [](const auto& f) { return f && std::abs(*f) > 5.0; }));
+    SteeringInputs in;
+    in.flows = r.flows;
+    in.image_width_px = 640;
+    in.turn_rate = 0.0;
+    in.latency_s = 0.0;  // the fake clock charges no compute time
+    in.period_s = 0.1;
+    in.horizon_s = c.candidates.horizon_s;
+    if (proportional) {
+      ASSERT_TRUE(r.heading_error_deg.has_value());
+      const SteeringResult expected = steerTowardsRoute(in, c.steering);  // no intrinsics: the fallback field of view
+      EXPECT_NEAR(*r.heading_error_deg, expected.heading_error_deg, 0.5) << "(latency 0: no turn taken off)";
+      EXPECT_DOUBLE_EQ(*r.steering_gain_per_s, c.steering.gain_per_s);  // 0.05 s of delay allow more than 3 / s
+      EXPECT_NEAR(r.goal_deg, *r.heading_error_deg * *r.steering_gain_per_s * c.candidates.horizon_s / 2.0, 1e-6);  // a straight route: no feed-forward
+    } else {
+      EXPECT_FALSE(r.heading_error_deg.has_value());
+      EXPECT_NEAR(r.goal_deg, 45.0 * (r.probability[1] - r.probability[2]), 1e-6);
+    }
+  }
+}
+
 TEST(RepeatLoopStep, NoMotionBeforeTheFirstScan) {
   LoopRig rig;
   rig.make();
@@ -675,7 +710,14 @@ TEST(RepeatLoopStep, StuckInFrontOfAWallItBacksOffAfterStuckAfterSeconds) {
   EXPECT_LE(std::abs(r.command.omega), std::max(0.0, std::abs(omega_before) - 0.9 * rig.config.candidates.max_turn_accel * rig.config.candidates.control_period_s));  // braking the turn
   EXPECT_GE(r.command.v, -rig.config.recovery.backoff_speed);
   ASSERT_FALSE(rig.log.empty());
-  EXPECT_NE(rig.log.back().find("backing off"), std::string::npos) << rig.log.back();
+  // The cycle's lines: "backing off ...", then "resumed ..." when the cycle before was a stop.
+  const auto said = [&](const std::string& what, std::size_t last_n) {
+    for (std::size_t i = rig.log.size() > last_n ? rig.log.size() - last_n : 0; i < rig.log.size(); ++i) {
+      if (rig.log[i].find(what) != std::string::npos) return true;
+    }
+    return false;
+  };
+  EXPECT_TRUE(said("backing off", 2)) << rig.log.back();
   stepAt(-0.15);
   EXPECT_TRUE(r.backing_off);
   // Backed off 0.3 m, and the wall moved back with it: forward again, at most at the slowest set.

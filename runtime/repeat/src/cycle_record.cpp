@@ -112,6 +112,7 @@ json toJson(const CycleRecord& r) {
   j["detour"] = {{"active", r.detouring}, {"lateral_m", r.detour_lateral_m}};
   j["backing_off"] = r.backing_off;
   j["goal_gain"] = r.goal_gain;
+  j["steering"] = {{"heading_error_deg", optionalJson(r.heading_error_deg)}, {"gain_per_s", optionalJson(r.steering_gain_per_s)}};
   j["decision"] = toString(r.decision);
   j["stop_reason"] = toString(r.stop_reason);
   j["stop_detail"] = r.stop_detail;
@@ -168,6 +169,11 @@ CycleRecord cycleRecordFromJson(const json& j) {
   r.detour_lateral_m = d.get<double>("lateral_m");
   r.backing_off = in.optional<bool>("backing_off").value_or(false);  // added within version 2: older files have none
   r.goal_gain = in.optional<double>("goal_gain").value_or(1.0);
+  if (j.contains("steering")) {  // added within version 2
+    const Reader st(in.at("steering"));
+    r.heading_error_deg = st.optional<double>("heading_error_deg");
+    r.steering_gain_per_s = st.optional<double>("gain_per_s");
+  }
   r.decision = enumFrom(in.get<std::string>("decision"), kDecisions, "decision");
   r.stop_reason = enumFrom(in.get<std::string>("stop_reason"), kAllStopReasons, "stop_reason");
   r.stop_detail = in.get<std::string>("stop_detail");

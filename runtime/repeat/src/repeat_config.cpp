@@ -85,11 +85,11 @@ const FieldTable<CandidateConfig> kCandidates{
      "a free candidate whose end point lies further than this from the goal direction is not taken; with none left the robot stops "
      "and waits (`no_candidate_towards_route`): a detour that turns the camera away from the route loses the keyframes"},
     {"compensate_latency", &CandidateConfig::compensate_latency, "", 0, 0,
-     "true (default): the goal direction is taken less the turn the robot makes between the image's capture and the command (last turn rate x (robot clock - the image's capture stamp)), which damps the heading oscillation at low decision rates; false: the goal as measured (the paper)"},
+     "true (default): the goal direction is taken less the turn the robot makes between the image's capture and the command (last turn rate x (robot clock - the image's capture stamp)), which damps the heading oscillation at low decision rates; false: the goal as measured (the paper). Applies with steering.proportional false; the proportional steering takes the same turn off its heading error itself"},
     {"turn_feedforward", &CandidateConfig::turn_feedforward, "", 0, 0,
      "true: the goal direction plus the taught route's turn from the tracked keyframe to the last keyframe within "
      "turn_feedforward_lookahead_m (map odometry), so a corner taught as a turn on the spot is turned at once instead of one "
-     "keyframe's flow at a time (clamped to +-90 deg; use with corner_decel 0.3; docs/telemetry.md); false (default): the flow alone (the paper)"},
+     "keyframe's flow at a time (clamped to +-90 deg; default true, with the proportional steering; docs/telemetry.md); false: the flow alone (the paper)"},
     {"turn_feedforward_lookahead_m", &CandidateConfig::turn_feedforward_lookahead_m, "m", 0, 5,
      "taught distance ahead whose turn the feed-forward adds (keyframes of a turn on the spot count 0 m)"},
     {"turn_in_place", &CandidateConfig::turn_in_place, "", 0, 0,
@@ -118,6 +118,19 @@ const FieldTable<HeadingDamperConfig> kDamping{
     {"cut_factor", &HeadingDamperConfig::cut_factor, "", 0.05, 0.99, "the goal's gain is multiplied by this at each cut"},
     {"min_gain", &HeadingDamperConfig::min_gain, "", 0.05, 1, "the gain never goes below this"},
     {"recover_s", &HeadingDamperConfig::recover_s, "s", 0.1, 600, "this long without a reversal raises the gain by 1 / cut_factor, up to 1"},
+};
+
+const FieldTable<SteeringConfig> kSteering{
+    {"proportional", &SteeringConfig::proportional, "", 0, 0,
+     "true (default): turn at a rate proportional to the heading error measured by the flow, with a gain capped by the loop's delay "
+     "(runtime/repeat/heading_controller.hpp); false: the movement probability's goal (repeat.probability.expected_direction; the paper)"},
+    {"gain_per_s", &SteeringConfig::gain_per_s, "1/s", 0.05, 20, "turn rate per heading error (rad/s per rad) when the loop is fast enough"},
+    {"delay_margin", &SteeringConfig::delay_margin, "", 0.05, 1.5,
+     "the gain times the loop's delay (image capture to command plus the decision period) at most this: slower loops turn more gently"},
+    {"max_goal_deg", &SteeringConfig::max_goal_deg, "deg", 1, 90, "the goal direction's magnitude at most"},
+    {"fallback_hfov_deg", &SteeringConfig::fallback_hfov_deg, "deg", 10, 170,
+     "horizontal field of view taken for the flow-to-angle conversion when the camera reports no intrinsics"},
+    {"sigma_w", &SteeringConfig::sigma_w, "keyframes", 0.1, 100, "weight spread over the flow window (the paper's sigma_w)"},
 };
 
 const FieldTable<DetourConfig> kDetour{
@@ -185,6 +198,7 @@ void forEachSection(Config& c, Visitor&& visit) {
   visit("probability", c.probability, kProbability);
   visit("grid", c.grid, kGrid);
   visit("candidates", c.candidates, kCandidates);
+  visit("steering", c.steering, kSteering);
   visit("damping", c.damping, kDamping);
   visit("detour", c.detour, kDetour);
   visit("recovery", c.recovery, kRecovery);

@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "ffi/repeat/detour_motion.hpp"
+#include "ffi/repeat/heading_controller.hpp"
 #include "ffi/repeat/guidance.hpp"
 #include "ffi/repeat/obstacle_grid.hpp"
 #include "ffi/repeat/stuck_recovery.hpp"
@@ -99,6 +100,7 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
   r.t = seconds(now);
   r.frame = frames_++;
   r.frames_dropped = devices_.camera.framesDropped();
+  const double decision_period_s = last_frame_t_ ? std::max(0.0, seconds(now - *last_frame_t_)) : 0.0;
   last_frame_t_ = now;
 
   SafetyInputs in;
@@ -141,9 +143,24 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     }
     r.probability = guidance.decision.probability;
     r.event = static_cast<int>(guidance.decision.event);
-    double goal_deg = config_.candidates.compensate_latency
-                                ? latencyCompensatedGoalDeg(guidance.goal_deg, current_.omega, seconds(devices_.clock.now() - frame.stamp_ns))
-                                : guidance.goal_deg;
+    const double latency_s = seconds(devices_.clock.now() - frame.stamp_ns);
+    double goal_deg = guidance.goal_deg;
+    if (config_.steering.proportional) {
+      // heading_controller.hpp: the flow's heading error at a gain the loop's delay allows.
+      SteeringInputs steer_in{tracking.flows, frame.image.cols, std::nullopt, current_.omega, latency_s, decision_period_s,
+                              config_.candidates.horizon_s};
+      if (const auto intrinsics = devices_.camera.intrinsics(); intrinsics && intrinsics->width > 0) {
+        steer_in.fx_px = intrinsics->fx * frame.image.cols / intrinsics->width;  // the camera's own, at this image's width
+      }
+      const SteeringResult steer = steerTowardsRoute(steer_in, config_.steering);
+      goal_deg = std::clamp(steer.goal_deg + guidance.feedforward_deg, -90.0, 90.0);
+      if (steer.valid) {
+        r.heading_error_deg = steer.heading_error_deg;
+        r.steering_gain_per_s = steer.gain_per_s;
+      }
+    } else if (config_.candidates.compensate_latency) {
+      goal_deg = latencyCompensatedGoalDeg(guidance.goal_deg, current_.omega, latency_s);
+    }
     goal_deg = damper_.update(r.t, goal_deg);  // heading_damper.hpp (off by default)
     r.goal_gain = damper_.gain();
     r.goal_deg = goal_deg;

@@ -72,6 +72,8 @@ struct CycleRecord {
   double detour_lateral_m = 0.0;       // sideways offset from the route during a detour (odometry)
   bool backing_off = false;            // stuck: backing off (stuck_recovery.hpp)
   double goal_gain = 1.0;              // the heading damper's gain on the goal (heading_damper.hpp)
+  std::optional<double> heading_error_deg;    // the proportional steering's measured error (heading_controller.hpp)
+  std::optional<double> steering_gain_per_s;  // ... and the gain it used (capped by the loop's delay)
 
   // Decision.
   Decision decision = Decision::Stop;

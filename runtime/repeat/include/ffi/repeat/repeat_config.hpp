@@ -9,6 +9,7 @@
 #include <string>
 
 #include "ffi/repeat/detour_planner.hpp"
+#include "ffi/repeat/heading_controller.hpp"
 #include "ffi/repeat/heading_damper.hpp"
 #include "ffi/repeat/keyframe_tracker.hpp"
 #include "ffi/repeat/motion_probability.hpp"
@@ -30,6 +31,7 @@ struct RepeatConfig {
   MotionProbabilityConfig probability;
   ObstacleGridConfig grid;
   CandidateConfig candidates;
+  SteeringConfig steering;
   HeadingDamperConfig damping;
   DetourConfig detour;
   RecoveryConfig recovery;

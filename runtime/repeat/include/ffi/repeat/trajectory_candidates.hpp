@@ -50,13 +50,14 @@ struct CandidateConfig {
   // No moving candidate towards the goal and the goal at least turn_in_place_min_goal_deg to one side:
   // turn on the spot towards it (turn_in_place.hpp).
   bool turn_in_place = true;
-  bool compensate_latency = true;  // the goal less the turn made since the image was captured (guidance.hpp)
+  bool compensate_latency = true;  // the goal less the turn made since the image was captured (guidance.hpp; with steering.proportional off)
   // The goal plus the taught route's own turn within turn_feedforward_lookahead_m after the tracked
   // keyframe (guidance.hpp): a corner taught as a turn on the spot is turned at once, not one
-  // keyframe's flow at a time. Opt-in with corner_decel = 0.3 (2026-12-17: the office repeat went from
-  // 1.76 to 1.21 times the teach's duration locally, but in CI the campus leg with the person then
-  // drove 3.16 m past the end with the tracker 13 keyframes behind; docs/telemetry.md).
-  bool turn_feedforward = false;
+  // keyframe's flow at a time. On by default with the proportional steering (heading_controller.hpp),
+  // whose gentler gain alone turned too late in the office's corners (docs/telemetry.md). Earlier, with
+  // the movement probability's goal and corner_decel = 0.3, the campus leg with the person drove 3.16 m
+  // past the end in one CI run with the tracker 13 keyframes behind.
+  bool turn_feedforward = true;
   double turn_feedforward_lookahead_m = 0.3;
   double turn_in_place_min_goal_deg = 5.0;
   double turn_in_place_rate = 0.4;  // rad/s

@@ -1,0 +1,66 @@
+#pragma once
+// A proportional heading law with a delay-aware gain (not in the paper; the default since 2026-12-17).
+//
+// The paper turns the flow into a goal direction through the movement probability: 45 degrees to the
+// side of the more probable turn (or, here by default before, 45 x (p_left - p_right)). That goal is a
+// saturating function of the flow whose slope is 9 to 11 degrees of goal per degree of heading error
+// between 2 and 6 degrees (sigma 20 px, fx 500 px), and the candidates turn the robot at about
+// goal / (horizon_s / 2): a loop gain of about 10 per second. Any loop whose delay tau (image capture to
+// command, plus half the wait for the next decision) exceeds about 0.15 s is then unstable, and the heading
+// swings by +-10 degrees about once every 3 s (measured in the office, docs/telemetry.md); in the 1.2 m
+// walkway that swing put the robot against a desk.
+//
+// This law measures the heading error itself and turns at a rate proportional to it:
+//   f_w      = sum_n w_n f_n / sum_n w_n          (the window's flows, the paper's weights w_n)
+//   theta_e  = atan(f_w / fx)                     (fx from the camera's intrinsics, or from fallback_hfov_deg)
+//   theta_e' = theta_e - omega * latency          (the turn made since the image was captured)
+//   K        = min(gain_per_s, delay_margin / tau)
+//   omega*   = K theta_e'
+//   goal     = clamp(omega* horizon_s / 2, +-max_goal_deg)
+// The last line uses the candidates' geometry: an arc at constant (v, omega) ends at omega T / 2 from
+// straight ahead after T seconds, so the candidate whose end lies nearest the goal turns at about omega*.
+// tau = latency + period / 2: the image's age when the command goes out, plus half the time the command
+// is held until the next decision (a zero-order hold acts on average half a period late).
+// K tau <= delay_margin (0.6 by default; about 55 degrees of phase margin for an integrator with a
+// delay) keeps the loop stable whatever the computer's load, at the price of slower corrections on a
+// slow computer. The movement probability still sets the speed (p(straight)).
+//
+// Pure: the flows, the camera's focal length, the last turn rate and the loop's delay in; the goal out.
+
+#include <optional>
+#include <vector>
+
+namespace ffi::repeat {
+
+struct SteeringConfig {
+  bool proportional = true;       // false: the movement probability's goal (motion_probability.hpp, the paper)
+  double gain_per_s = 3.0;        // 1/s: turn rate per heading error (rad/s per rad), before the delay cap
+  double delay_margin = 0.6;      // K x tau at most this (tau: the loop's delay, s)
+  double max_goal_deg = 45.0;     // deg: the goal's magnitude at most
+  double fallback_hfov_deg = 60.0;  // deg: horizontal field of view when the camera gives no intrinsics
+  double sigma_w = 2.0;           // keyframes: the window's weight spread (the paper's sigma_w)
+};
+
+struct SteeringInputs {
+  std::vector<std::optional<double>> flows;  // f(I_t | K_{l+n}), px; nullopt where not computed
+  int image_width_px = 640;
+  std::optional<double> fx_px;               // the camera's focal length, px (none: fallback_hfov_deg)
+  double turn_rate = 0.0;                    // rad/s, the last command's omega
+  double latency_s = 0.0;                    // robot clock now minus the image's capture stamp
+  double period_s = 0.0;                     // since the last decision (the command is held that long)
+  double horizon_s = 2.0;                    // the candidates' horizon (CandidateConfig::horizon_s)
+};
+
+struct SteeringResult {
+  bool valid = false;            // false: no flow of the window was valid (goal 0)
+  double heading_error_deg = 0.0;  // theta_e' (left positive)
+  double gain_per_s = 0.0;       // K used
+  double goal_deg = 0.0;         // left positive
+};
+
+SteeringResult steerTowardsRoute(const SteeringInputs& in, const SteeringConfig& config);
+
+// fx of a camera with horizontal field of view hfov_deg and image width width_px.
+double focalFromFov(int width_px, double hfov_deg);
+
+}  // namespace ffi::repeat

@@ -1,0 +1,32 @@
+#include "ffi/repeat/heading_controller.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+namespace ffi::repeat {
+
+double focalFromFov(int width_px, double hfov_deg) {
+  return 0.5 * static_cast<double>(width_px) / std::tan(0.5 * hfov_deg * M_PI / 180.0);
+}
+
+SteeringResult steerTowardsRoute(const SteeringInputs& in, const SteeringConfig& c) {
+  SteeringResult s;
+  double sum = 0.0, weights = 0.0;
+  for (std::size_t n = 0; n < in.flows.size(); ++n) {
+    if (!in.flows[n] || !std::isfinite(*in.flows[n])) continue;
+    const double w = std::exp(-static_cast<double>(n * n) / (2.0 * c.sigma_w * c.sigma_w));
+    sum += w * *in.flows[n];
+    weights += w;
+  }
+  if (!(weights > 0.0)) return s;
+  const double fx = in.fx_px && *in.fx_px > 0.0 ? *in.fx_px : focalFromFov(in.image_width_px, c.fallback_hfov_deg);
+  const double error = std::atan(sum / weights / fx) - in.turn_rate * std::max(0.0, in.latency_s);
+  const double tau = std::max(0.0, in.latency_s) + 0.5 * std::max(0.0, in.period_s);
+  s.valid = true;
+  s.gain_per_s = tau > 0.0 ? std::min(c.gain_per_s, c.delay_margin / tau) : c.gain_per_s;
+  s.heading_error_deg = error * 180.0 / M_PI;
+  s.goal_deg = std::clamp(s.gain_per_s * error * in.horizon_s / 2.0 * 180.0 / M_PI, -c.max_goal_deg, c.max_goal_deg);
+  return s;
+}
+
+}  // namespace ffi::repeat
