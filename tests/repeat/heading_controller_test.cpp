@@ -81,6 +81,25 @@ TEST(HeadingController, TheGainIsCappedByTheLoopsDelay) {
   EXPECT_NEAR(steerTowardsRoute(in, c).gain_per_s, 3.0, 1e-12);
 }
 
+TEST(HeadingController, TheFeedForwardIsTheTaughtCurvatureAtTheRobotsSpeed) {
+  const SteeringConfig c = unitGain();
+  auto in = flows({0.0});
+  in.taught_turn_rad = 0.3;  // the teach turned 0.3 rad left over the next 0.3 m: 1 rad/m
+  in.taught_turn_over_m = 0.3;
+  in.speed = 0.2;            // m/s: 0.2 rad/s
+  SteeringResult s = steerTowardsRoute(in, c);
+  EXPECT_NEAR(s.feedforward_rad_s, 0.2, 1e-12);
+  EXPECT_NEAR(s.goal_deg, 0.2 * 1.0 * kDeg, 1e-9);  // omega* x 2 s / 2
+  in.flows = {-50.0};        // and the flow's correction on top of it
+  s = steerTowardsRoute(in, c);
+  EXPECT_NEAR(s.goal_deg, (0.2 - std::atan(0.1)) * kDeg, 1e-9);
+  in.speed = 0.0;            // standing: no turn from the feed-forward (the flow turns it on the spot)
+  EXPECT_NEAR(steerTowardsRoute(in, c).feedforward_rad_s, 0.0, 1e-12);
+  in.speed = 0.2;
+  in.taught_turn_over_m = 0.0;  // no look-ahead: none
+  EXPECT_NEAR(steerTowardsRoute(in, c).feedforward_rad_s, 0.0, 1e-12);
+}
+
 TEST(HeadingController, TheGoalIsClampedAndNoFlowGivesNoGoal) {
   SteeringConfig c;
   c.gain_per_s = 10.0;

@@ -161,15 +161,15 @@ TEST(RosClosedLoop, TeachThroughRosRecordsTheDriveAndItsBagBuildsTheSameMap) {
   EXPECT_GT(shadow["frames"].get<int>(), 0);
 }
 
-// ffi-repeat --ros drives the simulated robot through the topics to within 0.3 m of where the teach
-// ended, without a collision.
+// ffi-repeat --ros drives the simulated robot round the whole office route (the walkway included)
+// through the topics to within 0.3 m of where the teach ended, without a collision.
 TEST(RosClosedLoop, RepeatThroughRosArrivesWithin30Centimetres) {
   master();
-  const auto d = corridorTeach();
+  const auto d = wholeRouteTeach();
   ffi::test::TempDir dir;
-  const auto bridge = startBridge(kCorridor, "--report " + (dir / "report.json").string(), dir);
-  const auto repeat = startRepeat(d / "ros.ffimap", 150, dir);
-  const auto exit = repeat->waitFor(240s);
+  const auto bridge = startBridge(kWholeRoute, "--report " + (dir / "report.json").string(), dir);
+  const auto repeat = startRepeat(d / "ros.ffimap", 300, dir);
+  const auto exit = repeat->waitFor(360s);
   ASSERT_TRUE(exit) << "ffi-repeat did not end";
   bridge->signal(SIGINT);
   ASSERT_TRUE(bridge->waitFor(20s)) << readText(dir / "bridge.log");

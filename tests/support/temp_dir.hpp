@@ -1,8 +1,11 @@
 #pragma once
-// A fresh folder per test, removed afterwards.
+// A fresh folder per test, removed afterwards (kept, and its path printed, when FFI_KEEP_TEST_DIRS is set:
+// the telemetry of a failed closed-loop run is then there to read).
 
 #include <unistd.h>
 
+#include <cstdio>
+#include <cstdlib>
 #include <filesystem>
 #include <random>
 #include <string>
@@ -18,6 +21,10 @@ class TempDir {
     std::filesystem::create_directories(path_);
   }
   ~TempDir() {
+    if (const char* keep = std::getenv("FFI_KEEP_TEST_DIRS"); keep && *keep) {
+      std::fprintf(stderr, "[ info ] kept %s (FFI_KEEP_TEST_DIRS)\n", path_.c_str());
+      return;
+    }
     std::error_code ec;
     std::filesystem::remove_all(path_, ec);
   }

@@ -25,7 +25,9 @@ SteeringResult steerTowardsRoute(const SteeringInputs& in, const SteeringConfig&
   s.valid = true;
   s.gain_per_s = tau > 0.0 ? std::min(c.gain_per_s, c.delay_margin / tau) : c.gain_per_s;
   s.heading_error_deg = error * 180.0 / M_PI;
-  s.goal_deg = std::clamp(s.gain_per_s * error * in.horizon_s / 2.0 * 180.0 / M_PI, -c.max_goal_deg, c.max_goal_deg);
+  if (in.taught_turn_over_m > 0.0) s.feedforward_rad_s = std::max(0.0, in.speed) * in.taught_turn_rad / in.taught_turn_over_m;
+  const double turn_rate = s.gain_per_s * error + s.feedforward_rad_s;
+  s.goal_deg = std::clamp(turn_rate * in.horizon_s / 2.0 * 180.0 / M_PI, -c.max_goal_deg, c.max_goal_deg);
   return s;
 }
 

@@ -149,11 +149,16 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
       // heading_controller.hpp: the flow's heading error at a gain the loop's delay allows.
       SteeringInputs steer_in{tracking.flows, frame.image.cols, std::nullopt, current_.omega, latency_s, decision_period_s,
                               config_.candidates.horizon_s};
+      if (config_.candidates.turn_feedforward) {  // as the teach's curvature at the robot's speed, not as a goal offset
+        steer_in.taught_turn_rad = guidance.feedforward_deg * M_PI / 180.0;
+        steer_in.taught_turn_over_m = config_.candidates.turn_feedforward_lookahead_m;
+        steer_in.speed = current_.v;
+      }
       if (const auto intrinsics = devices_.camera.intrinsics(); intrinsics && intrinsics->width > 0) {
         steer_in.fx_px = intrinsics->fx * frame.image.cols / intrinsics->width;  // the camera's own, at this image's width
       }
       const SteeringResult steer = steerTowardsRoute(steer_in, config_.steering);
-      goal_deg = std::clamp(steer.goal_deg + guidance.feedforward_deg, -90.0, 90.0);
+      goal_deg = steer.goal_deg;
       if (steer.valid) {
         r.heading_error_deg = steer.heading_error_deg;
         r.steering_gain_per_s = steer.gain_per_s;

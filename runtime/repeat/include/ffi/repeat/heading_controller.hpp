@@ -15,7 +15,9 @@
 //   theta_e  = atan(f_w / fx)                     (fx from the camera's intrinsics, or from fallback_hfov_deg)
 //   theta_e' = theta_e - omega * latency          (the turn made since the image was captured)
 //   K        = min(gain_per_s, delay_margin / tau)
-//   omega*   = K theta_e'
+//   omega*   = K theta_e' + v dtheta_taught / L    (the feed-forward: the taught route's turn dtheta_taught
+//                                                 over the L metres after the tracked keyframe, driven at
+//                                                 the robot's speed v, i.e. the teach's curvature)
 //   goal     = clamp(omega* horizon_s / 2, +-max_goal_deg)
 // The last line uses the candidates' geometry: an arc at constant (v, omega) ends at omega T / 2 from
 // straight ahead after T seconds, so the candidate whose end lies nearest the goal turns at about omega*.
@@ -49,12 +51,18 @@ struct SteeringInputs {
   double latency_s = 0.0;                    // robot clock now minus the image's capture stamp
   double period_s = 0.0;                     // since the last decision (the command is held that long)
   double horizon_s = 2.0;                    // the candidates' horizon (CandidateConfig::horizon_s)
+  // Feed-forward (CandidateConfig::turn_feedforward): the taught turn over the next `taught_turn_over_m`
+  // metres (rad, left positive; 0: none) and the robot's speed (m/s, the last command's v).
+  double taught_turn_rad = 0.0;
+  double taught_turn_over_m = 0.0;
+  double speed = 0.0;
 };
 
 struct SteeringResult {
   bool valid = false;            // false: no flow of the window was valid (goal 0)
   double heading_error_deg = 0.0;  // theta_e' (left positive)
   double gain_per_s = 0.0;       // K used
+  double feedforward_rad_s = 0.0;  // v dtheta_taught / L
   double goal_deg = 0.0;         // left positive
 };
 
