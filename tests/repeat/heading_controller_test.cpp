@@ -6,6 +6,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 
 #include "ffi/repeat/heading_controller.hpp"
 #include "ffi/repeat/motion_probability.hpp"
@@ -106,10 +107,16 @@ TEST(HeadingController, TheGoalIsClampedAndNoFlowGivesNoGoal) {
   c.max_goal_deg = 30.0;
   EXPECT_DOUBLE_EQ(steerTowardsRoute(flows({200.0}), c).goal_deg, 30.0);
   EXPECT_DOUBLE_EQ(steerTowardsRoute(flows({-200.0}), c).goal_deg, -30.0);
-  const SteeringResult none = steerTowardsRoute(flows({std::nullopt, std::nullopt}), c);
+  auto no_flow = flows({std::nullopt, std::nullopt});
+  const SteeringResult none = steerTowardsRoute(no_flow, c);
   EXPECT_FALSE(none.valid);
   EXPECT_DOUBLE_EQ(none.goal_deg, 0.0);
   EXPECT_FALSE(steerTowardsRoute(flows({}), c).valid);
+  // Without a flow the taught shape is still followed.
+  no_flow.taught_turn_rad = -0.3;
+  no_flow.taught_turn_over_m = 0.3;
+  no_flow.speed = 0.1;
+  EXPECT_NEAR(steerTowardsRoute(no_flow, c).goal_deg, -0.1 * kDeg, 1e-9);
 }
 
 TEST(HeadingController, WithoutIntrinsicsTheFallbackFieldOfViewGivesTheFocalLength) {
@@ -119,6 +126,10 @@ TEST(HeadingController, WithoutIntrinsicsTheFallbackFieldOfViewGivesTheFocalLeng
   EXPECT_NEAR(steerTowardsRoute(in, c).heading_error_deg, std::atan(0.1) * kDeg, 1e-4);
   in.fx_px.reset();
   EXPECT_NEAR(steerTowardsRoute(in, c).heading_error_deg, std::atan(0.1) * kDeg, 1e-4);
+  for (double broken : {std::numeric_limits<double>::infinity(), std::nan(""), -500.0}) {  // a broken CameraInfo
+    in.fx_px = broken;
+    EXPECT_NEAR(steerTowardsRoute(in, c).heading_error_deg, std::atan(0.1) * kDeg, 1e-4) << broken;
+  }
 }
 
 // A robot whose heading error e obeys de/dt = -omega, the command held for one decision period and

@@ -573,23 +573,27 @@ TEST(RepeatLoopStep, TheGoalIsTheProportionalSteeringsUnlessItIsOff) {
     LoopRig rig(6, c);
     rig.make();
     CycleRecord r;
+    double omega_before = 0.0;  // the command the last cycle started from (zero after a stop)
     for (int k = 0; k < 3; ++k) {
+      omega_before = r.command.omega;
       rig.lidar.scans.push_back(openScan());
-      r = rig.stepOn(ffi::test::window(rig.route.scene, 45), k * 100 * kMs);  // between K_1 and K_2
+      // Between K_1 and K_2, every 100 ms, each image 200 ms old when its cycle runs.
+      rig.clock.t = k * 100 * kMs + 200 * kMs;
+      r = rig.loop->step({k * 100 * kMs, ffi::test::window(rig.route.scene, 45)}, rig.clock.t);
     }
     ASSERT_TRUE(std::any_of(r.flows.begin(), r.flows.end(), [](const auto& f) { return f && std::abs(*f) > 5.0; }));
     SteeringInputs in;
     in.flows = r.flows;
     in.image_width_px = 640;
-    in.turn_rate = 0.0;
-    in.latency_s = 0.0;  // the fake clock charges no compute time
+    in.turn_rate = omega_before;
+    in.latency_s = 0.2;
     in.period_s = 0.1;
     in.horizon_s = c.candidates.horizon_s;
     if (proportional) {
       ASSERT_TRUE(r.heading_error_deg.has_value());
       const SteeringResult expected = steerTowardsRoute(in, c.steering);  // no intrinsics: the fallback field of view
-      EXPECT_NEAR(*r.heading_error_deg, expected.heading_error_deg, 0.5) << "(latency 0: no turn taken off)";
-      EXPECT_DOUBLE_EQ(*r.steering_gain_per_s, c.steering.gain_per_s);  // 0.05 s of delay allow more than 3 / s
+      EXPECT_NEAR(*r.heading_error_deg, expected.heading_error_deg, 1e-9);
+      EXPECT_NEAR(*r.steering_gain_per_s, c.steering.delay_margin / 0.25, 1e-9);  // tau = 0.2 + 0.1 / 2: 2.4 / s, below 3
       EXPECT_NEAR(r.goal_deg, *r.heading_error_deg * *r.steering_gain_per_s * c.candidates.horizon_s / 2.0, 1e-6);  // a straight route: no feed-forward
     } else {
       EXPECT_FALSE(r.heading_error_deg.has_value());

@@ -18,15 +18,20 @@ SteeringResult steerTowardsRoute(const SteeringInputs& in, const SteeringConfig&
     sum += w * *in.flows[n];
     weights += w;
   }
-  if (!(weights > 0.0)) return s;
-  const double fx = in.fx_px && *in.fx_px > 0.0 ? *in.fx_px : focalFromFov(in.image_width_px, c.fallback_hfov_deg);
-  const double error = std::atan(sum / weights / fx) - in.turn_rate * std::max(0.0, in.latency_s);
-  const double tau = std::max(0.0, in.latency_s) + 0.5 * std::max(0.0, in.period_s);
-  s.valid = true;
-  s.gain_per_s = tau > 0.0 ? std::min(c.gain_per_s, c.delay_margin / tau) : c.gain_per_s;
-  s.heading_error_deg = error * 180.0 / M_PI;
+  // The feed-forward follows the taught shape even on a frame without a valid flow.
   if (in.taught_turn_over_m > 0.0) s.feedforward_rad_s = std::max(0.0, in.speed) * in.taught_turn_rad / in.taught_turn_over_m;
-  const double turn_rate = s.gain_per_s * error + s.feedforward_rad_s;
+  double correction = 0.0;
+  if (weights > 0.0) {
+    const bool known_fx = in.fx_px && std::isfinite(*in.fx_px) && *in.fx_px > 0.0;
+    const double fx = known_fx ? *in.fx_px : focalFromFov(in.image_width_px, c.fallback_hfov_deg);
+    const double error = std::atan(sum / weights / fx) - in.turn_rate * std::max(0.0, in.latency_s);
+    const double tau = std::max(0.0, in.latency_s) + 0.5 * std::max(0.0, in.period_s);
+    s.valid = true;
+    s.gain_per_s = tau > 0.0 ? std::min(c.gain_per_s, c.delay_margin / tau) : c.gain_per_s;
+    s.heading_error_deg = error * 180.0 / M_PI;
+    correction = s.gain_per_s * error;
+  }
+  const double turn_rate = correction + s.feedforward_rad_s;
   s.goal_deg = std::clamp(turn_rate * in.horizon_s / 2.0 * 180.0 / M_PI, -c.max_goal_deg, c.max_goal_deg);
   return s;
 }

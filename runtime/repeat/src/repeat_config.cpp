@@ -125,8 +125,8 @@ const FieldTable<SteeringConfig> kSteering{
      "true (default): turn at a rate proportional to the heading error measured by the flow, with a gain capped by the loop's delay "
      "(runtime/repeat/heading_controller.hpp); false: the movement probability's goal (repeat.probability.expected_direction; the paper)"},
     {"gain_per_s", &SteeringConfig::gain_per_s, "1/s", 0.05, 20, "turn rate per heading error (rad/s per rad) when the loop is fast enough"},
-    {"delay_margin", &SteeringConfig::delay_margin, "", 0.05, 1.5,
-     "the gain times the loop's delay (image capture to command plus the decision period) at most this: slower loops turn more gently"},
+    {"delay_margin", &SteeringConfig::delay_margin, "", 0.05, 1.0,
+     "the gain times the loop's delay (image capture to command plus half the decision period) at most this: slower loops turn more gently (pi / 2 is the limit of stability)"},
     {"max_goal_deg", &SteeringConfig::max_goal_deg, "deg", 1, 90, "the goal direction's magnitude at most"},
     {"fallback_hfov_deg", &SteeringConfig::fallback_hfov_deg, "deg", 10, 170,
      "horizontal field of view taken for the flow-to-angle conversion when the camera reports no intrinsics"},

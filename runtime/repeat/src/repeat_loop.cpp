@@ -158,6 +158,7 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
         steer_in.fx_px = intrinsics->fx * frame.image.cols / intrinsics->width;  // the camera's own, at this image's width
       }
       const SteeringResult steer = steerTowardsRoute(steer_in, config_.steering);
+      if (!std::isfinite(steer.goal_deg)) throw std::runtime_error("the steering gave a non-finite goal direction (a NaN turn rate or speed?)");
       goal_deg = steer.goal_deg;
       if (steer.valid) {
         r.heading_error_deg = steer.heading_error_deg;

@@ -46,7 +46,7 @@ struct SteeringConfig {
 struct SteeringInputs {
   std::vector<std::optional<double>> flows;  // f(I_t | K_{l+n}), px; nullopt where not computed
   int image_width_px = 640;
-  std::optional<double> fx_px;               // the camera's focal length, px (none: fallback_hfov_deg)
+  std::optional<double> fx_px;               // the camera's focal length, px (none, 0, NaN or inf: fallback_hfov_deg)
   double turn_rate = 0.0;                    // rad/s, the last command's omega
   double latency_s = 0.0;                    // robot clock now minus the image's capture stamp
   double period_s = 0.0;                     // since the last decision (the command is held that long)
@@ -59,7 +59,7 @@ struct SteeringInputs {
 };
 
 struct SteeringResult {
-  bool valid = false;            // false: no flow of the window was valid (goal 0)
+  bool valid = false;            // false: no flow of the window was valid (the goal is the feed-forward's alone)
   double heading_error_deg = 0.0;  // theta_e' (left positive)
   double gain_per_s = 0.0;       // K used
   double feedforward_rad_s = 0.0;  // v dtheta_taught / L

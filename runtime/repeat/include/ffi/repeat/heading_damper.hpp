@@ -12,6 +12,9 @@
 // count starts again). Each recover_s without a reversal raise it by 1 / cut_factor, up to 1. The planner
 // gets gain x goal. A steady turn (a corner) never reverses, so it keeps the full gain; only a swing pays.
 //
+// With the proportional steering (heading_controller.hpp, the default since) the swing has not been seen;
+// the damper acts on whichever goal the loop has.
+//
 // Pure: the robot clock and the goal in, the damped goal out.
 
 #include <deque>
