@@ -139,6 +139,7 @@ ffi_add_gtest(repeat_tests
           repeat/cycle_record_test.cpp
           repeat/detour_planner_test.cpp
           repeat/odometry_travel_test.cpp
+          repeat/odometry_bridge_test.cpp
           repeat/tracking_lag_test.cpp
           repeat/turn_in_place_test.cpp
           repeat/stuck_recovery_test.cpp

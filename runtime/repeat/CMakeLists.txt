@@ -6,6 +6,7 @@ ffi_library(repeat SOURCES
   src/obstacle_grid.cpp
   src/trajectory_candidates.cpp
   src/stuck_recovery.cpp
+  src/odometry_bridge.cpp
   src/turn_in_place.cpp
   src/odometry_travel.cpp
   src/route_keyframes.cpp

@@ -64,6 +64,31 @@ TEST(OdometryTravel, ProgressIsTheMoveProjectedOnTheTaughtEdge) {
   EXPECT_TRUE(std::isfinite(routeProgress(same, 0, {0.0, 0.0, 1.0})));
 }
 
+TEST(OdometryTravel, KeyframesAFewCentimetresApartAreMeasuredOnALongerChord) {
+  // A slow corner taught with a keyframe at every frame: 0.02 m forward and 0.02 rad left per keyframe,
+  // |e| = sqrt(0.02^2 + (0.5 * 0.02)^2) = 0.0224 m < kMinSpacingM. The chord to keyframe 3 (the first
+  // kMinSpacingM away) spans 3 keyframes; driving one keyframe's worth of the corner counts one keyframe.
+  std::vector<TaughtPose> poses;
+  double x = 0.0, y = 0.0, theta = 0.0;
+  for (int i = 0; i < 8; ++i) {
+    poses.push_back({1, x, y, theta});
+    x += 0.02 * std::cos(theta), y += 0.02 * std::sin(theta), theta += 0.02;
+  }
+  const PoseOnlyKeyframes corner(poses);
+  const BodyMotion one = bodyMotion(poses[0].x, poses[0].y, poses[0].theta, poses[1].x, poses[1].y, poses[1].theta);
+  EXPECT_NEAR(routeProgress(corner, 0, one), 1.0, 0.02);
+  // The whole chord, 3 keyframes, by hand: n (d . E) / (E . E) with d = E.
+  const BodyMotion chord = bodyMotion(poses[0].x, poses[0].y, poses[0].theta, poses[3].x, poses[3].y, poses[3].theta);
+  EXPECT_NEAR(routeProgress(corner, 0, chord), 3.0, 1e-9);
+  // Before, the short edge counted as kMinSpacingM straight: 0.02 / 0.05 = 0.4 keyframes per keyframe.
+  EXPECT_GT(routeProgress(corner, 0, one), 0.9);
+  // Steering back and forth still moves nothing; a turn against the corner counts backwards.
+  EXPECT_NEAR(routeProgress(corner, 0, {0.0, 0.0, 0.1}) + routeProgress(corner, 0, {0.0, 0.0, -0.1}), 0.0, 1e-12);
+  EXPECT_LT(routeProgress(corner, 0, {0.0, 0.0, -0.1}), 0.0);
+  // The chord stops at the segment's end: the last keyframes count kMinSpacingM per keyframe straight.
+  EXPECT_NEAR(routeProgress(corner, 6, {0.01, 0.0, 0.0}), 0.01 / kMinSpacingM, 1e-12);
+}
+
 // The taught speed (guidance.hpp) against hand computation: keyframes 0.25 m apart, 0.5 s apart
 // (0.5 m/s), then 0.25 m apart 1 s apart (0.25 m/s); a window of 2 keyframes each side.
 TEST(TaughtSpeed, IsTheOdometryDistanceOverTheCaptureTimeSpanAroundTheKeyframe) {

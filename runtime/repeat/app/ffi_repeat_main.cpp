@@ -192,10 +192,10 @@ int main(int argc, char** argv) {
   ffi::sim::Simulation* sim = robot->simulation();
   double min_clearance = 1e9;
   // Evaluation in the simulator: the tracked keyframe against the one nearest the true pose.
-  std::vector<std::optional<std::array<double, 2>>> keyframe_truth;
+  std::vector<std::optional<ffi::repeat::TruePose>> keyframe_truth;
   for (std::size_t i = 0; i < keyframes->size(); ++i) {
     const auto& g = keyframes->header(i).ground_truth;
-    keyframe_truth.push_back(g ? std::optional(std::array<double, 2>{g->x, g->y}) : std::nullopt);
+    keyframe_truth.push_back(g ? std::optional(ffi::repeat::TruePose{g->x, g->y, g->theta}) : std::nullopt);
   }
   ffi::repeat::TrackingLagMeter lag_meter(std::move(keyframe_truth));
   [[maybe_unused]] bool paused_by_operator = false;
@@ -205,7 +205,7 @@ int main(int argc, char** argv) {
       const auto p = sim->truePose();
       r.ground_truth = ffi::repeat::GroundTruthSample{p.x, p.y, p.theta, sim->clearance()};
       min_clearance = std::min(min_clearance, r.ground_truth->clearance_m);
-      if (r.frame) lag_meter.add(r.tracked, p.x, p.y);
+      if (r.frame) lag_meter.add(r.tracked, p.x, p.y, p.theta);
     }
     telemetry << ffi::repeat::toJson(r).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n" << std::flush;
   };
@@ -293,8 +293,9 @@ int main(int argc, char** argv) {
       summary["tracking_max_ahead_keyframes"] = lag.max_ahead;
       summary["tracking_max_behind_keyframes"] = lag.max_behind;
       summary["tracking_mean_abs_lag_keyframes"] = lag.mean_abs_lag;
-      std::printf("tracking: within 2 keyframes of the nearest on %.1f %% of frames (at most %d ahead, %d behind)\n", 100.0 * lag.within_fraction,
-                  lag.max_ahead, lag.max_behind);
+      summary["tracking_within_2_keyframes_by_position"] = lag.position_within_fraction;
+      std::printf("tracking: within 2 keyframes of the nearest pose on %.1f %% of frames (at most %d ahead, %d behind; by position alone %.1f %%)\n",
+                  100.0 * lag.within_fraction, lag.max_ahead, lag.max_behind, 100.0 * lag.position_within_fraction);
     }
     std::printf("end-point distance: %.3f m (collisions %d, min clearance %.2f m)\n", end_distance, sim->collisions(), min_clearance);
   }
@@ -308,6 +309,12 @@ int main(int argc, char** argv) {
   if (keyframes->taughtDurationS() > 0) summary["duration_ratio"] = outcome.duration_s / keyframes->taughtDurationS();
   summary["final_keyframe"] = outcome.final_keyframe;
   summary["safety_stops"] = outcome.safety_stops;
+  // How arrival was declared: "images" (the end-of-route test on the last keyframe) or "odometry" (the
+  // bridge, over arrived_by_odometry_m since the last confident match).
+  if (outcome.status == ffi::repeat::RepeatStatus::Arrived) {
+    summary["arrival"] = outcome.arrived_by_odometry_m ? "odometry" : "images";
+    if (outcome.arrived_by_odometry_m) summary["arrived_by_odometry_m"] = *outcome.arrived_by_odometry_m;
+  }
   if (!outcome.fault.empty()) summary["fault"] = outcome.fault;
   std::ofstream(path("summary.json")) << summary.dump(2) << "\n";
   std::cout << "status: " << ffi::repeat::toString(outcome.status) << " after " << outcome.frames << " frames (" << outcome.frames_dropped

@@ -113,6 +113,7 @@ json toJson(const CycleRecord& r) {
   j["backing_off"] = r.backing_off;
   j["goal_gain"] = r.goal_gain;
   j["steering"] = {{"heading_error_deg", optionalJson(r.heading_error_deg)}, {"gain_per_s", optionalJson(r.steering_gain_per_s)}};
+  j["bridge_m"] = optionalJson(r.bridge_m);
   j["decision"] = toString(r.decision);
   j["stop_reason"] = toString(r.stop_reason);
   j["stop_detail"] = r.stop_detail;
@@ -174,6 +175,7 @@ CycleRecord cycleRecordFromJson(const json& j) {
     r.heading_error_deg = st.optional<double>("heading_error_deg");
     r.steering_gain_per_s = st.optional<double>("gain_per_s");
   }
+  r.bridge_m = in.optional<double>("bridge_m");  // added within version 2
   r.decision = enumFrom(in.get<std::string>("decision"), kDecisions, "decision");
   r.stop_reason = enumFrom(in.get<std::string>("stop_reason"), kAllStopReasons, "stop_reason");
   r.stop_detail = in.get<std::string>("stop_detail");

@@ -79,8 +79,9 @@ const FieldTable<CandidateConfig> kCandidates{
     {"corner_turn_deg", &CandidateConfig::corner_turn_deg, "deg", 0, 180, "...and drive at slow_speed where it turns by more than this"},
     {"corner_decel", &CandidateConfig::corner_decel, "m/s^2", 0, 10,
      "> 0: a braking profile before a corner or the route's end, at most sqrt(slow_speed^2 + 2 corner_decel d) at taught "
-     "distance d from the corner's first turning keyframe (or the last keyframe); 0 (default): slow_speed over the whole look-ahead (the "
-     "paper's rule; without turn_feedforward the braking profile overshot an office corner)"},
+     "distance d from the corner's first turning keyframe (or the last keyframe); default 0.3: with the proportional steering the office "
+     "repeat takes 1.13 times the teach instead of 1.50; 0: slow_speed over the whole look-ahead (the paper's rule; without turn_feedforward "
+     "the braking profile overshot an office corner)"},
     {"max_goal_deviation_deg", &CandidateConfig::max_goal_deviation_deg, "deg", 1, 180,
      "a free candidate whose end point lies further than this from the goal direction is not taken; with none left the robot stops "
      "and waits (`no_candidate_towards_route`): a detour that turns the camera away from the route loses the keyframes"},
@@ -171,6 +172,21 @@ const FieldTable<RecoveryConfig> kRecovery{
     {"backoff_series_m", &RecoveryConfig::backoff_series_m, "m", 0.1, 100, "distance from where a series of back-offs began that ends the series"},
 };
 
+const FieldTable<OdometryBridgeConfig> kBridge{
+    {"enabled", &OdometryBridgeConfig::enabled, "", 0, 0,
+     "true (default): where the images stop matching (searching or lost) after a confident match, drive on along the taught odometry path "
+     "(pure pursuit on the robot's odometry, obstacle avoidance on) for at most max_distance_m, and arrive by odometry at the route's end "
+     "(reported as such): winter snow left a summer route's last keyframes nothing to match; false: stop (the paper)"},
+    {"max_distance_m", &OdometryBridgeConfig::max_distance_m, "m", 0, 50,
+     "odometry path length since the last confident match at most; beyond it the robot stops as lost (wheel odometry drifts by about 1 to 5 % of this)"},
+    {"max_speed", &OdometryBridgeConfig::max_speed, "m/s", 0.01, 5, "speed cap while bridging"},
+    {"lookahead_m", &OdometryBridgeConfig::lookahead_m, "m", 0.05, 10, "pure-pursuit target this far along the taught path"},
+    {"min_inliers", &OdometryBridgeConfig::min_inliers, "", 1, 10000, "a match with the tracked keyframe this good (tracking) anchors the bridge"},
+    {"min_features", &OdometryBridgeConfig::min_features, "", 0, 100000, "fewer live features (a covered or black camera): no bridge"},
+    {"end_tolerance_m", &OdometryBridgeConfig::end_tolerance_m, "m", 0.001, 1, "projected this close to the last keyframe counts as arrived"},
+    {"max_odometry_age_s", &OdometryBridgeConfig::max_odometry_age_s, "s", 0.01, 5, "no odometry sample for this long: no bridge"},
+};
+
 const FieldTable<SafetyConfig> kSafety{
     {"camera_timeout_s", &SafetyConfig::camera_timeout_s, "s", 0.01, 5, "no camera frame for this long: stop (`camera_stale`)"},
     {"lidar_timeout_s", &SafetyConfig::lidar_timeout_s, "s", 0.01, 5, "no LiDAR scan for this long: stop (`lidar_stale`)"},
@@ -202,6 +218,7 @@ void forEachSection(Config& c, Visitor&& visit) {
   visit("damping", c.damping, kDamping);
   visit("detour", c.detour, kDetour);
   visit("recovery", c.recovery, kRecovery);
+  visit("bridge", c.bridge, kBridge);
   visit("safety", c.safety, kSafety);
   visit("end", c.end, kEnd);
 }

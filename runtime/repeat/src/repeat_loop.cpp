@@ -106,6 +106,7 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
   SafetyInputs in;
   in.paused = paused_;
   in.camera_age_s = std::max(0.0, seconds(now - frame.stamp_ns));  // a frame that waited in a buffer is as old as it is
+  last_frame_stamp_ = frame.stamp_ns;
   in.lidar_configured = devices_.lidar != nullptr;
   Velocity drive;
   bool arrived = false;
@@ -120,7 +121,10 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     if (odometry && !(std::isfinite(odometry->x) && std::isfinite(odometry->y) && std::isfinite(odometry->theta))) {
       odometry.reset();  // a broken sample is no sample: the tracker predicts no travel
     }
-    if (odometry) odometry_ = msg::Pose2D{odometry->x, odometry->y, odometry->theta};
+    if (odometry) {
+      odometry_ = msg::Pose2D{odometry->x, odometry->y, odometry->theta};
+      odometry_t_ = now;
+    }
     const TrackingResult tracking = localisation_.track(features, odometry);
     r.timings_ms.track = msSince(t1);
     r.timings_ms.match = tracking.match_ms;
@@ -135,6 +139,29 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     r.flows = tracking.flows;
     if (tracking.tracked_flow) r.scale_ratio = tracking.tracked_flow->flow.scale_ratio;
     in.tracking = tracking.state;
+
+    // The odometry bridge: a confident match anchors it; without one it may steer on by odometry.
+    const auto& bc = config_.bridge;
+    std::optional<BridgeGuidance> bridge;
+    const bool fresh_odometry = odometry_t_ && seconds(now - *odometry_t_) <= bc.max_odometry_age_s;
+    if (tracking.state == TrackingState::Tracking && tracking.tracked_flow && tracking.tracked_flow->flow.inliers >= bc.min_inliers && fresh_odometry) {
+      bridge_.anchor(route_, tracking.position, *odometry_);
+    } else if (tracking.state != TrackingState::Tracking && static_cast<int>(features.size()) >= bc.min_features && fresh_odometry) {
+      bridge = bridge_.guide(route_, odometry_);
+      if (bridge && !bridging_ && hooks_.log) {
+        char what[160];
+        std::snprintf(what, sizeof what, "bridging by odometry at t = %s s: the images stopped matching after keyframe %zu (at most %.1f m)",
+                      timeText(now).c_str(), bridge->anchor_keyframe, bc.max_distance_m);
+        hooks_.log(what);
+      }
+    }
+    if (!bridge && bridging_ && hooks_.log) {
+      hooks_.log(tracking.state == TrackingState::Tracking ? "bridge ended at t = " + timeText(now) + " s: the images match again"
+                                                           : "bridge ended at t = " + timeText(now) + " s: its distance is used up (or a junction, or no odometry)");
+    }
+    bridging_ = bridge.has_value();
+    in.bridging = bridging_;
+    if (bridge) r.bridge_m = bridge->travelled_m;
 
     // Guidance, capped by the safety rules' speed limit.
     const GuidanceResult guidance = guide(tracking, frame.image.cols, route_, config_.probability, config_.candidates);
@@ -169,8 +196,19 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     }
     goal_deg = damper_.update(r.t, goal_deg);  // heading_damper.hpp (off by default)
     r.goal_gain = damper_.gain();
-    r.goal_deg = goal_deg;
     r.wanted_speed = std::min(guidance.wanted_speed, safetySpeedLimit(in.lidar_configured, tracking.state, config_.safety));
+    if (bridge) {  // pure pursuit on the taught odometry path, braking towards the route's end as before a corner
+      goal_deg = std::clamp(bridge->goal_deg, -90.0, 90.0);
+      const auto& c = config_.candidates;
+      double v = bc.max_speed;
+      if (c.corner_decel > 0.0) {
+        v = std::min(v, std::sqrt(c.slow_speed * c.slow_speed + 2.0 * c.corner_decel * bridge->to_end_m));
+      } else if (bridge->to_end_m < c.corner_lookahead_m) {
+        v = std::min(v, c.slow_speed);
+      }
+      r.wanted_speed = std::min(v, safetySpeedLimit(in.lidar_configured, TrackingState::Tracking, config_.safety));
+    }
+    r.goal_deg = goal_deg;
     recovery_.updateCaution(odometry_);
     if (recovery_.cautious()) r.wanted_speed = std::min(r.wanted_speed, config_.candidates.slow_speed);  // after a back-off
 
@@ -271,6 +309,10 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     if (!std::isfinite(drive.v) || !std::isfinite(drive.omega)) throw std::runtime_error("the planner produced a non-finite command");
 
     arrived = arrival_.update(tracking, route_.size());
+    if (bridge && bridge->at_end) {
+      arrived = true;
+      arrived_by_odometry_ = true;
+    }
   } catch (const std::exception& e) {
     in.fault = std::string(e.what());
   }
@@ -281,7 +323,12 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     current_ = {};
     arrived_ = true;
     r.decision = Decision::Arrived;
-    if (hooks_.log) hooks_.log("arrived at the last keyframe (" + std::to_string(r.tracked) + ") at t = " + timeText(now) + " s");
+    if (arrived_by_odometry_) r.tracked = tracked_ = route_.size() - 1;
+    if (hooks_.log) {
+      char by[96] = "";
+      if (arrived_by_odometry_ && r.bridge_m) std::snprintf(by, sizeof by, " by odometry, %.2f m after the last confident match", *r.bridge_m);
+      hooks_.log("arrived at the last keyframe (" + std::to_string(r.tracked) + ")" + by + " at t = " + timeText(now) + " s");
+    }
     return r;
   }
   act(r, superviseCycle(in, config_.safety), drive);
@@ -338,7 +385,15 @@ RepeatOutcome RepeatLoop::run(const std::atomic<bool>* stop_requested) {
     CycleRecord record;
     try {
       drivers::TimedImage frame;
-      const auto status = devices_.camera.read(frame, timeout);
+      // Wait at most until the newest frame seen becomes stale (its capture + camera_timeout_s), not a whole
+      // timeout after a long cycle: a camera that stops is then noticed camera_timeout_s after its last
+      // frame whatever the cycle cost (it was up to a cycle later: 0.27 s with a 0.12 s cycle).
+      auto wait = timeout;
+      if (last_frame_stamp_) {
+        const double left_s = config_.safety.camera_timeout_s - seconds(devices_.clock.now() - *last_frame_stamp_);
+        wait = std::clamp(std::chrono::milliseconds(static_cast<long>(std::ceil(left_s * 1000.0))), std::chrono::milliseconds(1), timeout);
+      }
+      const auto status = devices_.camera.read(frame, wait);
       const auto now = devices_.clock.now();
       if (status == drivers::ReadStatus::EndOfStream) {
         stopBase();
@@ -372,6 +427,7 @@ RepeatOutcome RepeatLoop::run(const std::atomic<bool>* stop_requested) {
     }
     if (arrived_) {
       outcome.status = RepeatStatus::Arrived;
+      if (arrived_by_odometry_) outcome.arrived_by_odometry_m = record.bridge_m;
       break;
     }
   }

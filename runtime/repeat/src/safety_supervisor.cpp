@@ -59,7 +59,7 @@ SafetyDecision superviseCycle(const SafetyInputs& in, const SafetyConfig& c) {
                                                fixed(c.min_valid_fraction * 100.0, "%.0f") + " %): surroundings unknown");
     }
   }
-  if (in.tracking == TrackingState::Lost) return stop(StopReason::TrackingLost, "no keyframe near the tracked position matches; searching");
+  if (in.tracking == TrackingState::Lost && !in.bridging) return stop(StopReason::TrackingLost, "no keyframe near the tracked position matches; searching");
   if (!in.have_candidate && in.detouring) {
     return stop(StopReason::NoPassage, "no free way round the obstacle within the detour corridor (" + std::to_string(in.free_candidates) +
                                            " free candidates, none inside it): the passage is too narrow; waiting");

@@ -74,6 +74,9 @@ struct CycleRecord {
   double goal_gain = 1.0;              // the heading damper's gain on the goal (heading_damper.hpp)
   std::optional<double> heading_error_deg;    // the proportional steering's measured error (heading_controller.hpp)
   std::optional<double> steering_gain_per_s;  // ... and the gain it used (capped by the loop's delay)
+  // The odometry bridge (odometry_bridge.hpp) steered this cycle: odometry path length since the last
+  // confident match; empty: not bridging.
+  std::optional<double> bridge_m;
 
   // Decision.
   Decision decision = Decision::Stop;

@@ -7,7 +7,7 @@
 // [slow_speed, max_speed] (follow_taught_speed; `speed` where the map has no usable capture times or
 // following is off); and slow_speed where the taught odometry shows a corner, or the route's end, within
 // corner_lookahead_m (slow down before a corner, not in it; stop at the end without overshooting).
-// With corner_decel > 0 (not in the paper) the slow-down is a braking profile instead: at taught
+// With corner_decel > 0 (not in the paper; the default 0.3) the slow-down is a braking profile instead: at taught
 // distance d from the corner (the first keyframe turned by more than corner_turn_deg from the tracked
 // one) or from the route's end, at most sqrt(slow_speed^2 + 2 corner_decel d), looking ahead at least
 // as far as braking from the fast speed takes, (fast^2 - slow^2) / (2 corner_decel).

@@ -10,7 +10,12 @@
 // so driving the taught edge once gives ds = 1, a turn in the taught direction on a taught turn counts,
 // and steering back and forth on a straight edge cancels out (it moved nothing along the route; counting
 // |turn| as travel made the tracker run ahead of the robot wherever the route turns and keyframes are
-// dense). Across a junction, or for the last keyframe, e is kJunctionSpacingM straight ahead.
+// dense). An edge shorter than kMinSpacingM (keyframes taken at every frame of a slow corner, a few
+// centimetres and degrees apart) is measured on the chord E to the first keyframe i + n at least that far
+// on, ds = n (d . E) / (E . E): taken alone, such an edge was replaced by kMinSpacingM straight ahead,
+// which counted a corner's progress at about half and left the tracker 3 to 5 keyframes behind the
+// robot through it. Across a junction, or for the last keyframe, e is kJunctionSpacingM straight ahead;
+// a segment that ends within kMinSpacingM counts kMinSpacingM per keyframe straight ahead.
 
 #include <cstddef>
 
@@ -20,7 +25,7 @@ namespace ffi::repeat {
 
 inline constexpr double kTurnMetresPerRadian = 0.5;
 inline constexpr double kJunctionSpacingM = 0.3;  // across a junction the odometry frames differ: a typical spacing
-inline constexpr double kMinSpacingM = 0.05;      // an edge shorter than this (in |e|) counts as kMinSpacingM straight ahead
+inline constexpr double kMinSpacingM = 0.05;      // an edge shorter than this (in |e|) is measured on a longer chord
 
 // A change of pose in the robot's body frame at the earlier pose (REP-103: x forward, y left).
 struct BodyMotion {
@@ -31,7 +36,8 @@ struct BodyMotion {
 
 // The move from pose a to pose b (odometry x, y, theta), in a's body frame.
 BodyMotion bodyMotion(double ax, double ay, double atheta, double bx, double by, double btheta);
-// ds = (d . e) / (e . e): keyframes travelled along the edge from keyframe i to i + 1 (signed).
+// ds = (d . e) / (e . e): keyframes travelled along the edge from keyframe i to i + 1 (signed; a short
+// edge on the chord to the first keyframe kMinSpacingM away).
 double routeProgress(const KeyframeSource& route, std::size_t i, const BodyMotion& move);
 
 }  // namespace ffi::repeat

@@ -14,6 +14,7 @@
 #include "ffi/repeat/keyframe_tracker.hpp"
 #include "ffi/repeat/motion_probability.hpp"
 #include "ffi/repeat/obstacle_grid.hpp"
+#include "ffi/repeat/odometry_bridge.hpp"
 #include "ffi/repeat/safety_supervisor.hpp"
 #include "ffi/repeat/stuck_recovery.hpp"
 #include "ffi/repeat/trajectory_candidates.hpp"
@@ -35,6 +36,7 @@ struct RepeatConfig {
   HeadingDamperConfig damping;
   DetourConfig detour;
   RecoveryConfig recovery;
+  OdometryBridgeConfig bridge;
   SafetyConfig safety;
   EndOfRouteConfig end;
   vision::VisionConfig vision;

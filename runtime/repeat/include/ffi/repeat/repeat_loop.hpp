@@ -6,7 +6,9 @@
 //   planning     (LiDAR -> obstacle grid -> trajectory candidates under the acceleration limits; a
 //                 bounded detour round an obstacle that stays in the way, detour_planner.hpp; turning
 //                 on the spot, turn_in_place.hpp; backing off when stuck, stuck_recovery.hpp)
-//   arrival      (last keyframe reached and confirmed)
+//   bridge       (images stop matching shortly after a confident match: drive on along the taught
+//                 odometry for a bounded distance, odometry_bridge.hpp)
+//   arrival      (last keyframe reached and confirmed; or reached by the bridge's odometry)
 // and hands what it learnt to the SafetySupervisor, which alone decides drive or stop. Any exception in a
 // stage is a fault: the base is stopped, the record says why, and run() ends with RepeatStatus::Fault.
 // In shadow mode everything is computed and recorded, nothing is commanded.
@@ -23,6 +25,7 @@
 #include "ffi/repeat/heading_damper.hpp"
 #include "ffi/repeat/keyframe_source.hpp"
 #include "ffi/repeat/localisation.hpp"
+#include "ffi/repeat/odometry_bridge.hpp"
 #include "ffi/repeat/repeat_config.hpp"
 #include "ffi/repeat/stuck_recovery.hpp"
 #include "ffi/vision/feature_extractor.hpp"
@@ -46,6 +49,9 @@ struct RepeatOutcome {
   int safety_stops = 0;         // control cycles that ended in a stop (arrival excluded)
   std::int64_t frames_dropped = 0;
   std::string fault;            // status == Fault: what failed
+  // Arrived by the odometry bridge (the last keyframes did not match): the odometry path length since
+  // the last confident match; empty: arrival confirmed by the images.
+  std::optional<double> arrived_by_odometry_m;
 };
 
 struct RepeatHooks {
@@ -95,12 +101,17 @@ class RepeatLoop {
   DetourPlanner detour_;
   StuckRecovery recovery_;
   HeadingDamper damper_;
+  OdometryBridge bridge_;
+  std::optional<drivers::Nanoseconds> odometry_t_;  // when the newest odometry pose arrived
+  bool bridging_ = false;             // the last cycle steered by the odometry bridge
+  bool arrived_by_odometry_ = false;  // the route's end was reached by the bridge, not confirmed by images
   bool detour_route_clear_ = false;  // the detour's lane last cycle was the route itself
   std::optional<msg::Pose2D> odometry_;  // the newest odometry pose
   std::atomic<bool> paused_{false};
 
   drivers::Nanoseconds start_t_ = 0;
   std::optional<drivers::Nanoseconds> last_frame_t_;
+  std::optional<drivers::Nanoseconds> last_frame_stamp_;  // capture time of the newest frame processed
   std::optional<msg::LaserScan> scan_;
   std::optional<drivers::Nanoseconds> scan_arrival_t_;
   Velocity current_;  // what the base was last told

@@ -4,7 +4,7 @@
 // else in the loop decides to stop, so a table-driven test covers every rule and their priority.
 //
 // Priority (the first that applies wins): fault > paused > camera stale > no first scan > LiDAR stale >
-// scan invalid > tracking lost > no passage (detouring) > blocked > no candidate towards the route.
+// scan invalid > tracking lost (unless the odometry bridge drives on) > no passage (detouring) > blocked > no candidate towards the route.
 
 #include <limits>
 #include <optional>
@@ -56,6 +56,7 @@ struct SafetyInputs {
   int free_candidates = 0, usable_candidates = 0;
   bool have_candidate = false;             // the planner chose one
   bool detouring = false;                  // the detour planner widened the allowed deviation
+  bool bridging = false;                   // tracking lost, the odometry bridge drives on within its distance (odometry_bridge.hpp)
 };
 
 struct SafetyDecision {

@@ -42,8 +42,11 @@ struct CandidateConfig {
   double corner_turn_deg = 25.0;   // distance ahead: drive at slow_speed
   // > 0: instead of slow_speed over the whole look-ahead, a braking profile towards the corner (or the
   // route's end) at distance d: sqrt(slow_speed^2 + 2 corner_decel d) (guidance.hpp). Without the
-  // feed-forward it made the office robot overshoot a corner into the walkway's desks and stall.
-  double corner_decel = 0.0;       // m/s^2 (0.3 with turn_feedforward)
+  // feed-forward it made the office robot overshoot a corner into the walkway's desks and stall; with
+  // the proportional steering and the curvature feed-forward it is the default, and the office repeat
+  // takes 1.13 times the teach instead of 1.50 (0 crawled at slow_speed over 0.8 m before every corner
+  // and the end: 40 of 97 s; docs/telemetry.md).
+  double corner_decel = 0.3;       // m/s^2; 0: slow_speed over the whole look-ahead (the paper)
   // A free candidate ending more than this far from the goal direction is not taken: a detour that
   // turns the camera away from the route loses the keyframes, so the robot waits for the way to clear.
   double max_goal_deviation_deg = 25.0;
