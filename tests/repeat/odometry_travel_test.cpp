@@ -224,3 +224,37 @@ TEST(TaughtRouteAhead, TheBrakingProfileStartsFarEnoughAheadForTheFastSpeed) {
   const GuidanceResult g = guide(straightAheadAt(0), 640, route, MotionProbabilityConfig{}, c);
   EXPECT_NEAR(g.wanted_speed, std::sqrt(0.01 + 0.6 * 1.2), 1e-9);
 }
+
+// guide(): where the teach turned on the spot (taught speed below half slow_speed, a taught turn ahead),
+// the repeat is told to turn on the spot too (turn_on_spot), towards the taught turn ahead.
+TEST(TaughtRouteAhead, ATurnTaughtOnTheSpotIsRepeatedOnTheSpot) {
+  // Keyframes 0..2 straight along x (0.2 m, 0.4 s apart: 0.5 m/s), 3..12 a turn on the spot at x = 0.4
+  // in steps of 10 degrees 0.2 s apart (0 m/s), then 13..15 along y.
+  std::vector<TaughtPose> poses;
+  std::int64_t t = 1'000'000'000;
+  for (int i = 0; i <= 2; ++i, t += 400'000'000) poses.push_back({1, 0.2 * i, 0.0, 0.0, t});
+  for (int k = 1; k <= 10; ++k, t += 200'000'000) poses.push_back({1, 0.4, 0.0, k * M_PI / 18, t});
+  for (int k = 1; k <= 3; ++k, t += 400'000'000) poses.push_back({1, 0.4, 0.2 * k, 10 * M_PI / 18, t});
+  const PoseOnlyKeyframes route(poses);
+  const MotionProbabilityConfig probability;
+  CandidateConfig c;  // slow_speed 0.1, turn_in_place on, turn_feedforward on (look-ahead 0.3 m)
+  // Keyframe 5 (30 degrees into the turn): keyframes 3..7 around it lie at one place, 0 m/s; the turn
+  // ahead within 0.3 m is the rest of it, 100 - 30 = 70 degrees (the keyframes along y add none).
+  GuidanceResult g = guide(straightAheadAt(5), 640, route, probability, c);
+  ASSERT_TRUE(g.taught_speed);
+  EXPECT_NEAR(*g.taught_speed, 0.0, 1e-12);
+  EXPECT_TRUE(g.turn_on_spot);
+  EXPECT_NEAR(g.feedforward_deg, 70.0, 1e-9);
+  // On the straight before it (0.5 m/s) and after the turn (nothing left to turn): drive.
+  EXPECT_FALSE(guide(straightAheadAt(0), 640, route, probability, c).turn_on_spot);
+  EXPECT_FALSE(guide(straightAheadAt(14), 640, route, probability, c).turn_on_spot);
+  // turn_in_place off: never.
+  c.turn_in_place = false;
+  EXPECT_FALSE(guide(straightAheadAt(5), 640, route, probability, c).turn_on_spot);
+  // Without the feed-forward, the taught turn is still the target of the turn on the spot.
+  c.turn_in_place = true;
+  c.turn_feedforward = false;
+  g = guide(straightAheadAt(5), 640, route, probability, c);
+  EXPECT_TRUE(g.turn_on_spot);
+  EXPECT_NEAR(g.feedforward_deg, 70.0, 1e-9);
+}

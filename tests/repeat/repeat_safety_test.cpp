@@ -836,3 +836,67 @@ TEST(RepeatLoopNoLidar, AMissingLidarMustBeChosenAndCapsTheSpeed) {
   EXPECT_EQ(r.decision, Decision::Drive) << r.stop_detail;
   EXPECT_LE(r.wanted_speed, rig.config.safety.no_lidar_max_speed + 1e-12);
 }
+
+// The odometry bridge in the loop (odometry_bridge.hpp): after a confident match the images stop
+// matching; with odometry the robot drives on along the taught path for bridge.max_distance_m, then stops
+// as lost; without odometry, or on a black image, it stops at once; driven to the end it arrives "by odometry".
+TEST(RepeatLoopStep, ImagesThatStopMatchingAreBridgedByOdometryForAtMostItsDistance) {
+  RepeatConfig c;
+  c.tracking.lost_after_frames = 2;
+  c.bridge.max_distance_m = 0.5;
+  const cv::Mat elsewhere = ffi::test::texturedScene({640, 480}, 999);
+  const cv::Mat black = cv::Mat::zeros(480, 640, CV_8UC3);
+  for (const int variant : {0, 1, 2}) {  // 0: odometry, 1: no odometry, 2: black images
+    LoopRig rig(10, c);  // keyframes 0.2 m apart along x: the route is 1.8 m long
+    rig.make();
+    if (variant != 1) rig.base.odom = ffi::msg::Odometry{};
+    rig.lidar.scans.push_back(openScan());
+    ASSERT_EQ(rig.stepOn(rig.route.images[0], 0).decision, Decision::Drive);
+    CycleRecord r;
+    double x = 0.0;
+    int bridged = 0;
+    for (int k = 1; k <= 14; ++k) {
+      if (variant != 1) rig.base.odom->x = x += 0.05;
+      rig.lidar.scans.push_back(openScan());
+      r = rig.stepOn(variant == 2 ? black : elsewhere, k * 66 * kMs);
+      if (r.bridge_m) {
+        ++bridged;
+        EXPECT_EQ(r.decision, Decision::Drive) << k << " " << r.stop_detail;
+        EXPECT_LE(*r.bridge_m, c.bridge.max_distance_m + 1e-9);
+        EXPECT_LE(r.wanted_speed, c.bridge.max_speed + 1e-9);
+      }
+    }
+    EXPECT_EQ(r.state, TrackingState::Lost) << variant;
+    EXPECT_EQ(r.stop_reason, StopReason::TrackingLost) << variant;  // 0.7 m driven: the 0.5 m are used up
+    EXPECT_FALSE(r.bridge_m);
+    if (variant == 0) {
+      EXPECT_GE(bridged, 9);  // 0.05 to 0.45 or 0.5 m (the sum of 0.05 steps may pass 0.5 by a rounding)
+      EXPECT_LE(bridged, 10);
+      const auto said = [&](const std::string& what) {
+        return std::any_of(rig.log.begin(), rig.log.end(), [&](const std::string& l) { return l.find(what) != std::string::npos; });
+      };
+      EXPECT_TRUE(said("bridging by odometry")) << rig.log.size();
+      EXPECT_TRUE(said("bridge ended"));
+    } else {
+      EXPECT_EQ(bridged, 0) << variant;  // no odometry, or no features: nothing to steer by
+    }
+  }
+  // With enough distance, driven to the route's end by odometry: arrived, and said so.
+  c.bridge.max_distance_m = 5.0;
+  LoopRig rig(10, c);
+  auto& loop = rig.make();
+  rig.base.odom = ffi::msg::Odometry{};
+  rig.lidar.scans.push_back(openScan());
+  rig.stepOn(rig.route.images[0], 0);
+  CycleRecord r;
+  for (int k = 1; k <= 40 && r.decision != Decision::Arrived; ++k) {
+    rig.base.odom->x = std::min(1.8, 0.05 * k);
+    rig.lidar.scans.push_back(openScan());
+    r = rig.stepOn(elsewhere, k * 66 * kMs);
+  }
+  EXPECT_EQ(r.decision, Decision::Arrived);
+  EXPECT_TRUE(loop.arrived());
+  EXPECT_EQ(r.tracked, 9u);
+  ASSERT_FALSE(rig.log.empty());
+  EXPECT_NE(rig.log.back().find("by odometry"), std::string::npos) << rig.log.back();
+}

@@ -96,8 +96,11 @@ GuidanceResult guide(const TrackingResult& tracking, int image_width_px, const K
   }
   const double straight = g.decision.valid ? g.decision.probability[0] : 0.0;
   double fast = c.speed;
+  g.taught_speed = taughtSpeed(route, tracking.tracked);
+  g.turn_on_spot = c.turn_in_place && g.taught_speed && *g.taught_speed < 0.5 * c.slow_speed &&
+                   std::abs(upcomingSignedTurnDeg(route, tracking.tracked, c.turn_feedforward_lookahead_m)) > c.turn_in_place_min_goal_deg;
+  if (g.turn_on_spot && !c.turn_feedforward) g.feedforward_deg = upcomingSignedTurnDeg(route, tracking.tracked, c.turn_feedforward_lookahead_m);
   if (c.follow_taught_speed) {
-    g.taught_speed = taughtSpeed(route, tracking.tracked);
     if (g.taught_speed) fast = std::clamp(*g.taught_speed * c.taught_speed_gain, c.slow_speed, std::max(c.slow_speed, c.max_speed));
   }
   g.wanted_speed = c.slow_speed + (fast - c.slow_speed) * straight;

@@ -45,7 +45,8 @@ RepeatLoop::RepeatLoop(KeyframeSource& route, vision::FeatureExtractor& extracto
     : route_(route), config_(config), devices_(devices), hooks_(std::move(hooks)), shadow_(shadow),
       localisation_(route, extractor, config.vision.estimator, config.tracking),
       arrival_(config.end.scale_ratio_reached, config.end.confirm_frames),
-      detour_(config.detour, config.candidates.max_goal_deviation_deg), recovery_(config.recovery), damper_(config.damping) {
+      detour_(config.detour, config.candidates.max_goal_deviation_deg), recovery_(config.recovery), damper_(config.damping),
+      bridge_(config.bridge) {
   validate(config_);
   if (config_.safety.use_lidar && !devices_.lidar) {
     throw std::invalid_argument("no LiDAR: repeating without obstacle avoidance must be chosen explicitly (--no-lidar or repeat.safety.use_lidar: false)");
@@ -284,6 +285,17 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     }
     r.backing_off = recovery.backing_off;
     bool turning = false;
+    if (guidance.turn_on_spot && !bridge && !detour.active && !recovery.backing_off) {
+      // A taught turn on the spot (guidance.hpp): brake, then turn on the spot towards the taught heading.
+      const double spot_goal_deg = std::clamp(guidance.feedforward_deg + r.heading_error_deg.value_or(0.0), -90.0, 90.0);
+      if (auto turn = turnTowardsGoal(grid, spot_goal_deg, config_.candidates, current_)) {
+        choice.best = *turn;
+        turning = true;
+      } else if (std::abs(spot_goal_deg) >= config_.candidates.turn_in_place_min_goal_deg && choice.best) {
+        const auto& c = config_.candidates;
+        choice.best->command = accelerationLimited(current_, {0.0, 0.0}, c.max_accel, c.max_turn_accel, c.control_period_s);  // still rolling: brake
+      }
+    }
     if (!detour.active && !choice.best) {
       if (auto turn = turnTowardsGoal(grid, goal_deg, config_.candidates, current_)) {
         choice.best = *turn;
@@ -291,8 +303,9 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
       }
     }
     if (turning && !turning_in_place_ && hooks_.log) {
-      hooks_.log("turning on the spot at t = " + timeText(now) + " s: no candidate towards the goal (" + std::to_string(static_cast<int>(std::lround(goal_deg))) +
-                 " deg) is free");
+      hooks_.log("turning on the spot at t = " + timeText(now) + " s: " +
+                 (guidance.turn_on_spot ? std::string("as taught (") + std::to_string(static_cast<int>(std::lround(guidance.feedforward_deg))) + " deg ahead)"
+                                        : "no candidate towards the goal (" + std::to_string(static_cast<int>(std::lround(goal_deg))) + " deg) is free"));
     }
     turning_in_place_ = turning;
     r.detouring = detour.active;
@@ -389,7 +402,7 @@ RepeatOutcome RepeatLoop::run(const std::atomic<bool>* stop_requested) {
       // timeout after a long cycle: a camera that stops is then noticed camera_timeout_s after its last
       // frame whatever the cycle cost (it was up to a cycle later: 0.27 s with a 0.12 s cycle).
       auto wait = timeout;
-      if (last_frame_stamp_) {
+      if (last_frame_stamp_ && last_stop_ != StopReason::CameraStale) {  // once stopped for it, no hurry: poll at the timeout
         const double left_s = config_.safety.camera_timeout_s - seconds(devices_.clock.now() - *last_frame_stamp_);
         wait = std::clamp(std::chrono::milliseconds(static_cast<long>(std::ceil(left_s * 1000.0))), std::chrono::milliseconds(1), timeout);
       }

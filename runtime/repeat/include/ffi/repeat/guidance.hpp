@@ -32,6 +32,12 @@ struct GuidanceResult {
   double upcoming_turn_deg = 0.0;  // largest taught heading change within the look-ahead
   double feedforward_deg = 0.0;    // taught turn added to the goal (turn_feedforward), left positive
   std::optional<double> taught_speed;  // m/s at the tracked keyframe
+  // The teach turned on the spot here (taught speed below half slow_speed, the taught turn ahead more
+  // than turn_in_place_min_goal_deg, turn_in_place on): the repeat turns on the spot too, towards
+  // feedforward_deg plus the flow's heading error. Driving on at slow_speed instead, the robot left a
+  // route that starts with a 90 degree turn on the spot by 1.7 m: the curvature feed-forward is zero at
+  // zero taught distance, and the tracker (which counts a turn on such edges) never advanced.
+  bool turn_on_spot = false;
 };
 
 GuidanceResult guide(const TrackingResult& tracking, int image_width_px, const KeyframeSource& route,

@@ -29,7 +29,10 @@ struct OdometryBridgeConfig {
   double max_distance_m = 5.0;    // m: odometry path length since the last confident match, at most
   double max_speed = 0.3;         // m/s: speed cap while bridging
   double lookahead_m = 0.6;       // m: pure-pursuit target this far along the taught path
-  int min_inliers = 30;           // a match this good (with the tracked keyframe, tracking) anchors the bridge
+  // A match this good (with the tracked keyframe, tracking) anchors the bridge: more than the tracker's
+  // 30, because the weak last matches before the images stop matching place the robot late (anchored at
+  // 30 the winter repeat ended 0.45 to 0.95 m off, at 80 0.17 to 0.39 m; docs/telemetry.md).
+  int min_inliers = 80;
   int min_features = 100;         // fewer live features (a covered or black camera): no bridge
   double end_tolerance_m = 0.05;  // m: projected this close to the last keyframe counts as there
   double max_odometry_age_s = 0.5;  // s: no odometry sample for this long (the base stopped reporting): no bridge
