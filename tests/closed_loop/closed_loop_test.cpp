@@ -352,8 +352,8 @@ std::filesystem::path michiganSummerMap() {
 // Across seasons (issue 13): repeated in January (scenario "winter": the same walls with the data set's
 // January photographs, snow on the ground). The last 3 m of keyframes match with no more inliers than
 // the noise floor, so the robot crosses them on the odometry bridge and arrives by odometry. Idle, it
-// ended 0.17, 0.22 and 0.39 m off (3 seeds, 2026-12-17); anchored on weaker matches, or with a compiler
-// busy on the other core, up to 0.95 m. The test holds 0.75 m (issue 13 asks 0.5): before the bridge the
+// ended 0.41, 0.33 and 0.31 m off (3 seeds, 2026-12-17), with the other core busy 0.17 to 0.39 m;
+// anchored on weaker matches (30 inliers) and loaded, up to 0.95 m. The test holds 0.75 m (issue 13 asks 0.5): before the bridge the
 // robot stopped lost 1.7 m short and timed out.
 TEST(ClosedLoop, TaughtInSummerRepeatedInWinterArrivesAtTheEnd) {
   if (!ffi::test::haveXFeatModel()) GTEST_SKIP() << "the seasonal route needs XFeat (ORB does not match across the seasons)";

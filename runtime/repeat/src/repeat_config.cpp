@@ -181,7 +181,7 @@ const FieldTable<OdometryBridgeConfig> kBridge{
      "odometry path length since the last confident match at most; beyond it the robot stops as lost (wheel odometry drifts by about 1 to 5 % of this)"},
     {"max_speed", &OdometryBridgeConfig::max_speed, "m/s", 0.01, 5, "speed cap while bridging"},
     {"lookahead_m", &OdometryBridgeConfig::lookahead_m, "m", 0.05, 10, "pure-pursuit target this far along the taught path"},
-    {"min_inliers", &OdometryBridgeConfig::min_inliers, "", 1, 10000, "a match with the tracked keyframe this good (tracking) anchors the bridge: more than tracking.min_inliers, because the weak last matches before the images stop matching place the robot late (at 30 the winter repeat ended 0.45 to 0.95 m off, at 80 0.17 to 0.39 m)"},
+    {"min_inliers", &OdometryBridgeConfig::min_inliers, "", 1, 10000, "a match with the tracked keyframe this good (tracking) anchors the bridge: more than tracking.min_inliers, because the weak last matches before the images stop matching place the robot late (with the other core busy, at 30 the winter repeat ended 0.45 to 0.95 m off, at 80 0.17 to 0.39 m)"},
     {"min_features", &OdometryBridgeConfig::min_features, "", 0, 100000, "fewer live features (a covered or black camera): no bridge"},
     {"end_tolerance_m", &OdometryBridgeConfig::end_tolerance_m, "m", 0.001, 1, "projected this close to the last keyframe counts as arrived"},
     {"max_odometry_age_s", &OdometryBridgeConfig::max_odometry_age_s, "s", 0.01, 5, "no odometry sample for this long: no bridge"},

@@ -30,8 +30,9 @@ struct OdometryBridgeConfig {
   double max_speed = 0.3;         // m/s: speed cap while bridging
   double lookahead_m = 0.6;       // m: pure-pursuit target this far along the taught path
   // A match this good (with the tracked keyframe, tracking) anchors the bridge: more than the tracker's
-  // 30, because the weak last matches before the images stop matching place the robot late (anchored at
-  // 30 the winter repeat ended 0.45 to 0.95 m off, at 80 0.17 to 0.39 m; docs/telemetry.md).
+  // 30, because the weak last matches before the images stop matching place the robot late (with the other
+  // core busy, anchored at 30 the winter repeat ended 0.45 to 0.95 m off, at 80 0.17 to 0.39 m; idle at 80,
+  // 0.31 to 0.41 m; docs/telemetry.md).
   int min_inliers = 80;
   int min_features = 100;         // fewer live features (a covered or black camera): no bridge
   double end_tolerance_m = 0.05;  // m: projected this close to the last keyframe counts as there
