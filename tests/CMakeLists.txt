@@ -140,7 +140,9 @@ ffi_add_gtest(repeat_tests
           repeat/detour_planner_test.cpp
           repeat/odometry_travel_test.cpp
           repeat/odometry_bridge_test.cpp
+          repeat/odometry_replay_test.cpp
           repeat/tracking_lag_test.cpp
+          repeat/path_deviation_test.cpp
           repeat/turn_in_place_test.cpp
           repeat/stuck_recovery_test.cpp
           repeat/heading_damper_test.cpp

@@ -7,6 +7,7 @@ ffi_library(repeat SOURCES
   src/trajectory_candidates.cpp
   src/stuck_recovery.cpp
   src/odometry_bridge.cpp
+  src/odometry_replay.cpp
   src/turn_in_place.cpp
   src/odometry_travel.cpp
   src/route_keyframes.cpp
@@ -23,7 +24,8 @@ ffi_library(repeat SOURCES
   src/repeat_config.cpp
   src/map_vision.cpp
   src/repeat_loop.cpp
-  src/tracking_lag.cpp)
+  src/tracking_lag.cpp
+  src/path_deviation.cpp)
 target_include_directories(ffi_repeat SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(ffi_repeat PUBLIC ffi::vision ffi::drivers ffi::mapformat ffi::config nlohmann_json::nlohmann_json
                       PRIVATE ${PCL_LIBRARIES})

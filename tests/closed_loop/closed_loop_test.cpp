@@ -80,20 +80,24 @@ nlohmann::json repeatRun(const std::filesystem::path& map, const std::string& wo
   return summary;
 }
 
-// Issue 13's metrics, reported (not yet held to: tracked keyframe within 2 of the nearest on 95 % of
-// frames, repeat duration <= 1.2 times the teach's on static routes).
-void reportTrackingAndDuration(const nlohmann::json& summary) {
+// Issue 13's metrics, reported; the duration held to `max_duration_ratio` times the teach's where given
+// (1.2 on static routes: the taught scene, unchanged). The tracking figure (tracked keyframe within 2 of
+// the nearest on 95 % of frames) is reported, not yet held to: the seasonal repeat reaches 86 to 90 %.
+void reportTrackingAndDuration(const nlohmann::json& summary, std::optional<double> max_duration_ratio = std::nullopt) {
   ASSERT_TRUE(summary.contains("tracking_within_2_keyframes")) << summary.dump();
   ASSERT_TRUE(summary.contains("duration_ratio")) << summary.dump();
   std::printf("[ info ] tracking within 2 keyframes on %.1f %% of frames (at most %d ahead, %d behind); duration %.1f s = %.2f x the teach's %.1f s\n",
               100.0 * summary["tracking_within_2_keyframes"].get<double>(), summary["tracking_max_ahead_keyframes"].get<int>(),
               summary["tracking_max_behind_keyframes"].get<int>(), summary["duration_s"].get<double>(), summary["duration_ratio"].get<double>(),
               summary["taught_duration_s"].get<double>());
+  if (max_duration_ratio) {
+    EXPECT_LE(summary["duration_ratio"].get<double>(), *max_duration_ratio) << "the repeat took too long against the teach";
+  }
 }
 
 // Arrived at the route's last keyframe (not early), no collision, within `max_end_distance_m` of the
-// taught end.
-void expectArrived(const nlohmann::json& summary, double max_end_distance_m) {
+// taught end; on static routes in at most `max_duration_ratio` times the teach's duration.
+void expectArrived(const nlohmann::json& summary, double max_end_distance_m, std::optional<double> max_duration_ratio = std::nullopt) {
   ASSERT_FALSE(summary.is_null()) << "no summary.json";
   EXPECT_EQ(summary["status"], "arrived");
   EXPECT_EQ(summary["collisions"].get<int>(), 0);
@@ -102,8 +106,11 @@ void expectArrived(const nlohmann::json& summary, double max_end_distance_m) {
   EXPECT_TRUE(summary["compute_time_charged"].get<bool>());
   std::printf("[ info ] %d frames processed, %d dropped while busy, %.1f decisions per simulated second\n", summary["frames"].get<int>(),
               summary["frames_dropped"].get<int>(), summary["decisions_per_s"].get<double>());
-  reportTrackingAndDuration(summary);
+  reportTrackingAndDuration(summary, max_duration_ratio);
 }
+
+// Issue 13: on static routes (the taught scene, unchanged) the repeat takes at most 1.2 times the teach.
+constexpr double kStaticDurationRatio = 1.2;
 
 // How far the robot may roll after a stop at `stop_t`: braking from the fastest speed commanded in the
 // second before it at the office robot's 0.8 m/s^2, after the base's 50 ms latency and up to one
@@ -180,7 +187,7 @@ TEST(ClosedLoop, OfficeRouteEndsWithin30Centimetres) {
   // The defaults, but a stalled run fails after 400 s instead of 600 (it arrives in 120 to 260 s).
   std::ofstream(out / "cap.yaml") << "repeat: {max_duration_s: 400}\n";
   const auto summary = repeatRun(map, world(), "--scenario static --config " + (out / "cap.yaml").string(), out);
-  expectArrived(summary, 0.3);
+  expectArrived(summary, 0.3, kStaticDurationRatio);
   for (const char* file : {"telemetry.jsonl", "config.yaml", "repeat.log"}) {
     EXPECT_TRUE(std::filesystem::exists(out / file)) << file;
   }
@@ -203,7 +210,7 @@ TEST(ClosedLoop, OfficeRouteEndsWithin30Centimetres) {
 // 2026-12-15, shortened to keep CI under 30 minutes).
 TEST(ClosedLoop, StartOffsetOfHalfAMetreAndTenDegreesStillCompletes) {
   ffi::test::TempDir out;
-  expectArrived(repeatRun(twoSegmentMap(), world(), "--route office --scenario static --start-offset 0.5 10", out), 0.5);
+  expectArrived(repeatRun(twoSegmentMap(), world(), "--route office --scenario static --start-offset 0.5 10", out), 0.5, kStaticDurationRatio);
 }
 
 TEST(ClosedLoop, CameraThatStopsStopsTheRobotWithinAControlCycle) {
@@ -280,7 +287,7 @@ TEST(ClosedLoop, TwoSegmentRouteStitchedAtAJunctionEndsWithin30Centimetres) {
   ASSERT_GT(first_segment_keyframes, 5) << inspect.out;
 
   ffi::test::TempDir out;
-  expectArrived(repeatRun(dir / "two.ffimap", world(), "--route office --scenario static", out), 0.3);
+  expectArrived(repeatRun(dir / "two.ffimap", world(), "--route office --scenario static", out), 0.3, kStaticDurationRatio);
   // Tracking went through the junction: keyframes on both sides of it were tracked, in order.
   int last_before = -1, first_after = -1;
   for (const auto& rec : readTelemetry(out / "telemetry.jsonl")) {

@@ -8,6 +8,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "pose_only_keyframes.hpp"
 #include "ffi/repeat/odometry_bridge.hpp"
 
 using namespace ffi::repeat;
@@ -15,16 +16,7 @@ using ffi::msg::Pose2D;
 
 namespace {
 
-class PoseOnlyKeyframes final : public KeyframeSource {
- public:
-  explicit PoseOnlyKeyframes(std::vector<TaughtPose> poses) : poses_(std::move(poses)) {}
-  std::size_t size() const override { return poses_.size(); }
-  TaughtPose taughtPose(std::size_t i) const override { return poses_.at(i); }
-  const ffi::vision::ImageFeatures& features(std::size_t) override { throw std::logic_error("no features in this test"); }
-
- private:
-  std::vector<TaughtPose> poses_;
-};
+using ffi::test::PoseOnlyKeyframes;
 
 // Keyframes 0..8 at x = 0, 0.5, ..., 4 (heading 0), the last at (4, 0).
 PoseOnlyKeyframes straightRoute(int segment_of_last = 1) {

@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "pose_only_keyframes.hpp"
 #include "ffi/repeat/guidance.hpp"
 #include "ffi/repeat/odometry_travel.hpp"
 
@@ -14,16 +15,7 @@ using namespace ffi::repeat;
 
 namespace {
 
-class PoseOnlyKeyframes final : public KeyframeSource {
- public:
-  explicit PoseOnlyKeyframes(std::vector<TaughtPose> poses) : poses_(std::move(poses)) {}
-  std::size_t size() const override { return poses_.size(); }
-  TaughtPose taughtPose(std::size_t i) const override { return poses_.at(i); }
-  const ffi::vision::ImageFeatures& features(std::size_t) override { throw std::logic_error("no features in this test"); }
-
- private:
-  std::vector<TaughtPose> poses_;
-};
+using ffi::test::PoseOnlyKeyframes;
 
 }  // namespace
 

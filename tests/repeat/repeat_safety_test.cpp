@@ -900,3 +900,43 @@ TEST(RepeatLoopStep, ImagesThatStopMatchingAreBridgedByOdometryForAtMostItsDista
   ASSERT_FALSE(rig.log.empty());
   EXPECT_NE(rig.log.back().find("by odometry"), std::string::npos) << rig.log.back();
 }
+
+// The odometry-replay baseline in the loop (repeat.method: odometry_replay): no image is looked at (an
+// unrelated or black image changes nothing), the robot drives along the taught path by odometry and
+// arrives by odometry at the end; without odometry it stops as lost.
+TEST(RepeatLoopStep, OdometryReplayDrivesByOdometryAloneAndStopsWithoutIt) {
+  RepeatConfig c;
+  c.method = RepeatMethod::OdometryReplay;
+  const cv::Mat black = cv::Mat::zeros(480, 640, CV_8UC3);
+  {
+    LoopRig rig(10, c);  // keyframes 0.2 m apart along x: 1.8 m
+    auto& loop = rig.make();
+    rig.base.odom = ffi::msg::Odometry{};
+    CycleRecord r;
+    int driven = 0;
+    for (int k = 0; k <= 60 && r.decision != Decision::Arrived; ++k) {
+      rig.base.odom->x = std::min(1.8, 0.05 * k);
+      rig.lidar.scans.push_back(openScan());
+      r = rig.stepOn(black, k * 66 * kMs);
+      EXPECT_EQ(r.features, 0) << "odometry replay extracted features";
+      EXPECT_TRUE(r.matched.empty());
+      if (r.decision == Decision::Drive) {
+        ++driven;
+        EXPECT_NEAR(static_cast<double>(r.tracked), std::min(1.8, 0.05 * k) / 0.2, 0.51) << k;  // the keyframe at the odometry
+      }
+    }
+    EXPECT_GE(driven, 30);
+    EXPECT_EQ(r.decision, Decision::Arrived);
+    EXPECT_TRUE(loop.arrived());
+    EXPECT_EQ(r.tracked, 9u);
+    EXPECT_NE(rig.log.back().find("by odometry"), std::string::npos) << rig.log.back();
+  }
+  {
+    LoopRig rig(10, c);
+    rig.make();
+    rig.lidar.scans.push_back(openScan());
+    const CycleRecord r = rig.stepOn(rig.route.images[0], 0);  // the keyframe's own image, but no odometry
+    EXPECT_EQ(r.decision, Decision::Stop);
+    EXPECT_EQ(r.stop_reason, StopReason::TrackingLost);
+  }
+}

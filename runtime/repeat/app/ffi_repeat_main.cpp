@@ -13,6 +13,7 @@
 #endif
 #include <fstream>
 #include <iostream>
+#include <map>
 #include <mutex>
 
 #include "ffi/config/yaml_section.hpp"
@@ -21,6 +22,7 @@
 #include "ffi/repeat/map_vision.hpp"
 #include "ffi/repeat/repeat_loop.hpp"
 #include "ffi/repeat/route_keyframes.hpp"
+#include "ffi/repeat/path_deviation.hpp"
 #include "ffi/repeat/tracking_lag.hpp"
 #include "ffi/robot/robot_factory.hpp"
 
@@ -197,7 +199,16 @@ int main(int argc, char** argv) {
     const auto& g = keyframes->header(i).ground_truth;
     keyframe_truth.push_back(g ? std::optional(ffi::repeat::TruePose{g->x, g->y, g->theta}) : std::nullopt);
   }
+  // ... and the true position against the taught path (the keyframes' true positions).
+  std::vector<std::array<double, 2>> taught_path;
+  for (const auto& k : keyframe_truth) {
+    if (k) taught_path.push_back({(*k)[0], (*k)[1]});
+  }
+  ffi::repeat::PathDeviationMeter deviation_meter(std::move(taught_path));
   ffi::repeat::TrackingLagMeter lag_meter(std::move(keyframe_truth));
+  // Safety stops counted by reason, once per stop (consecutive cycles stopped for one reason are one stop).
+  std::map<std::string, int> stops_by_reason;
+  ffi::repeat::StopReason previous_stop = ffi::repeat::StopReason::None;
   [[maybe_unused]] bool paused_by_operator = false;
   ffi::repeat::RepeatHooks hooks;
   hooks.telemetry = [&](ffi::repeat::CycleRecord r) {
@@ -206,7 +217,10 @@ int main(int argc, char** argv) {
       r.ground_truth = ffi::repeat::GroundTruthSample{p.x, p.y, p.theta, sim->clearance()};
       min_clearance = std::min(min_clearance, r.ground_truth->clearance_m);
       if (r.frame) lag_meter.add(r.tracked, p.x, p.y, p.theta);
+      deviation_meter.add(p.x, p.y);
     }
+    if (r.decision == ffi::repeat::Decision::Stop && r.stop_reason != previous_stop) ++stops_by_reason[ffi::repeat::toString(r.stop_reason)];
+    previous_stop = r.decision == ffi::repeat::Decision::Stop ? r.stop_reason : ffi::repeat::StopReason::None;
     telemetry << ffi::repeat::toJson(r).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n" << std::flush;
   };
   hooks.log = logLine;
@@ -297,6 +311,11 @@ int main(int argc, char** argv) {
       std::printf("tracking: within 2 keyframes of the nearest pose on %.1f %% of frames (at most %d ahead, %d behind; by position alone %.1f %%)\n",
                   100.0 * lag.within_fraction, lag.max_ahead, lag.max_behind, 100.0 * lag.position_within_fraction);
     }
+    if (const auto dev = deviation_meter.summary(); dev.samples > 0) {
+      summary["lateral_rmse_m"] = dev.rmse_m;
+      summary["lateral_max_m"] = dev.max_m;
+      std::printf("lateral deviation from the taught path: RMSE %.3f m, max %.3f m\n", dev.rmse_m, dev.max_m);
+    }
     std::printf("end-point distance: %.3f m (collisions %d, min clearance %.2f m)\n", end_distance, sim->collisions(), min_clearance);
   }
   if (shadow) summary["shadow"] = true;
@@ -309,6 +328,7 @@ int main(int argc, char** argv) {
   if (keyframes->taughtDurationS() > 0) summary["duration_ratio"] = outcome.duration_s / keyframes->taughtDurationS();
   summary["final_keyframe"] = outcome.final_keyframe;
   summary["safety_stops"] = outcome.safety_stops;
+  summary["safety_stops_by_reason"] = stops_by_reason;
   // How arrival was declared: "images" (the end-of-route test on the last keyframe) or "odometry" (the
   // bridge, over arrived_by_odometry_m since the last confident match).
   if (outcome.status == ffi::repeat::RepeatStatus::Arrived) {

@@ -103,25 +103,26 @@ GuidanceResult guide(const TrackingResult& tracking, int image_width_px, const K
   if (c.follow_taught_speed) {
     if (g.taught_speed) fast = std::clamp(*g.taught_speed * c.taught_speed_gain, c.slow_speed, std::max(c.slow_speed, c.max_speed));
   }
-  g.wanted_speed = c.slow_speed + (fast - c.slow_speed) * straight;
+  g.wanted_speed = cornerAndEndLimitedSpeed(route, tracking.tracked, c.slow_speed + (fast - c.slow_speed) * straight, fast, c);
   g.upcoming_turn_deg = upcomingTurnDeg(route, tracking.tracked, c.corner_lookahead_m);
+  return g;
+}
+
+double cornerAndEndLimitedSpeed(const KeyframeSource& route, std::size_t from, double wanted, double fast, const CandidateConfig& c) {
   if (c.corner_decel > 0.0) {
     // Look at least as far as braking from the fast speed takes, so that the profile starts above it.
     const double lookahead = std::max(c.corner_lookahead_m, (fast * fast - c.slow_speed * c.slow_speed) / (2.0 * c.corner_decel));
     const auto braking = [&](double d) { return std::sqrt(c.slow_speed * c.slow_speed + 2.0 * c.corner_decel * d); };
-    if (const auto d = distanceToCorner(route, tracking.tracked, lookahead, c.corner_turn_deg)) {
-      g.wanted_speed = std::min(g.wanted_speed, braking(*d));
-    }
-    const double to_end = distanceToRouteEnd(route, tracking.tracked, lookahead);
-    if (to_end < lookahead) g.wanted_speed = std::min(g.wanted_speed, braking(to_end));
-    return g;
+    if (const auto d = distanceToCorner(route, from, lookahead, c.corner_turn_deg)) wanted = std::min(wanted, braking(*d));
+    const double to_end = distanceToRouteEnd(route, from, lookahead);
+    if (to_end < lookahead) wanted = std::min(wanted, braking(to_end));
+    return wanted;
   }
-  const double to_end = distanceToRouteEnd(route, tracking.tracked, c.corner_lookahead_m);
-  if (g.upcoming_turn_deg > c.corner_turn_deg) g.wanted_speed = c.slow_speed;
+  if (upcomingTurnDeg(route, from, c.corner_lookahead_m) > c.corner_turn_deg) wanted = c.slow_speed;
   // The end of the route is approached like a corner: at slow_speed within corner_lookahead_m of it, so
   // that the stop at the last keyframe does not overshoot (the taught speed may be high).
-  if (to_end < c.corner_lookahead_m) g.wanted_speed = c.slow_speed;
-  return g;
+  if (distanceToRouteEnd(route, from, c.corner_lookahead_m) < c.corner_lookahead_m) wanted = c.slow_speed;
+  return wanted;
 }
 
 }  // namespace ffi::repeat

@@ -37,6 +37,7 @@ void OdometryBridge::anchor(const KeyframeSource& route, double position, const 
   anchor_ = a;
   last_odometry_ = odometry;
   travelled_m_ = 0.0;
+  last_along_m_ = 0.0;
 }
 
 std::optional<BridgeGuidance> OdometryBridge::guide(const KeyframeSource& route, const std::optional<msg::Pose2D>& odometry) {
@@ -55,23 +56,25 @@ std::optional<BridgeGuidance> OdometryBridge::guide(const KeyframeSource& route,
 
   // The taught polyline from the anchor point to the segment's last keyframe, with along-route distances.
   struct Vertex {
-    double x, y, along;
+    double x, y, along, position;
   };
-  std::vector<Vertex> path{{an.taught.x, an.taught.y, 0.0}};
+  std::vector<Vertex> path{{an.taught.x, an.taught.y, 0.0, static_cast<double>(an.keyframe) + an.fraction}};
   std::size_t last_in_segment = an.keyframe;
   const double reach = travelled_m_ + config_.lookahead_m + 1.0;  // never project onto a later pass of the same place
   for (std::size_t i = an.keyframe + 1; i < route.size(); ++i) {
     const TaughtPose k = route.taughtPose(i);
     if (k.segment_id != an.taught.segment_id) break;
     const Vertex& prev = path.back();
-    path.push_back({k.x, k.y, prev.along + std::hypot(k.x - prev.x, k.y - prev.y)});
+    path.push_back({k.x, k.y, prev.along + std::hypot(k.x - prev.x, k.y - prev.y), static_cast<double>(i)});
     last_in_segment = i;
   }
   const bool route_ends_here = last_in_segment + 1 >= route.size();
 
   // Project E on the polyline.
-  double along = 0.0, best = std::numeric_limits<double>::infinity();
+  double along = 0.0, position = path.front().position, best = std::numeric_limits<double>::infinity();
+  const double behind = last_along_m_ - 1.0;
   for (std::size_t k = 0; k + 1 < path.size() && path[k].along <= reach; ++k) {
+    if (path[k + 1].along < behind) continue;
     const double sx = path[k + 1].x - path[k].x, sy = path[k + 1].y - path[k].y, len2 = sx * sx + sy * sy;
     const double t = len2 > 0.0 ? std::clamp(((ex - path[k].x) * sx + (ey - path[k].y) * sy) / len2, 0.0, 1.0) : 0.0;
     const double px = path[k].x + t * sx, py = path[k].y + t * sy;
@@ -79,12 +82,16 @@ std::optional<BridgeGuidance> OdometryBridge::guide(const KeyframeSource& route,
     if (dist < best) {
       best = dist;
       along = path[k].along + t * (path[k + 1].along - path[k].along);
+      position = path[k].position + t * (path[k + 1].position - path[k].position);
     }
   }
+  if (path.size() == 1) position = path.front().position;
+  last_along_m_ = along;
   BridgeGuidance g;
   g.travelled_m = travelled_m_;
   g.along_m = along;
   g.anchor_keyframe = an.keyframe;
+  g.position = position;
   const double end_along = path.back().along;
   g.to_end_m = std::max(0.0, end_along - along);
   if (end_along - along <= config_.end_tolerance_m) {

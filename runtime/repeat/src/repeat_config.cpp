@@ -1,5 +1,6 @@
 #include "ffi/repeat/repeat_config.hpp"
 
+#include <map>
 #include <sstream>
 
 #include "ffi/config/field_table.hpp"
@@ -11,7 +12,11 @@ namespace {
 
 using config::FieldTable;
 
+const std::map<std::string, RepeatMethod> kMethods{{"ffi_vtr", RepeatMethod::FfiVtr}, {"odometry_replay", RepeatMethod::OdometryReplay}};
+
 const FieldTable<RepeatConfig> kTop{
+    {"method", config::enumMember(&RepeatConfig::method, kMethods), "", 0, 0,
+     "`ffi_vtr` (default): the system; `odometry_replay`: a baseline for comparison, no vision, pure pursuit of the taught odometry path on wheel odometry (one segment only)"},
     {"max_duration_s", &RepeatConfig::max_duration_s, "s", 1, 86400, "give up (route not completed) after this long"},
 };
 
@@ -226,6 +231,14 @@ void forEachSection(Config& c, Visitor&& visit) {
 std::string prefixed(const std::string& section) { return section.empty() ? "repeat" : "repeat." + section; }
 
 }  // namespace
+
+const char* toString(RepeatMethod method) {
+  switch (method) {
+    case RepeatMethod::FfiVtr: return "ffi_vtr";
+    case RepeatMethod::OdometryReplay: return "odometry_replay";
+  }
+  return "?";
+}
 
 RepeatConfig repeatConfigFromYaml(const YAML::Node& root, const std::string& source) {
   RepeatConfig c;

@@ -53,6 +53,10 @@ RepeatLoop::RepeatLoop(KeyframeSource& route, vision::FeatureExtractor& extracto
   }
   if (!config_.safety.use_lidar) devices_.lidar = nullptr;
   if (route_.size() == 0) throw std::invalid_argument("the route has no keyframes");
+  if (config_.method == RepeatMethod::OdometryReplay) {
+    OdometryReplay::checkRoute(route_);
+    replay_.emplace(config_.candidates, config_.bridge.lookahead_m, config_.bridge.end_tolerance_m);
+  }
 }
 
 void RepeatLoop::pollLidar(drivers::Nanoseconds now) {
@@ -114,8 +118,8 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
   const auto t0 = Stopwatch::now();
   try {
     if (frame.image.empty()) throw std::runtime_error("the camera delivered an empty image");
-    // Localisation.
-    const vision::ImageFeatures features = localisation_.extract(frame.image);
+    // Localisation (none in odometry replay: no image is looked at).
+    const vision::ImageFeatures features = replay_ ? vision::ImageFeatures{} : localisation_.extract(frame.image);
     r.timings_ms.extract = msSince(t0);
     const auto t1 = Stopwatch::now();
     auto odometry = devices_.base.odometry();
@@ -126,7 +130,14 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
       odometry_ = msg::Pose2D{odometry->x, odometry->y, odometry->theta};
       odometry_t_ = now;
     }
-    const TrackingResult tracking = localisation_.track(features, odometry);
+    TrackingResult tracking;
+    if (replay_) {
+      tracking.state = TrackingState::Lost;  // no visual match, by construction; the replay drives as a bridge does
+      tracking.tracked = tracked_;
+      tracking.position = static_cast<double>(tracked_);
+    } else {
+      tracking = localisation_.track(features, odometry);
+    }
     r.timings_ms.track = msSince(t1);
     r.timings_ms.match = tracking.match_ms;
     r.timings_ms.verify = tracking.verify_ms;
@@ -144,19 +155,29 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     // The odometry bridge: a confident match anchors it; without one it may steer on by odometry.
     const auto& bc = config_.bridge;
     std::optional<BridgeGuidance> bridge;
+    std::optional<double> replay_speed;
     const bool fresh_odometry = odometry_t_ && seconds(now - *odometry_t_) <= bc.max_odometry_age_s;
-    if (tracking.state == TrackingState::Tracking && tracking.tracked_flow && tracking.tracked_flow->flow.inliers >= bc.min_inliers && fresh_odometry) {
+    if (replay_) {
+      std::optional<ReplayGuidance> g;
+      if (fresh_odometry) g = replay_->guide(route_, odometry_);
+      if (g) {
+        bridge = g->path;
+        replay_speed = g->wanted_speed;
+        tracked_ = tracking.tracked = r.tracked = g->keyframe;
+        r.position = tracking.position = g->path.position;
+      }
+    } else if (tracking.state == TrackingState::Tracking && tracking.tracked_flow && tracking.tracked_flow->flow.inliers >= bc.min_inliers && fresh_odometry) {
       bridge_.anchor(route_, tracking.position, *odometry_);
     } else if (tracking.state != TrackingState::Tracking && static_cast<int>(features.size()) >= bc.min_features && fresh_odometry) {
       bridge = bridge_.guide(route_, odometry_);
-      if (bridge && !bridging_ && hooks_.log) {
+      if (bridge && !bridging_ && hooks_.log) {  // (never in odometry replay, which bridges from the start)
         char what[160];
         std::snprintf(what, sizeof what, "bridging by odometry at t = %s s: the images stopped matching after keyframe %zu (at most %.1f m)",
                       timeText(now).c_str(), bridge->anchor_keyframe, bc.max_distance_m);
         hooks_.log(what);
       }
     }
-    if (!bridge && bridging_ && hooks_.log) {
+    if (!bridge && bridging_ && hooks_.log && !replay_) {
       hooks_.log(tracking.state == TrackingState::Tracking ? "bridge ended at t = " + timeText(now) + " s: the images match again"
                                                            : "bridge ended at t = " + timeText(now) + " s: its distance is used up (or a junction, or no odometry)");
     }
@@ -201,8 +222,10 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     if (bridge) {  // pure pursuit on the taught odometry path, braking towards the route's end as before a corner
       goal_deg = std::clamp(bridge->goal_deg, -90.0, 90.0);
       const auto& c = config_.candidates;
-      double v = bc.max_speed;
-      if (c.corner_decel > 0.0) {
+      double v = replay_speed.value_or(bc.max_speed);
+      if (replay_speed) {
+        // the replay's own speed, braked for corners and the end already
+      } else if (c.corner_decel > 0.0) {
         v = std::min(v, std::sqrt(c.slow_speed * c.slow_speed + 2.0 * c.corner_decel * bridge->to_end_m));
       } else if (bridge->to_end_m < c.corner_lookahead_m) {
         v = std::min(v, c.slow_speed);
@@ -339,7 +362,9 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     if (arrived_by_odometry_) r.tracked = tracked_ = route_.size() - 1;
     if (hooks_.log) {
       char by[96] = "";
-      if (arrived_by_odometry_ && r.bridge_m) std::snprintf(by, sizeof by, " by odometry, %.2f m after the last confident match", *r.bridge_m);
+      if (arrived_by_odometry_ && r.bridge_m) {
+        std::snprintf(by, sizeof by, replay_ ? " by odometry replay, %.2f m driven" : " by odometry, %.2f m after the last confident match", *r.bridge_m);
+      }
       hooks_.log("arrived at the last keyframe (" + std::to_string(r.tracked) + ")" + by + " at t = " + timeText(now) + " s");
     }
     return r;
@@ -373,6 +398,7 @@ CycleRecord RepeatLoop::stepWithoutFrame(drivers::Nanoseconds now) {
 RepeatOutcome RepeatLoop::run(const std::atomic<bool>* stop_requested) {
   RepeatOutcome outcome;
   start_t_ = devices_.clock.now();
+  if (replay_ && hooks_.log) hooks_.log("repeat.method odometry_replay (a baseline): no vision, pure pursuit of the taught odometry path on wheel odometry");
   if (!devices_.lidar && hooks_.log) {
     hooks_.log("no LiDAR (chosen): obstacle avoidance is off, speed capped at " + std::to_string(config_.safety.no_lidar_max_speed) + " m/s");
   }

@@ -54,6 +54,12 @@ class YamlSection {
     return *this;
   }
 
+  // Marks `key` as known without reading it (the caller parses that node itself: a list, a mapping).
+  YamlSection& consumed(const std::string& key) {
+    seen_.insert(key);
+    return *this;
+  }
+
   // A nested mapping; an absent key gives an empty section (all defaults).
   YamlSection child(const std::string& key);
 

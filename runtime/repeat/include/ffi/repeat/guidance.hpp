@@ -43,6 +43,11 @@ struct GuidanceResult {
 GuidanceResult guide(const TrackingResult& tracking, int image_width_px, const KeyframeSource& route,
                      const MotionProbabilityConfig& probability, const CandidateConfig& candidates);
 
+// The wanted speed `wanted` limited before a corner and the route's end seen from keyframe `from`: the
+// braking profile (corner_decel > 0; `fast` sets how far it looks) or slow_speed within
+// corner_lookahead_m (corner_decel 0, the paper's slow-down).
+double cornerAndEndLimitedSpeed(const KeyframeSource& route, std::size_t from, double wanted, double fast, const CandidateConfig& c);
+
 // The taught odometry distance from keyframe `from` to the route's last keyframe, counted up to `up_to_m`
 // (a junction between segments counts 0.3 m).
 double distanceToRouteEnd(const KeyframeSource& route, std::size_t from, double up_to_m);

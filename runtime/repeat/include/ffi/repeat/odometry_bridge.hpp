@@ -10,7 +10,9 @@
 //   anchor: at the last confident match the robot is taken to be at the taught pose A = pose(s_a) (the
 //           filtered along-route position s_a, interpolated between keyframes), its odometry then P_a;
 //   now:    the robot's estimate E = A (+) (P_a^-1 (+) P_now) (the odometry move since, composed on A);
-//   along:  E projected on the taught polyline from the anchor on: the along-route distance a(E);
+//   along:  E projected on the taught polyline from the anchor on: the along-route distance a(E), never
+//           more than 1 m behind the last projection (a route that passes one place twice is not
+//           projected back onto its earlier pass) nor beyond what the odometry could have covered;
 //   goal:   the taught point lookahead_m further along (pure pursuit), as a direction in E's frame;
 //   end:    the route's last keyframe is in this segment and a(E) >= its along-route distance minus
 //           end_tolerance_m: arrived by odometry (reported as such).
@@ -46,6 +48,7 @@ struct BridgeGuidance {
   double to_end_m = 0.0;             // along-route distance still to the segment's last keyframe (the route's, or a junction)
   bool at_end = false;               // reached the route's last keyframe by odometry
   std::size_t anchor_keyframe = 0;   // where the last confident match was
+  double position = 0.0;             // the projection as an along-route position (keyframes, fractional)
 };
 
 class OdometryBridge {
@@ -71,6 +74,7 @@ class OdometryBridge {
   std::optional<Anchor> anchor_;
   std::optional<msg::Pose2D> last_odometry_;
   double travelled_m_ = 0.0;
+  double last_along_m_ = 0.0;
 };
 
 // The taught pose at fractional along-route position `position` (keyframes): interpolated between

@@ -27,7 +27,16 @@ struct EndOfRouteConfig {
   int confirm_frames = 2;              // ... for this many consecutive frames
 };
 
+// How the robot is guided along the route (repeat.method). ffi_vtr is the system; the others are
+// baselines for comparison (docs/benchmarks.md), run through the same drivers, local planner and safety.
+enum class RepeatMethod {
+  FfiVtr,          // keyframe tracking by matching, feature flow, movement probability (the paper, DESIGN.md)
+  OdometryReplay,  // no vision: pure pursuit of the taught odometry path on wheel odometry (odometry_replay.hpp)
+};
+const char* toString(RepeatMethod method);
+
 struct RepeatConfig {
+  RepeatMethod method = RepeatMethod::FfiVtr;
   TrackingConfig tracking;
   MotionProbabilityConfig probability;
   ObstacleGridConfig grid;

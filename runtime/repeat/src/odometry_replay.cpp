@@ -1,0 +1,57 @@
+#include "ffi/repeat/odometry_replay.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <stdexcept>
+#include <string>
+
+#include "ffi/repeat/guidance.hpp"
+
+namespace ffi::repeat {
+
+namespace {
+
+OdometryBridgeConfig followerConfig(double lookahead_m, double end_tolerance_m) {
+  OdometryBridgeConfig c;
+  c.enabled = true;
+  c.max_distance_m = std::numeric_limits<double>::infinity();
+  c.lookahead_m = lookahead_m;
+  c.end_tolerance_m = end_tolerance_m;
+  return c;
+}
+
+}  // namespace
+
+OdometryReplay::OdometryReplay(const CandidateConfig& candidates, double lookahead_m, double end_tolerance_m)
+    : candidates_(candidates), follower_(followerConfig(lookahead_m, end_tolerance_m)) {}
+
+void OdometryReplay::checkRoute(const KeyframeSource& route) {
+  if (route.size() == 0) throw std::invalid_argument("odometry replay: the route has no keyframes");
+  const auto first = route.taughtPose(0).segment_id;
+  for (std::size_t i = 1; i < route.size(); ++i) {
+    if (route.taughtPose(i).segment_id != first) {
+      throw std::invalid_argument("odometry replay follows one segment's odometry, and this route has more than one (keyframe " + std::to_string(i) +
+                                  " starts another): repeat one segment (--route) or use repeat.method: ffi_vtr");
+    }
+  }
+}
+
+std::optional<ReplayGuidance> OdometryReplay::guide(const KeyframeSource& route, const std::optional<msg::Pose2D>& odometry) {
+  if (!odometry) return std::nullopt;
+  if (!follower_.anchored()) follower_.anchor(route, 0.0, *odometry);
+  const auto path = follower_.guide(route, odometry);
+  if (!path) return std::nullopt;
+  ReplayGuidance g;
+  g.path = *path;
+  g.keyframe = std::min(route.size() - 1, static_cast<std::size_t>(std::lround(std::max(0.0, path->position))));
+  const auto& c = candidates_;
+  double fast = c.speed;
+  if (c.follow_taught_speed) {
+    if (const auto taught = taughtSpeed(route, g.keyframe)) fast = std::clamp(*taught * c.taught_speed_gain, c.slow_speed, std::max(c.slow_speed, c.max_speed));
+  }
+  g.wanted_speed = cornerAndEndLimitedSpeed(route, g.keyframe, fast, fast, c);
+  return g;
+}
+
+}  // namespace ffi::repeat

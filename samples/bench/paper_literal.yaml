@@ -1,0 +1,19 @@
+# ffi-vtr with the paper's literal choices (issue 12, method 2): the flow is the mean horizontal
+# displacement over the inliers (the paper's f(q|r)), the goal is the most probable event's direction,
+# no slow-down before corners or the end, and none of the additions that are not in the paper
+# (proportional steering, the taught-turn feed-forward, the odometry bridge). Everything else, the
+# local planner and the safety rules included, as ffi-vtr's defaults.
+vision:
+  flow:
+    statistic: mean
+repeat:
+  probability:
+    expected_direction: false
+  candidates:
+    corner_lookahead_m: 0
+    corner_decel: 0
+    turn_feedforward: false
+  steering:
+    proportional: false
+  bridge:
+    enabled: false
