@@ -156,3 +156,16 @@ if(FFI_BUILD_BENCHMARKS)
   target_compile_definitions(repeat_benchmark PRIVATE FFI_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FFI_SHARED_DIR_DEFAULT="${FFI_SHARED_DIR}")
 endif()
 
+
+# ffi-bench (the closed-loop benchmark harness): its matrix, results and tables; and one tiny cell run
+# through the real executables, in the closed-loop lock (it charges compute time like the others).
+ffi_add_gtest(bench_tests
+  SOURCES toolkit/bench_test.cpp
+  LIBS ffi_bench)
+ffi_add_gtest(bench_smoke_tests
+  SOURCES toolkit/bench_smoke_test.cpp
+  LIBS ffi_bench
+  TIMEOUT 600
+  RESOURCE_LOCK closed_loop_cpu)
+add_dependencies(bench_smoke_tests ffi-bench ffi-map ffi-teach ffi-repeat)
+target_compile_definitions(bench_smoke_tests PRIVATE FFI_BENCH_EXE="$<TARGET_FILE:ffi-bench>")

@@ -40,3 +40,19 @@ if(FFI_HAVE_ROS)
   target_compile_definitions(ffi-map PRIVATE FFI_HAVE_ROS)
 endif()
 install(TARGETS ffi-map RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+
+# ffi-bench: the closed-loop benchmark harness (docs/benchmarks.md). It runs the executables below, so it
+# knows where the build put them; installed beside them it uses those instead. The library (matrix,
+# results, tables, runner) is not installed; the tests link it.
+add_library(ffi_bench STATIC
+  src/bench/bench_matrix.cpp
+  src/bench/bench_result.cpp
+  src/bench/bench_runner.cpp
+  src/bench/bench_table.cpp)
+target_include_directories(ffi_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/bench)
+target_link_libraries(ffi_bench PUBLIC ffi::toolkit ffi::repeat ffi::mapformat ffi::config nlohmann_json::nlohmann_json yaml-cpp
+                      PRIVATE opencv_imgcodecs ffi_warnings)
+target_compile_definitions(ffi_bench PRIVATE FFI_BENCH_TEACH_EXE="$<TARGET_FILE:ffi-teach>" FFI_BENCH_MAP_EXE="$<TARGET_FILE:ffi-map>"
+                           FFI_BENCH_REPEAT_EXE="$<TARGET_FILE:ffi-repeat>")
+add_executable(ffi-bench src/bench/bench_main.cpp)
+target_link_libraries(ffi-bench PRIVATE ffi_bench CLI11::CLI11 ffi_warnings)

@@ -30,9 +30,13 @@ double niceTicks(Range& r) {
   return step;
 }
 
-std::string label(double v) {
+// A tick label with as many decimals as the tick step needs (0.05 steps: 2).
+std::string label(double v, double step) {
+  int digits = 0;
+  while (digits < 4 && std::abs(step * std::pow(10.0, digits) - std::round(step * std::pow(10.0, digits))) > 1e-6) ++digits;
+  if (std::abs(v) < 1e-12) v = 0.0;
   char text[32];
-  std::snprintf(text, sizeof text, std::abs(v) >= 100 || v == std::round(v) ? "%.0f" : "%.1f", v);
+  std::snprintf(text, sizeof text, "%.*f", digits, v);
   return text;
 }
 
@@ -52,21 +56,28 @@ cv::Mat drawLineChart(const ChartSpec& spec, cv::Size size) {
   if (xr.lo > xr.hi) xr = {0, 1};
   if (yl.lo > yl.hi) yl = {0, 1};
   if (yr.lo > yr.hi) yr = {0, 1};
+  if (spec.equal_aspect) {
+    // One metre as many pixels along x as along y: widen the narrower range about its centre.
+    const double per_px = std::max((xr.hi - xr.lo) / plot.width, (yl.hi - yl.lo) / plot.height);
+    const double cx = 0.5 * (xr.lo + xr.hi), cy = 0.5 * (yl.lo + yl.hi);
+    xr = {cx - 0.5 * per_px * plot.width, cx + 0.5 * per_px * plot.width};
+    yl = {cy - 0.5 * per_px * plot.height, cy + 0.5 * per_px * plot.height};
+  }
   const double xs = niceTicks(xr), ys = niceTicks(yl), ys2 = has_right ? niceTicks(yr) : 1.0;
   const auto px = [&](double x) { return plot.x + static_cast<int>((x - xr.lo) / (xr.hi - xr.lo) * plot.width); };
   const auto py = [&](double y, const Range& r) { return plot.y + plot.height - static_cast<int>((y - r.lo) / (r.hi - r.lo) * plot.height); };
   const cv::Scalar grid(235, 235, 235), ink(60, 60, 60);
   for (double x = xr.lo; x <= xr.hi + 1e-9; x += xs) {
     cv::line(img, {px(x), plot.y}, {px(x), plot.y + plot.height}, grid);
-    cv::putText(img, label(x), {px(x) - 10, plot.y + plot.height + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
+    cv::putText(img, label(x, xs), {px(x) - 10, plot.y + plot.height + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
   }
   for (double y = yl.lo; y <= yl.hi + 1e-9; y += ys) {
     cv::line(img, {plot.x, py(y, yl)}, {plot.x + plot.width, py(y, yl)}, grid);
-    cv::putText(img, label(y), {8, py(y, yl) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
+    cv::putText(img, label(y, ys), {8, py(y, yl) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
   }
   if (has_right) {
     for (double y = yr.lo; y <= yr.hi + 1e-9; y += ys2) {
-      cv::putText(img, label(y), {plot.x + plot.width + 8, py(y, yr) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
+      cv::putText(img, label(y, ys2), {plot.x + plot.width + 8, py(y, yr) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
     }
   }
   for (double h : spec.horizontal_lines) cv::line(img, {plot.x, py(h, yl)}, {plot.x + plot.width, py(h, yl)}, cv::Scalar(150, 150, 150), 1);

@@ -21,6 +21,7 @@ struct ChartSpec {
   std::string title, x_label, y_label, y2_label;
   std::vector<ChartSeries> series;
   std::vector<double> horizontal_lines;  // on the left axis, e.g. y = 0
+  bool equal_aspect = false;              // x and the left y axis at one scale (a map: metres both ways)
 };
 
 cv::Mat drawLineChart(const ChartSpec& spec, cv::Size size = {1000, 360});

@@ -1,0 +1,162 @@
+// ffi-bench's parts without running anything: the matrix file (every mistake named by file and key),
+// the results file (typed, versioned, a damaged line reported and skipped, never fatal) and the tables
+// (mean and sample standard deviation against hand computation).
+#include <gtest/gtest.h>
+
+#include <fstream>
+
+#include "bench_matrix.hpp"
+#include "bench_result.hpp"
+#include "bench_table.hpp"
+#include "ffi/config/yaml_section.hpp"
+#include "temp_dir.hpp"
+
+using namespace ffi::toolkit::bench;
+
+namespace {
+
+const std::string kWorld = std::string(FFI_SOURCE_DIR) + "/samples/worlds/office.yaml";
+
+std::filesystem::path writeMatrix(const ffi::test::TempDir& dir, const std::string& text) {
+  const auto file = dir.path() / "matrix.yaml";
+  std::ofstream(file) << text;
+  return file;
+}
+
+std::string goodMatrix() {
+  return "routes:\n  office: {world: " + kWorld + ", path_part: [0, 1]}\n"
+         "cells:\n  - {name: a, route: office, scenario: static}\n  - {name: b, route: office, scenario: people, start_offset: [0.5, 10]}\n"
+         "methods:\n  - {name: ffi_vtr}\n  - {name: other}\n"
+         "seeds: [1, 2, 3]\nquick: {cells: [b], methods: [other], seeds: [2]}\n";
+}
+
+std::string loadError(const ffi::test::TempDir& dir, const std::string& text) {
+  try {
+    loadBenchMatrix(writeMatrix(dir, text));
+  } catch (const ffi::config::ConfigError& e) {
+    return e.what();
+  }
+  return "";
+}
+
+RunResult run(const std::string& cell, const std::string& method, unsigned seed, double end, double lateral, bool arrived = true) {
+  RunResult r;
+  r.cell = cell;
+  r.method = method;
+  r.seed = seed;
+  r.route = "office";
+  r.world = "office.yaml";
+  r.scenario = "static";
+  r.status = arrived ? "arrived" : "timed out";
+  r.arrived = arrived;
+  r.end_point_distance_m = end;
+  r.lateral_rmse_m = lateral;
+  r.duration_ratio = 1.1;
+  r.safety_stops_by_reason = {{"blocked", 2}};
+  r.taught_path = {{0, 0}, {1, 0}};
+  r.trajectory = {{0, 0}, {1, 0.1}};
+  return r;
+}
+
+}  // namespace
+
+TEST(BenchMatrix, AGoodMatrixLoadsWithItsQuickSubsetAndFilters) {
+  ffi::test::TempDir dir;
+  const auto m = loadBenchMatrix(writeMatrix(dir, goodMatrix()));
+  ASSERT_EQ(m.cells.size(), 2u);
+  EXPECT_EQ(m.cells[1].scenario, "people");
+  ASSERT_TRUE(m.cells[1].start_offset);
+  EXPECT_DOUBLE_EQ((*m.cells[1].start_offset)[1], 10.0);
+  ASSERT_TRUE(m.route("office").path_part);
+  EXPECT_EQ(m.route("office").teach_seed, 1000u);  // not a repeat seed
+  EXPECT_EQ(m.seeds, (std::vector<unsigned>{1, 2, 3}));
+  const auto q = m.quick();
+  ASSERT_EQ(q.cells.size(), 1u);
+  EXPECT_EQ(q.cells[0].name, "b");
+  ASSERT_EQ(q.methods.size(), 1u);
+  EXPECT_EQ(q.methods[0].name, "other");
+  EXPECT_EQ(q.seeds, (std::vector<unsigned>{2}));
+  EXPECT_EQ(m.only({"a"}, {}).cells.size(), 1u);
+  EXPECT_THROW(m.only({"nope"}, {}), std::invalid_argument);
+}
+
+TEST(BenchMatrix, EveryMistakeIsRefusedNamingTheKey) {
+  ffi::test::TempDir dir;
+  const auto mutate = [&](const std::string& from, const std::string& to) {
+    std::string text = goodMatrix();
+    const auto at = text.find(from);
+    EXPECT_NE(at, std::string::npos) << from;
+    return text.replace(at, from.size(), to);
+  };
+  EXPECT_NE(loadError(dir, mutate("seeds: [1, 2, 3]", "seeds: [1, 2, 3]\nsedes: [4]")).find("sedes"), std::string::npos);
+  EXPECT_NE(loadError(dir, mutate("route: office, scenario: static", "route: offce, scenario: static")).find("cells[0].route"), std::string::npos);
+  EXPECT_NE(loadError(dir, mutate("path_part: [0, 1]", "path_part: [0, 1], teach_seed: 2")).find("teach_seed"), std::string::npos);
+  EXPECT_NE(loadError(dir, mutate(kWorld, "/no/such/world.yaml")).find("routes.office.world"), std::string::npos);
+  EXPECT_NE(loadError(dir, mutate("{name: other}", "{name: other, config: missing.yaml}")).find("methods[1].config"), std::string::npos);
+  EXPECT_NE(loadError(dir, mutate("{name: other}", "{name: ffi_vtr}")).find("appears twice"), std::string::npos);
+  EXPECT_NE(loadError(dir, mutate("seeds: [1, 2, 3]", "seeds: []")).find("seeds"), std::string::npos);
+  EXPECT_NE(loadError(dir, mutate("start_offset: [0.5, 10]", "start_offset: [0.5, .nan]")).find("start_offset"), std::string::npos);
+  EXPECT_NE(loadError(dir, mutate("cells: [b]", "cells: [c]")).find("quick"), std::string::npos);
+  EXPECT_NE(loadError(dir, mutate("path_part: [0, 1]", "path_part: [3, 1]")).find("path_part"), std::string::npos);
+}
+
+TEST(BenchResults, RoundTripAndADamagedOrForeignLineIsReportedNotFatal) {
+  ffi::test::TempDir dir;
+  const auto file = dir.path() / "sub" / "results.jsonl";
+  EXPECT_TRUE(readResults(file).runs.empty());  // absent: empty
+  appendResult(file, run("a", "ffi_vtr", 1, 0.2, 0.05));
+  appendResult(file, run("a", "ffi_vtr", 2, 0.4, 0.07));
+  {
+    std::ofstream out(file, std::ios::app);
+    out << "{\"version\": 99, \"cell\": \"a\"}\n";
+    out << "{\"version\": 1, \"cell\": \"a\", \"meth";  // a run cut short mid-line
+  }
+  const auto read = readResults(file);
+  ASSERT_EQ(read.runs.size(), 2u);
+  EXPECT_EQ(read.runs[1].key(), "a/ffi_vtr/2");
+  EXPECT_DOUBLE_EQ(read.runs[1].end_point_distance_m, 0.4);
+  EXPECT_EQ(read.runs[1].safety_stops_by_reason.at("blocked"), 2);
+  ASSERT_EQ(read.problems.size(), 2u);
+  EXPECT_NE(read.problems[0].find("line 3: version 99"), std::string::npos) << read.problems[0];
+  EXPECT_NE(read.problems[1].find("line 4"), std::string::npos) << read.problems[1];
+  auto j = toJson(run("a", "m", 1, 0.1, 0.1));
+  j.erase("lateral_rmse_m");
+  try {
+    runResultFromJson(j);
+    FAIL() << "a line without lateral_rmse_m was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("lateral_rmse_m"), std::string::npos);
+  }
+}
+
+TEST(BenchResults, DecimateKeepsPointsAStepApartAndBothEnds) {
+  const auto d = decimate({{0, 0}, {0.1, 0}, {0.3, 0}, {0.35, 0}, {0.6, 0}, {0.62, 0}}, 0.25);
+  ASSERT_EQ(d.size(), 4u);
+  EXPECT_DOUBLE_EQ(d[1][0], 0.3);
+  EXPECT_DOUBLE_EQ(d[2][0], 0.6);
+  EXPECT_DOUBLE_EQ(d[3][0], 0.62);
+  EXPECT_TRUE(decimate({}, 0.25).empty());
+}
+
+TEST(BenchTable, MeanAndSampleStandardDeviationOverSeedsInTheMatrixOrder) {
+  std::vector<RunResult> runs{run("b", "ffi_vtr", 1, 0.1, 0.02), run("a", "ffi_vtr", 1, 0.2, 0.05), run("a", "ffi_vtr", 2, 0.4, 0.07),
+                              run("a", "replay", 1, 3.0, 0.5, false)};
+  // a / ffi_vtr: mean 0.3, sample std sqrt(((0.1)^2 + (0.1)^2) / 1) = 0.1414.
+  std::vector<const RunResult*> sel{&runs[1], &runs[2]};
+  const CellStats s = cellStats(sel);
+  EXPECT_EQ(s.runs, 2);
+  EXPECT_EQ(s.arrived, 2);
+  EXPECT_NEAR(s.end_mean, 0.3, 1e-12);
+  EXPECT_NEAR(s.end_std, std::sqrt(0.02), 1e-12);
+  EXPECT_NEAR(s.lateral_mean, 0.06, 1e-12);
+  const auto layout = layoutOf(runs, {{"a", "b"}, {"replay", "ffi_vtr"}});
+  EXPECT_EQ(layout.cells, (std::vector<std::string>{"a", "b"}));
+  EXPECT_EQ(layout.methods, (std::vector<std::string>{"replay", "ffi_vtr"}));
+  const std::string md = markdownTables(runs, layout);
+  EXPECT_NE(md.find("| ffi_vtr | 0.30 +- 0.14 | 0.10 +- 0.00 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| replay | 3.00 +- 0.00 (0/1 arrived) | - |"), std::string::npos) << md;
+  ffi::test::TempDir dir;
+  const auto figures = drawFigures(runs, layout, dir.path());
+  ASSERT_EQ(figures.size(), 3u);  // the end-point figure and one trajectory figure per cell
+  for (const auto& f : figures) EXPECT_GT(std::filesystem::file_size(f), 1000u) << f;
+}

@@ -1,0 +1,185 @@
+#include "bench_matrix.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <set>
+#include <stdexcept>
+
+#include "ffi/config/yaml_section.hpp"
+
+namespace ffi::toolkit::bench {
+
+namespace {
+
+using config::ConfigError;
+using config::YamlSection;
+
+std::filesystem::path resolved(const std::filesystem::path& base, const std::string& path) {
+  const std::filesystem::path p(path);
+  return p.is_absolute() ? p : std::filesystem::weakly_canonical(base / p);
+}
+
+template <class T>
+std::vector<T> listOf(const YAML::Node& node, const std::string& where) {
+  std::vector<T> out;
+  if (!node || node.IsNull()) return out;
+  if (!node.IsSequence()) throw ConfigError(where + ": expected a list");
+  for (const auto& item : node) {
+    try {
+      out.push_back(item.as<T>());
+    } catch (const YAML::Exception&) {
+      throw ConfigError(where + ": cannot read '" + YAML::Dump(item) + "' as the expected type");
+    }
+  }
+  return out;
+}
+
+void requireUnique(const std::vector<std::string>& names, const std::string& where) {
+  std::set<std::string> seen;
+  for (const auto& n : names) {
+    if (n.empty()) throw ConfigError(where + ": a name is empty");
+    if (!seen.insert(n).second) throw ConfigError(where + ": '" + n + "' appears twice");
+  }
+}
+
+}  // namespace
+
+const RouteSpec& BenchMatrix::route(const std::string& name) const {
+  for (const auto& r : routes) {
+    if (r.name == name) return r;
+  }
+  throw std::invalid_argument("no route '" + name + "' in " + file.string());
+}
+
+BenchMatrix BenchMatrix::only(const std::vector<std::string>& cell_names, const std::vector<std::string>& method_names) const {
+  BenchMatrix m = *this;
+  if (!cell_names.empty()) {
+    m.cells.clear();
+    for (const auto& n : cell_names) {
+      const auto it = std::find_if(cells.begin(), cells.end(), [&](const CellSpec& c) { return c.name == n; });
+      if (it == cells.end()) throw std::invalid_argument("no cell '" + n + "' in " + file.string());
+      m.cells.push_back(*it);
+    }
+  }
+  if (!method_names.empty()) {
+    m.methods.clear();
+    for (const auto& n : method_names) {
+      const auto it = std::find_if(methods.begin(), methods.end(), [&](const MethodSpec& s) { return s.name == n; });
+      if (it == methods.end()) throw std::invalid_argument("no method '" + n + "' in " + file.string());
+      m.methods.push_back(*it);
+    }
+  }
+  return m;
+}
+
+BenchMatrix BenchMatrix::quick() const {
+  BenchMatrix m = only(quick_cells, quick_methods);
+  if (!quick_seeds.empty()) m.seeds = quick_seeds;
+  return m;
+}
+
+BenchMatrix loadBenchMatrix(const std::filesystem::path& file) {
+  const std::string where = file.string();
+  const YAML::Node root = config::loadYamlFile(where);
+  const auto base = std::filesystem::absolute(file).parent_path();
+  BenchMatrix m;
+  m.file = file;
+  YamlSection top(root, where);
+
+  const YAML::Node routes = root["routes"];
+  if (!routes || !routes.IsMap() || routes.size() == 0) throw ConfigError(where + ": routes: expected a mapping of route names to {world, ...}");
+  for (const auto& entry : routes) {
+    RouteSpec r;
+    r.name = entry.first.as<std::string>();
+    YamlSection s(entry.second, where + ": routes." + r.name);
+    std::string world;
+    std::vector<int> part;
+    s.read("world", world).read("teach_scenario", r.teach_scenario).read("camera_rate_hz", r.camera_rate_hz).read("teach_seed", r.teach_seed);
+    part = listOf<int>(entry.second["path_part"], where + ": routes." + r.name + ".path_part");
+    s.consumed("path_part");
+    s.finish();
+    if (world.empty()) throw ConfigError(where + ": routes." + r.name + ".world: missing");
+    r.world = resolved(base, world);
+    if (!std::filesystem::is_regular_file(r.world)) throw ConfigError(where + ": routes." + r.name + ".world: no file " + r.world.string());
+    if (!part.empty()) {
+      if (part.size() != 2 || part[0] < 0 || part[1] <= part[0]) throw ConfigError(where + ": routes." + r.name + ".path_part: expected [FIRST, LAST], 0 <= FIRST < LAST");
+      r.path_part = std::array<int, 2>{part[0], part[1]};
+    }
+    if (!(r.camera_rate_hz >= 1.0 && r.camera_rate_hz <= 60.0)) throw ConfigError(where + ": routes." + r.name + ".camera_rate_hz: expected 1 to 60 Hz");
+    m.routes.push_back(r);
+  }
+
+  const YAML::Node cells = root["cells"];
+  if (!cells || !cells.IsSequence() || cells.size() == 0) throw ConfigError(where + ": cells: expected a list of {name, route, scenario}");
+  for (std::size_t i = 0; i < cells.size(); ++i) {
+    CellSpec c;
+    const std::string at = where + ": cells[" + std::to_string(i) + "]";
+    YamlSection s(cells[i], at);
+    s.read("name", c.name).read("route", c.route).read("scenario", c.scenario).read("max_duration_s", c.max_duration_s);
+    const auto offset = listOf<double>(cells[i]["start_offset"], at + ".start_offset");
+    s.consumed("start_offset");
+    s.finish();
+    if (std::none_of(m.routes.begin(), m.routes.end(), [&](const RouteSpec& r) { return r.name == c.route; })) {
+      throw ConfigError(at + ".route: '" + c.route + "' is not one of the routes");
+    }
+    if (!offset.empty()) {
+      if (offset.size() != 2 || !std::isfinite(offset[0]) || !std::isfinite(offset[1]) || std::abs(offset[0]) > 5.0 || std::abs(offset[1]) > 90.0) {
+        throw ConfigError(at + ".start_offset: expected [LATERAL_M, HEADING_DEG] within 5 m and 90 degrees");
+      }
+      c.start_offset = std::array<double, 2>{offset[0], offset[1]};
+    }
+    if (!(c.max_duration_s >= 1.0 && c.max_duration_s <= 86400.0)) throw ConfigError(at + ".max_duration_s: expected 1 to 86400 s");
+    m.cells.push_back(c);
+  }
+
+  const YAML::Node methods = root["methods"];
+  if (!methods || !methods.IsSequence() || methods.size() == 0) throw ConfigError(where + ": methods: expected a list of {name, config}");
+  for (std::size_t i = 0; i < methods.size(); ++i) {
+    MethodSpec s;
+    const std::string at = where + ": methods[" + std::to_string(i) + "]";
+    YamlSection y(methods[i], at);
+    std::string cfg;
+    y.read("name", s.name).read("config", cfg);
+    y.finish();
+    if (!cfg.empty()) {
+      s.config = resolved(base, cfg);
+      if (!std::filesystem::is_regular_file(s.config)) throw ConfigError(at + ".config: no file " + s.config.string());
+    }
+    m.methods.push_back(s);
+  }
+
+  m.seeds = listOf<unsigned>(root["seeds"], where + ": seeds");
+  if (m.seeds.empty()) throw ConfigError(where + ": seeds: expected a list of simulator seeds, e.g. [1, 2, 3]");
+  for (const auto& r : m.routes) {
+    if (std::find(m.seeds.begin(), m.seeds.end(), r.teach_seed) != m.seeds.end()) {
+      throw ConfigError(where + ": routes." + r.name + ".teach_seed: " + std::to_string(r.teach_seed) +
+                        " is also a repeat seed: teach and repeat would share their simulated noise (choose another)");
+    }
+  }
+  const YAML::Node quick = root["quick"];
+  if (quick) {
+    YamlSection q(quick, where + ": quick");
+    q.consumed("cells").consumed("methods").consumed("seeds");
+    q.finish();
+    m.quick_cells = listOf<std::string>(quick["cells"], where + ": quick.cells");
+    m.quick_methods = listOf<std::string>(quick["methods"], where + ": quick.methods");
+    m.quick_seeds = listOf<unsigned>(quick["seeds"], where + ": quick.seeds");
+  }
+  top.consumed("routes").consumed("cells").consumed("methods").consumed("seeds").consumed("quick");
+  top.finish();
+
+  std::vector<std::string> names;
+  for (const auto& c : m.cells) names.push_back(c.name);
+  requireUnique(names, where + ": cells");
+  names.clear();
+  for (const auto& s : m.methods) names.push_back(s.name);
+  requireUnique(names, where + ": methods");
+  try {
+    (void)m.quick();
+  } catch (const std::invalid_argument& e) {
+    throw ConfigError(where + ": quick: " + e.what());
+  }
+  return m;
+}
+
+}  // namespace ffi::toolkit::bench

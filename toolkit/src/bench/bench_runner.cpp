@@ -1,0 +1,234 @@
+#include "bench_runner.hpp"
+
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include <yaml-cpp/yaml.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstdio>
+#include <ctime>
+#include <fstream>
+#include <set>
+#include <sstream>
+#include <stdexcept>
+
+#include "../progress_bar.hpp"
+#include "ffi/config/yaml_section.hpp"
+#include "ffi/mapformat/map_store.hpp"
+#include "ffi/repeat/cycle_record.hpp"
+#include "ffi/repeat/route_keyframes.hpp"
+
+namespace fs = std::filesystem;
+
+namespace ffi::toolkit::bench {
+
+namespace {
+
+std::string quoted(const fs::path& p) {
+  std::string out = "'";
+  for (const char c : p.string()) out += c == '\'' ? std::string("'\\''") : std::string(1, c);
+  return out + "'";
+}
+
+// Runs `command` with stdout and stderr into `log`; returns the exit code (128 + signal when killed).
+int runLogged(const std::string& command, const fs::path& log) {
+  const int status = std::system((command + " > " + quoted(log) + " 2>&1").c_str());
+  if (status == -1) throw std::runtime_error("cannot start: " + command);
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
+}
+
+std::string lastLines(const fs::path& file, int n) {
+  std::ifstream in(file);
+  std::vector<std::string> lines;
+  for (std::string l; std::getline(in, l);) lines.push_back(l);
+  std::string out;
+  for (std::size_t i = lines.size() > static_cast<std::size_t>(n) ? lines.size() - n : 0; i < lines.size(); ++i) out += lines[i] + "\n";
+  return out;
+}
+
+std::string utcNow() {
+  const std::time_t t = std::time(nullptr);
+  char text[32];
+  std::strftime(text, sizeof text, "%Y-%m-%dT%H:%M:%SZ", std::gmtime(&t));
+  return text;
+}
+
+std::string clockText(double seconds) {
+  const long s = std::lround(seconds);
+  char text[32];
+  std::snprintf(text, sizeof text, "%ld:%02ld:%02ld", s / 3600, (s / 60) % 60, s % 60);
+  return text;
+}
+
+fs::path selfDir() {
+  std::error_code ec;
+  const auto exe = fs::read_symlink("/proc/self/exe", ec);
+  return ec ? fs::path() : exe.parent_path();
+}
+
+// The route's map, taught and built once in the work folder (the map is written to .partial and renamed
+// by ffi-map, so its presence means it is whole).
+fs::path routeMap(const RouteSpec& route, const BenchTools& tools, const RunnerOptions& options, const std::function<void(const std::string&)>& progress) {
+  const fs::path dir = options.work_dir / "routes" / route.name;
+  const fs::path map = dir / "map.ffimap";
+  if (fs::exists(map)) return map;
+  fs::create_directories(dir);
+  std::ostringstream teach;
+  teach << quoted(tools.teach) << " --world " << quoted(route.world) << " --scenario " << route.teach_scenario << " --seed " << route.teach_seed
+        << " --camera-rate " << route.camera_rate_hz << " --force -o " << quoted(dir / "teach.ffisession");
+  if (route.path_part) teach << " --path-part " << (*route.path_part)[0] << " " << (*route.path_part)[1];
+  progress("teaching route " + route.name + " (" + route.world.filename().string() + ", " + route.teach_scenario + ")");
+  if (const int code = runLogged(teach.str(), dir / "teach.log"); code != 0) {
+    throw std::runtime_error("ffi-teach failed (exit " + std::to_string(code) + ") for route " + route.name + ":\n" + lastLines(dir / "teach.log", 8));
+  }
+  std::ostringstream build;
+  build << quoted(tools.map) << " build " << quoted(dir / "teach.ffisession") << " -o " << quoted(map);
+  if (!options.features.empty()) build << " --features " << options.features;
+  progress("building the map of route " + route.name);
+  if (const int code = runLogged(build.str(), dir / "build.log"); code != 0) {
+    throw std::runtime_error("ffi-map build failed (exit " + std::to_string(code) + ") for route " + route.name + ":\n" + lastLines(dir / "build.log", 8));
+  }
+  return map;
+}
+
+std::vector<std::array<double, 2>> taughtPath(const fs::path& map_file) {
+  const auto map = mapformat::MapStore::open(map_file);
+  repeat::RouteKeyframes keyframes(map, "");
+  std::vector<std::array<double, 2>> out;
+  for (std::size_t i = 0; i < keyframes.size(); ++i) {
+    if (const auto& g = keyframes.header(i).ground_truth) out.push_back({g->x, g->y});
+  }
+  return out;
+}
+
+RunResult readRun(const fs::path& dir) {
+  std::ifstream in(dir / "summary.json");
+  if (!in) throw std::runtime_error("ffi-repeat wrote no summary.json in " + dir.string());
+  const auto s = nlohmann::json::parse(in);
+  RunResult r;
+  r.status = s.value("status", "");
+  r.arrived = r.status == "arrived";
+  r.arrival = s.value("arrival", "");
+  r.end_point_distance_m = s.value("end_point_distance_m", 0.0);
+  r.lateral_rmse_m = s.value("lateral_rmse_m", 0.0);
+  r.lateral_max_m = s.value("lateral_max_m", 0.0);
+  r.collisions = s.value("collisions", 0);
+  r.min_clearance_m = s.value("min_clearance_m", 0.0);
+  r.duration_s = s.value("duration_s", 0.0);
+  r.taught_duration_s = s.value("taught_duration_s", 0.0);
+  r.duration_ratio = s.value("duration_ratio", 0.0);
+  if (s.contains("safety_stops_by_reason")) r.safety_stops_by_reason = s["safety_stops_by_reason"].get<std::map<std::string, int>>();
+  r.decisions_per_s = s.value("decisions_per_s", 0.0);
+  r.frames = s.value("frames", 0L);
+  r.frames_dropped = s.value("frames_dropped", 0L);
+  if (s.contains("tracking_within_2_keyframes")) r.tracking_within_2_keyframes = s["tracking_within_2_keyframes"].get<double>();
+  // The true trajectory and the last stop from the telemetry.
+  std::ifstream telemetry(dir / "telemetry.jsonl");
+  std::vector<std::array<double, 2>> path;
+  std::string last_stop;
+  for (std::string line; std::getline(telemetry, line);) {
+    const auto record = repeat::cycleRecordFromJson(nlohmann::json::parse(line));
+    if (record.ground_truth) path.push_back({record.ground_truth->x, record.ground_truth->y});
+    if (record.decision == repeat::Decision::Stop) last_stop = std::string(repeat::toString(record.stop_reason)) + ": " + record.stop_detail;
+  }
+  r.trajectory = decimate(path, 0.25);
+  if (!r.arrived) r.why_not = r.status + (s.contains("fault") ? " (" + s["fault"].get<std::string>() + ")" : last_stop.empty() ? "" : "; last stop " + last_stop);
+  return r;
+}
+
+}  // namespace
+
+BenchTools BenchTools::find(const fs::path& tools_dir) {
+  const auto pick = [&](const std::string& name, const char* built) {
+    std::vector<fs::path> candidates;
+    if (!tools_dir.empty()) candidates.push_back(tools_dir / name);
+    if (const auto self = selfDir(); !self.empty()) candidates.push_back(self / name);
+    candidates.push_back(built);
+    for (const auto& c : candidates) {
+      if (fs::is_regular_file(c) && ::access(c.c_str(), X_OK) == 0) return c;
+    }
+    throw std::runtime_error("cannot find " + name + (tools_dir.empty() ? std::string() : " in " + tools_dir.string()) + " nor beside ffi-bench nor at " +
+                             built + ": build it (cmake --build build) or give --tools-dir");
+  };
+  return {pick("ffi-teach", FFI_BENCH_TEACH_EXE), pick("ffi-map", FFI_BENCH_MAP_EXE), pick("ffi-repeat", FFI_BENCH_REPEAT_EXE)};
+}
+
+RunnerSummary runMatrix(const BenchMatrix& matrix, const BenchTools& tools, const RunnerOptions& options,
+                        const std::function<void(const std::string&)>& progress) {
+  RunnerSummary summary;
+  const ResultsFile existing = readResults(options.results);
+  for (const auto& p : existing.problems) progress("warning: " + options.results.string() + ": " + p + " (that run will be run again)");
+  std::set<std::string> done;
+  for (const auto& r : existing.runs) done.insert(r.key());
+  summary.planned = static_cast<int>(matrix.cells.size() * matrix.methods.size() * matrix.seeds.size());
+  const auto start = std::chrono::steady_clock::now();
+  const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
+  ProgressBar bar;
+  int index = 0;
+  for (const auto& cell : matrix.cells) {
+    const RouteSpec& route = matrix.route(cell.route);
+    std::optional<fs::path> map;
+    std::vector<std::array<double, 2>> taught;
+    for (const auto& method : matrix.methods) {
+      for (const unsigned seed : matrix.seeds) {
+        ++index;
+        RunResult r;
+        r.cell = cell.name;
+        r.method = method.name;
+        r.seed = seed;
+        if (done.count(r.key())) {
+          ++summary.skipped;
+          continue;
+        }
+        bar.done();
+        if (!map) {
+          map = routeMap(route, tools, options, progress);
+          taught = decimate(taughtPath(*map), 0.25);
+        }
+        const fs::path dir = options.work_dir / "runs" / cell.name / method.name / ("seed" + std::to_string(seed));
+        fs::remove_all(dir);
+        fs::create_directories(dir);
+        // The method's configuration with the cell's time limit.
+        YAML::Node config = method.config.empty() ? YAML::Node(YAML::NodeType::Map) : config::loadYamlFile(method.config.string());
+        config["repeat"]["max_duration_s"] = cell.max_duration_s;
+        std::ofstream(dir / "bench-config.yaml") << "# " << method.name << " for cell " << cell.name << " (ffi-bench)\n" << YAML::Dump(config) << "\n";
+        std::ostringstream cmd;
+        cmd << quoted(tools.repeat) << " --map " << quoted(*map) << " --world " << quoted(route.world) << " --scenario " << cell.scenario << " --seed "
+            << seed << " --config " << quoted(dir / "bench-config.yaml") << " -o " << quoted(dir);
+        if (cell.start_offset) cmd << " --start-offset " << (*cell.start_offset)[0] << " " << (*cell.start_offset)[1];
+        const std::string what = cell.name + " / " + method.name + " / seed " + std::to_string(seed);
+        bar.update("ffi-bench", index - 1, summary.planned, what + ", elapsed " + clockText(elapsed()));
+        const auto t0 = std::chrono::steady_clock::now();
+        const int code = runLogged(cmd.str(), dir / "ffi-repeat.log");
+        bar.done();
+        if (code != 0 && code != 1 && code != 3) {  // 2: bad input (the matrix or a method's configuration), or a crash
+          throw std::runtime_error("ffi-repeat exit " + std::to_string(code) + " on " + what + " (" + (dir / "ffi-repeat.log").string() + "):\n" +
+                                   lastLines(dir / "ffi-repeat.log", 8));
+        }
+        RunResult run = readRun(dir);
+        run.cell = cell.name;
+        run.method = method.name;
+        run.seed = seed;
+        run.route = route.name;
+        run.world = route.world.filename().string();
+        run.scenario = cell.scenario;
+        run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+        run.finished_at = utcNow();
+        run.host_note = options.host_note;
+        run.taught_path = taught;
+        appendResult(options.results, run);
+        ++summary.ran;
+        char line[320];
+        std::snprintf(line, sizeof line, "[%d/%d] %s: %s, end %.3f m, lateral RMSE %.3f m, %d collisions, %.1f s (%.2f x the teach), wall %.0f s, elapsed %s",
+                      index, summary.planned, what.c_str(), run.arrived ? "arrived" : ("NOT arrived (" + run.why_not + ")").c_str(), run.end_point_distance_m,
+                      run.lateral_rmse_m, run.collisions, run.duration_s, run.duration_ratio, run.wall_s, clockText(elapsed()).c_str());
+        progress(line);
+      }
+    }
+  }
+  return summary;
+}
+
+}  // namespace ffi::toolkit::bench

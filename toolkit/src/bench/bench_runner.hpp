@@ -1,0 +1,38 @@
+#pragma once
+// Runs a benchmark matrix (bench_matrix.hpp) through the real executables, as a user would: for each
+// route ffi-teach records the teach in the simulator and ffi-map builds its map (once, kept in the work
+// folder); for each cell, method and seed ffi-repeat repeats it in closed loop with the compute time
+// charged, and the run's result (bench_result.hpp) is appended to the results file at once. A run
+// already in the results file is not run again, so an interrupted benchmark resumes where it stopped.
+
+#include <filesystem>
+#include <functional>
+#include <string>
+
+#include "bench_matrix.hpp"
+#include "bench_result.hpp"
+
+namespace ffi::toolkit::bench {
+
+// Where the executables are: beside ffi-bench (an installation), else the build tree it came from.
+struct BenchTools {
+  std::filesystem::path teach, map, repeat;
+  static BenchTools find(const std::filesystem::path& tools_dir = {});  // throws std::runtime_error naming what is missing
+};
+
+struct RunnerOptions {
+  std::filesystem::path work_dir = "bench-work";                   // teach sessions, maps, per-run outputs
+  std::filesystem::path results = "docs/benchmarks/results.jsonl";  // one JSON line per finished run
+  std::string features;  // ffi-map build --features ("": the default, XFeat where its model is found)
+  std::string host_note;
+};
+
+struct RunnerSummary {
+  int planned = 0, skipped = 0, ran = 0;
+};
+
+// `progress` gets one line per event for people (teaching, building, each run's result).
+RunnerSummary runMatrix(const BenchMatrix& matrix, const BenchTools& tools, const RunnerOptions& options,
+                        const std::function<void(const std::string&)>& progress);
+
+}  // namespace ffi::toolkit::bench
