@@ -20,5 +20,6 @@ methods:
   - {name: ffi_vtr}                                        # the defaults
   - {name: ffi_vtr_paper, config: paper_literal.yaml}      # the paper's literal choices
   - {name: odometry_replay, config: odometry_replay.yaml}  # no vision
+  - {name: bearnav, config: bearnav.yaml}                  # keyframe by odometry distance, heading from its flow
 seeds: [1, 2, 3]
 quick: {cells: [office_static, campus_path1_static], methods: [ffi_vtr, odometry_replay], seeds: [1]}

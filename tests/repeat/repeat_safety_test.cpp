@@ -940,3 +940,31 @@ TEST(RepeatLoopStep, OdometryReplayDrivesByOdometryAloneAndStopsWithoutIt) {
     EXPECT_EQ(r.stop_reason, StopReason::TrackingLost);
   }
 }
+
+// The Bearnav-style baseline in the loop (repeat.method: bearnav): the keyframe is the one at the
+// odometry's distance along the route, matched with the next and nothing else (no tracking, no search);
+// an unrelated image leaves it driving uncorrected (searching), and it arrives by odometry.
+TEST(RepeatLoopStep, BearnavMatchesTheKeyframeAtTheOdometryDistanceAndDrivesOnWithoutAMatch) {
+  RepeatConfig c;
+  c.method = RepeatMethod::Bearnav;
+  const cv::Mat elsewhere = ffi::test::texturedScene({640, 480}, 999);
+  LoopRig rig(10, c);  // keyframes 0.2 m apart along x
+  auto& loop = rig.make();
+  rig.base.odom = ffi::msg::Odometry{};
+  CycleRecord r;
+  for (int k = 0; k <= 60 && r.decision != Decision::Arrived; ++k) {
+    const double x = std::min(1.8, 0.05 * k);
+    rig.base.odom->x = x;
+    rig.lidar.scans.push_back(openScan());
+    const std::size_t nearest = static_cast<std::size_t>(std::lround(x / 0.2));
+    r = rig.stepOn(k % 3 == 2 ? elsewhere : rig.route.images[nearest], k * 66 * kMs);
+    if (r.decision == Decision::Arrived) break;
+    EXPECT_EQ(r.decision, Decision::Drive) << k << " " << r.stop_detail;
+    ASSERT_FALSE(r.matched.empty()) << k;
+    EXPECT_NEAR(static_cast<double>(r.matched[0].keyframe), x / 0.2, 0.51) << k;  // the keyframe at the odometry
+    EXPECT_LE(r.matched.size(), 2u);
+    EXPECT_EQ(r.state, k % 3 == 2 ? TrackingState::Searching : TrackingState::Tracking) << k;
+  }
+  EXPECT_EQ(r.decision, Decision::Arrived);
+  EXPECT_TRUE(loop.arrived());
+}

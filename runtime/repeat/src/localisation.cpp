@@ -6,9 +6,29 @@ namespace ffi::repeat {
 
 Localisation::Localisation(KeyframeSource& route, vision::FeatureExtractor& extractor, const vision::FlowEstimatorConfig& estimator,
                            const TrackingConfig& tracking)
-    : extractor_(extractor), tracker_(route, estimator, tracking) {}
+    : route_(route), extractor_(extractor), tracker_(route, estimator, tracking) {}
 
 vision::ImageFeatures Localisation::extract(const cv::Mat& image) { return extractor_.detectAndCompute(image); }
+
+TrackingResult Localisation::flowsAt(const vision::ImageFeatures& live, std::size_t index, double position, int min_inliers) {
+  TrackingResult r;
+  r.tracked = index;
+  r.position = position;
+  r.state = TrackingState::Searching;
+  for (std::size_t k = index; k <= index + 1 && k < route_.size(); ++k) {
+    const vision::PairFlow m = tracker_.matchKeyframe(live, k);
+    r.flows.push_back(m.flow.valid ? std::optional<double>(m.value) : std::nullopt);
+    r.matched.push_back(k);
+    r.inliers.push_back(m.flow.inliers);
+    r.match_ms += m.match_ms;
+    r.verify_ms += m.verify_ms;
+    if (k == index) {
+      r.tracked_flow = m;
+      if (m.flow.valid && m.flow.inliers >= min_inliers) r.state = TrackingState::Tracking;
+    }
+  }
+  return r;
+}
 
 TrackingResult Localisation::track(const vision::ImageFeatures& live, const std::optional<msg::Odometry>& odometry) {
   BodyMotion move;

@@ -12,11 +12,12 @@ namespace {
 
 using config::FieldTable;
 
-const std::map<std::string, RepeatMethod> kMethods{{"ffi_vtr", RepeatMethod::FfiVtr}, {"odometry_replay", RepeatMethod::OdometryReplay}};
+const std::map<std::string, RepeatMethod> kMethods{{"ffi_vtr", RepeatMethod::FfiVtr}, {"odometry_replay", RepeatMethod::OdometryReplay},
+                                                     {"bearnav", RepeatMethod::Bearnav}};
 
 const FieldTable<RepeatConfig> kTop{
     {"method", config::enumMember(&RepeatConfig::method, kMethods), "", 0, 0,
-     "`ffi_vtr` (default): the system; `odometry_replay`: a baseline for comparison, no vision, pure pursuit of the taught odometry path on wheel odometry (one segment only)"},
+     "`ffi_vtr` (default): the system; baselines for comparison (one segment only): `odometry_replay`, no vision, pure pursuit of the taught odometry path on wheel odometry; `bearnav`, the keyframe chosen by odometry distance along the route (no tracking by matching), the heading corrected by its feature flow (the histogram mode with `vision.flow.statistic: mode`)"},
     {"max_duration_s", &RepeatConfig::max_duration_s, "s", 1, 86400, "give up (route not completed) after this long"},
 };
 
@@ -236,6 +237,7 @@ const char* toString(RepeatMethod method) {
   switch (method) {
     case RepeatMethod::FfiVtr: return "ffi_vtr";
     case RepeatMethod::OdometryReplay: return "odometry_replay";
+    case RepeatMethod::Bearnav: return "bearnav";
   }
   return "?";
 }

@@ -53,9 +53,9 @@ RepeatLoop::RepeatLoop(KeyframeSource& route, vision::FeatureExtractor& extracto
   }
   if (!config_.safety.use_lidar) devices_.lidar = nullptr;
   if (route_.size() == 0) throw std::invalid_argument("the route has no keyframes");
-  if (config_.method == RepeatMethod::OdometryReplay) {
+  if (config_.method != RepeatMethod::FfiVtr) {
     OdometryReplay::checkRoute(route_);
-    replay_.emplace(config_.candidates, config_.bridge.lookahead_m, config_.bridge.end_tolerance_m);
+    by_odometry_.emplace(config_.candidates, config_.bridge.lookahead_m, config_.bridge.end_tolerance_m);
   }
 }
 
@@ -119,7 +119,8 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
   try {
     if (frame.image.empty()) throw std::runtime_error("the camera delivered an empty image");
     // Localisation (none in odometry replay: no image is looked at).
-    const vision::ImageFeatures features = replay_ ? vision::ImageFeatures{} : localisation_.extract(frame.image);
+    const bool replay = config_.method == RepeatMethod::OdometryReplay;
+    const vision::ImageFeatures features = replay ? vision::ImageFeatures{} : localisation_.extract(frame.image);
     r.timings_ms.extract = msSince(t0);
     const auto t1 = Stopwatch::now();
     auto odometry = devices_.base.odometry();
@@ -130,11 +131,18 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
       odometry_ = msg::Pose2D{odometry->x, odometry->y, odometry->theta};
       odometry_t_ = now;
     }
+    const auto& bc = config_.bridge;
+    const bool fresh_odometry = odometry_t_ && seconds(now - *odometry_t_) <= bc.max_odometry_age_s;
+    // The baselines (odometry_replay.hpp): where the odometry says the robot is on the route.
+    std::optional<ReplayGuidance> along;
+    if (by_odometry_ && fresh_odometry) along = by_odometry_->guide(route_, odometry_);
     TrackingResult tracking;
-    if (replay_) {
-      tracking.state = TrackingState::Lost;  // no visual match, by construction; the replay drives as a bridge does
-      tracking.tracked = tracked_;
-      tracking.position = static_cast<double>(tracked_);
+    if (by_odometry_ && (replay || !along)) {
+      tracking.state = TrackingState::Lost;  // no visual match (odometry replay looks at none; without odometry there is no keyframe)
+      tracking.tracked = along ? along->keyframe : tracked_;
+      tracking.position = along ? along->path.position : static_cast<double>(tracked_);
+    } else if (by_odometry_) {
+      tracking = localisation_.flowsAt(features, along->keyframe, along->path.position, config_.tracking.min_inliers);  // Bearnav-style
     } else {
       tracking = localisation_.track(features, odometry);
     }
@@ -152,37 +160,31 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     if (tracking.tracked_flow) r.scale_ratio = tracking.tracked_flow->flow.scale_ratio;
     in.tracking = tracking.state;
 
-    // The odometry bridge: a confident match anchors it; without one it may steer on by odometry.
-    const auto& bc = config_.bridge;
+    // The odometry bridge: a confident match anchors it; without one it may steer on by odometry. The
+    // baselines drive by odometry throughout: odometry replay steers by it, Bearnav by the flow.
     std::optional<BridgeGuidance> bridge;
-    std::optional<double> replay_speed;
-    const bool fresh_odometry = odometry_t_ && seconds(now - *odometry_t_) <= bc.max_odometry_age_s;
-    if (replay_) {
-      std::optional<ReplayGuidance> g;
-      if (fresh_odometry) g = replay_->guide(route_, odometry_);
-      if (g) {
-        bridge = g->path;
-        replay_speed = g->wanted_speed;
-        tracked_ = tracking.tracked = r.tracked = g->keyframe;
-        r.position = tracking.position = g->path.position;
-      }
+    if (along) {
+      if (replay) bridge = along->path;
+      r.bridge_m = along->path.travelled_m;
+    } else if (by_odometry_) {
+      // no odometry: nothing to drive by
     } else if (tracking.state == TrackingState::Tracking && tracking.tracked_flow && tracking.tracked_flow->flow.inliers >= bc.min_inliers && fresh_odometry) {
       bridge_.anchor(route_, tracking.position, *odometry_);
     } else if (tracking.state != TrackingState::Tracking && static_cast<int>(features.size()) >= bc.min_features && fresh_odometry) {
       bridge = bridge_.guide(route_, odometry_);
-      if (bridge && !bridging_ && hooks_.log) {  // (never in odometry replay, which bridges from the start)
+      if (bridge && !bridging_ && hooks_.log) {
         char what[160];
         std::snprintf(what, sizeof what, "bridging by odometry at t = %s s: the images stopped matching after keyframe %zu (at most %.1f m)",
                       timeText(now).c_str(), bridge->anchor_keyframe, bc.max_distance_m);
         hooks_.log(what);
       }
     }
-    if (!bridge && bridging_ && hooks_.log && !replay_) {
+    if (!bridge && bridging_ && hooks_.log && !by_odometry_) {
       hooks_.log(tracking.state == TrackingState::Tracking ? "bridge ended at t = " + timeText(now) + " s: the images match again"
                                                            : "bridge ended at t = " + timeText(now) + " s: its distance is used up (or a junction, or no odometry)");
     }
     bridging_ = bridge.has_value();
-    in.bridging = bridging_;
+    in.bridging = bridging_ || along.has_value();
     if (bridge) r.bridge_m = bridge->travelled_m;
 
     // Guidance, capped by the safety rules' speed limit.
@@ -222,15 +224,15 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     if (bridge) {  // pure pursuit on the taught odometry path, braking towards the route's end as before a corner
       goal_deg = std::clamp(bridge->goal_deg, -90.0, 90.0);
       const auto& c = config_.candidates;
-      double v = replay_speed.value_or(bc.max_speed);
-      if (replay_speed) {
-        // the replay's own speed, braked for corners and the end already
-      } else if (c.corner_decel > 0.0) {
-        v = std::min(v, std::sqrt(c.slow_speed * c.slow_speed + 2.0 * c.corner_decel * bridge->to_end_m));
-      } else if (bridge->to_end_m < c.corner_lookahead_m) {
+      double v = bc.max_speed;
+      if (along) {
+        v = along->wanted_speed;  // the replay's own speed, braked for corners and the end already
+      } else if (c.corner_decel > 0.0) {      } else if (bridge->to_end_m < c.corner_lookahead_m) {
         v = std::min(v, c.slow_speed);
       }
       r.wanted_speed = std::min(v, safetySpeedLimit(in.lidar_configured, TrackingState::Tracking, config_.safety));
+    } else if (along) {  // Bearnav-style: the flow steers, the odometry follower sets the speed
+      r.wanted_speed = std::min(along->wanted_speed, safetySpeedLimit(in.lidar_configured, TrackingState::Tracking, config_.safety));
     }
     r.goal_deg = goal_deg;
     recovery_.updateCaution(odometry_);
@@ -344,8 +346,8 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     if (choice.best) drive = choice.best->command;
     if (!std::isfinite(drive.v) || !std::isfinite(drive.omega)) throw std::runtime_error("the planner produced a non-finite command");
 
-    arrived = arrival_.update(tracking, route_.size());
-    if (bridge && bridge->at_end) {
+    if (!by_odometry_) arrived = arrival_.update(tracking, route_.size());  // the baselines arrive by odometry only
+    if ((bridge && bridge->at_end) || (along && along->path.at_end)) {
       arrived = true;
       arrived_by_odometry_ = true;
     }
@@ -363,7 +365,7 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     if (hooks_.log) {
       char by[96] = "";
       if (arrived_by_odometry_ && r.bridge_m) {
-        std::snprintf(by, sizeof by, replay_ ? " by odometry replay, %.2f m driven" : " by odometry, %.2f m after the last confident match", *r.bridge_m);
+        std::snprintf(by, sizeof by, by_odometry_ ? " by odometry (the baseline's only arrival), %.2f m driven" : " by odometry, %.2f m after the last confident match", *r.bridge_m);
       }
       hooks_.log("arrived at the last keyframe (" + std::to_string(r.tracked) + ")" + by + " at t = " + timeText(now) + " s");
     }
@@ -398,7 +400,11 @@ CycleRecord RepeatLoop::stepWithoutFrame(drivers::Nanoseconds now) {
 RepeatOutcome RepeatLoop::run(const std::atomic<bool>* stop_requested) {
   RepeatOutcome outcome;
   start_t_ = devices_.clock.now();
-  if (replay_ && hooks_.log) hooks_.log("repeat.method odometry_replay (a baseline): no vision, pure pursuit of the taught odometry path on wheel odometry");
+  if (by_odometry_ && hooks_.log) {
+    hooks_.log(config_.method == RepeatMethod::OdometryReplay
+                   ? "repeat.method odometry_replay (a baseline): no vision, pure pursuit of the taught odometry path on wheel odometry"
+                   : "repeat.method bearnav (a baseline): the keyframe by odometry distance, the heading corrected by its flow");
+  }
   if (!devices_.lidar && hooks_.log) {
     hooks_.log("no LiDAR (chosen): obstacle avoidance is off, speed capped at " + std::to_string(config_.safety.no_lidar_max_speed) + " m/s");
   }

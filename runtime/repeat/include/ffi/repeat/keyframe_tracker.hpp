@@ -60,9 +60,10 @@ class KeyframeTracker {
   // `move`: the odometry change of pose since the previous frame, in the body frame.
   TrackingResult update(const vision::ImageFeatures& live, const BodyMotion& move);
   double position() const { return s_; }
+  // f(live | K_index) with the tracker's estimator, nothing else changed (the Bearnav-style baseline).
+  vision::PairFlow matchKeyframe(const vision::ImageFeatures& live, std::size_t index);
 
  private:
-  vision::PairFlow matchKeyframe(const vision::ImageFeatures& live, std::size_t index);
 
   KeyframeSource& route_;
   vision::FlowEstimator estimator_;

@@ -8,6 +8,13 @@
 // "arrives" where its odometry says the last keyframe is. Obstacle avoidance and the safety rules are the
 // loop's own, unchanged. Odometry drifts (scale error, heading drift, slip), so the end-point error grows
 // with the route's length: that is the point of the baseline.
+//
+// The Bearnav-style baseline (`repeat.method: bearnav`, after Krajnik et al.'s Bearnav: the position
+// along the route by odometry distance, the heading from the image) takes its keyframe and speed from
+// the same odometry follower, matches the live image with that keyframe and the next only (no tracking
+// by matching, no search), and steers by their flow as ffi-vtr's proportional steering does (with the
+// taught turn fed forward); where the images do not match it drives on with no correction, and it
+// arrives where its odometry says the last keyframe is.
 
 #include <cstddef>
 #include <optional>

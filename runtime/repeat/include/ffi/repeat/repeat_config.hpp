@@ -32,6 +32,7 @@ struct EndOfRouteConfig {
 enum class RepeatMethod {
   FfiVtr,          // keyframe tracking by matching, feature flow, movement probability (the paper, DESIGN.md)
   OdometryReplay,  // no vision: pure pursuit of the taught odometry path on wheel odometry (odometry_replay.hpp)
+  Bearnav,         // Bearnav-style: the keyframe by odometry distance, the heading corrected by its flow (odometry_replay.hpp)
 };
 const char* toString(RepeatMethod method);
 

@@ -9,8 +9,9 @@
 //   bridge       (images stop matching shortly after a confident match: drive on along the taught
 //                 odometry for a bounded distance, odometry_bridge.hpp)
 //   arrival      (last keyframe reached and confirmed; or reached by the bridge's odometry)
-// With repeat.method: odometry_replay (a baseline, odometry_replay.hpp) localisation and guidance are
-// replaced by pure pursuit of the taught odometry path; planning, arrival by odometry and safety are the same.
+// The baselines (repeat.method, odometry_replay.hpp) take the route position from odometry: odometry_replay
+// steers by pure pursuit of the taught odometry path (no image), bearnav by the flow against the keyframe
+// at that position; both arrive by odometry. Planning and safety are the same for every method.
 // and hands what it learnt to the SafetySupervisor, which alone decides drive or stop. Any exception in a
 // stage is a fault: the base is stopped, the record says why, and run() ends with RepeatStatus::Fault.
 // In shadow mode everything is computed and recorded, nothing is commanded.
@@ -105,7 +106,7 @@ class RepeatLoop {
   StuckRecovery recovery_;
   HeadingDamper damper_;
   OdometryBridge bridge_;
-  std::optional<OdometryReplay> replay_;  // repeat.method: odometry_replay
+  std::optional<OdometryReplay> by_odometry_;  // the baselines (repeat.method odometry_replay, bearnav): the route position by odometry
   std::optional<drivers::Nanoseconds> odometry_t_;  // when the newest odometry pose arrived
   bool bridging_ = false;             // the last cycle steered by the odometry bridge
   bool arrived_by_odometry_ = false;  // the route's end was reached by the bridge, not confirmed by images
