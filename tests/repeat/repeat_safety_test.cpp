@@ -889,11 +889,18 @@ TEST(RepeatLoopStep, ImagesThatStopMatchingAreBridgedByOdometryForAtMostItsDista
   rig.lidar.scans.push_back(openScan());
   rig.stepOn(rig.route.images[0], 0);
   CycleRecord r;
+  int braked = 0;
   for (int k = 1; k <= 40 && r.decision != Decision::Arrived; ++k) {
     rig.base.odom->x = std::min(1.8, 0.05 * k);
     rig.lidar.scans.push_back(openScan());
     r = rig.stepOn(elsewhere, k * 66 * kMs);
+    if (r.bridge_m && rig.base.odom->x >= 1.75 - 1e-9 && r.decision == Decision::Drive) {
+      // Braked towards the end as before a corner: at most sqrt(0.1^2 + 2 x 0.3 x 0.05) = 0.2 m/s 5 cm before it.
+      EXPECT_LE(r.wanted_speed, 0.2 + 1e-6) << k;
+      ++braked;
+    }
   }
+  EXPECT_GE(braked, 1);
   EXPECT_EQ(r.decision, Decision::Arrived);
   EXPECT_TRUE(loop.arrived());
   EXPECT_EQ(r.tracked, 9u);

@@ -227,7 +227,9 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
       double v = bc.max_speed;
       if (along) {
         v = along->wanted_speed;  // the replay's own speed, braked for corners and the end already
-      } else if (c.corner_decel > 0.0) {      } else if (bridge->to_end_m < c.corner_lookahead_m) {
+      } else if (c.corner_decel > 0.0) {
+        v = std::min(v, std::sqrt(c.slow_speed * c.slow_speed + 2.0 * c.corner_decel * bridge->to_end_m));
+      } else if (bridge->to_end_m < c.corner_lookahead_m) {
         v = std::min(v, c.slow_speed);
       }
       r.wanted_speed = std::min(v, safetySpeedLimit(in.lidar_configured, TrackingState::Tracking, config_.safety));
