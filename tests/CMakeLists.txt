@@ -141,6 +141,7 @@ ffi_add_gtest(repeat_tests
           repeat/odometry_travel_test.cpp
           repeat/odometry_bridge_test.cpp
           repeat/odometry_replay_test.cpp
+          repeat/published_behaviour_test.cpp
           repeat/tracking_lag_test.cpp
           repeat/path_deviation_test.cpp
           repeat/turn_in_place_test.cpp

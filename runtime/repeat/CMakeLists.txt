@@ -8,6 +8,7 @@ ffi_library(repeat SOURCES
   src/stuck_recovery.cpp
   src/odometry_bridge.cpp
   src/odometry_replay.cpp
+  src/published_behaviour.cpp
   src/turn_in_place.cpp
   src/odometry_travel.cpp
   src/route_keyframes.cpp

@@ -21,5 +21,6 @@ methods:
   - {name: ffi_vtr_paper, config: paper_literal.yaml}      # the paper's literal choices
   - {name: odometry_replay, config: odometry_replay.yaml}  # no vision
   - {name: bearnav, config: bearnav.yaml}                  # keyframe by odometry distance, heading from its flow
+  - {name: published, config: published.yaml}              # the authors' released behaviour
 seeds: [1, 2, 3]
 quick: {cells: [office_static, campus_path1_static], methods: [ffi_vtr, odometry_replay], seeds: [1]}

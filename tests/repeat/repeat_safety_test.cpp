@@ -975,3 +975,40 @@ TEST(RepeatLoopStep, BearnavMatchesTheKeyframeAtTheOdometryDistanceAndDrivesOnWi
   EXPECT_EQ(r.decision, Decision::Arrived);
   EXPECT_TRUE(loop.arrived());
 }
+
+// The published behaviour in the loop (repeat.method: published): the image is looked at on one frame
+// in decision_every_frames, the goal is kept in between, and the run ends stop_keyframes_before_end
+// keyframes before the last.
+TEST(RepeatLoopStep, PublishedBehaviourDecidesOncePerNFramesAndEndsBeforeTheLast) {
+  RepeatConfig c;
+  c.method = RepeatMethod::Published;
+  c.published.decision_every_frames = 4;
+  c.published.stop_keyframes_before_end = 3;
+  LoopRig rig(10, c);  // keyframes 0.2 m apart along x
+  auto& loop = rig.make();
+  rig.base.odom = ffi::msg::Odometry{};
+  CycleRecord r;
+  int frames = 0, looked = 0;
+  std::optional<double> held;
+  for (int k = 0; k <= 80 && r.decision != Decision::Arrived; ++k, ++frames) {
+    const double x = std::min(1.8, 0.025 * k);
+    rig.base.odom->x = x;
+    rig.lidar.scans.push_back(openScan());
+    r = rig.stepOn(rig.route.images[static_cast<std::size_t>(std::lround(x / 0.2))], k * 66 * kMs);
+    if (k % 4 == 0) {
+      EXPECT_GT(r.features, 0) << k;  // a decision frame
+      ++looked;
+      held = r.goal_deg;
+    } else {
+      EXPECT_EQ(r.features, 0) << k;  // not looked at
+      if (held && r.decision == Decision::Drive) {
+        EXPECT_DOUBLE_EQ(r.goal_deg, *held) << k;
+      }
+    }
+  }
+  EXPECT_EQ(r.decision, Decision::Arrived);
+  EXPECT_TRUE(loop.arrived());
+  EXPECT_GE(r.tracked, 6u);  // 3 before the last (9)
+  EXPECT_LE(r.tracked, 7u);
+  EXPECT_EQ(looked, (frames + 3) / 4);
+}

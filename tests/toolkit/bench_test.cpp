@@ -146,6 +146,7 @@ TEST(BenchTable, MeanAndSampleStandardDeviationOverSeedsInTheMatrixOrder) {
   const CellStats s = cellStats(sel);
   EXPECT_EQ(s.runs, 2);
   EXPECT_EQ(s.arrived, 2);
+  EXPECT_EQ(s.reached, 2);
   EXPECT_NEAR(s.end_mean, 0.3, 1e-12);
   EXPECT_NEAR(s.end_std, std::sqrt(0.02), 1e-12);
   EXPECT_NEAR(s.lateral_mean, 0.06, 1e-12);
@@ -155,6 +156,10 @@ TEST(BenchTable, MeanAndSampleStandardDeviationOverSeedsInTheMatrixOrder) {
   const std::string md = markdownTables(runs, layout);
   EXPECT_NE(md.find("| ffi_vtr | 0.30 +- 0.14 | 0.10 +- 0.00 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| replay | 3.00 +- 0.00 (0/1 arrived) | - |"), std::string::npos) << md;
+  EXPECT_NE(md.find("| ffi_vtr | 2/2 (2) | 1/1 (1) |"), std::string::npos) << md;
+  // A declared arrival 3 m off is arrived, not reached.
+  std::vector<RunResult> far{run("a", "m", 1, 3.0, 0.5, true)};
+  EXPECT_EQ(cellStats({&far[0]}).reached, 0);
   ffi::test::TempDir dir;
   const auto figures = drawFigures(runs, layout, dir.path());
   ASSERT_EQ(figures.size(), 3u);  // the end-point figure and one trajectory figure per cell

@@ -13,11 +13,12 @@ namespace {
 using config::FieldTable;
 
 const std::map<std::string, RepeatMethod> kMethods{{"ffi_vtr", RepeatMethod::FfiVtr}, {"odometry_replay", RepeatMethod::OdometryReplay},
-                                                     {"bearnav", RepeatMethod::Bearnav}};
+                                                     {"bearnav", RepeatMethod::Bearnav},
+                                                     {"published", RepeatMethod::Published}};
 
 const FieldTable<RepeatConfig> kTop{
     {"method", config::enumMember(&RepeatConfig::method, kMethods), "", 0, 0,
-     "`ffi_vtr` (default): the system; baselines for comparison (one segment only): `odometry_replay`, no vision, pure pursuit of the taught odometry path on wheel odometry; `bearnav`, the keyframe chosen by odometry distance along the route (no tracking by matching), the heading corrected by its feature flow (the histogram mode with `vision.flow.statistic: mode`)"},
+     "`ffi_vtr` (default): the system; baselines for comparison (one segment only): `odometry_replay`, no vision, pure pursuit of the taught odometry path on wheel odometry; `bearnav`, the keyframe chosen by odometry distance along the route (no tracking by matching), the heading corrected by its feature flow (the histogram mode with `vision.flow.statistic: mode`); `published`, the authors' released behaviour on ffi-vtr's tracker (repeat.published)"},
     {"max_duration_s", &RepeatConfig::max_duration_s, "s", 1, 86400, "give up (route not completed) after this long"},
 };
 
@@ -193,6 +194,16 @@ const FieldTable<OdometryBridgeConfig> kBridge{
     {"max_odometry_age_s", &OdometryBridgeConfig::max_odometry_age_s, "s", 0.01, 5, "no odometry sample for this long: no bridge"},
 };
 
+const FieldTable<PublishedBehaviourConfig> kPublished{
+    {"decision_every_frames", &PublishedBehaviourConfig::decision_every_frames, "frames", 1, 1000,
+     "repeat.method published: one decision per this many camera frames; between them the last goal and speed are kept (planner and safety run every frame)"},
+    {"ahead_keyframes", &PublishedBehaviourConfig::ahead_keyframes, "keyframes", 1, 50, "the steering flow is the one against K_g+this (K_g's when it has none)"},
+    {"dead_band_px", &PublishedBehaviourConfig::dead_band_px, "px", 0, 1000, "a steering flow within +-this (at reference_width_px) is straight on; beyond it, turn_goal_deg to its side"},
+    {"reference_width_px", &PublishedBehaviourConfig::reference_width_px, "px", 16, 20000, "the dead band scales with image width / this"},
+    {"turn_goal_deg", &PublishedBehaviourConfig::turn_goal_deg, "deg", 1, 90, "goal direction of a left or right decision"},
+    {"stop_keyframes_before_end", &PublishedBehaviourConfig::stop_keyframes_before_end, "keyframes", 0, 1000, "the run ends when the tracked keyframe is this many before the last"},
+};
+
 const FieldTable<SafetyConfig> kSafety{
     {"camera_timeout_s", &SafetyConfig::camera_timeout_s, "s", 0.01, 5, "no camera frame for this long: stop (`camera_stale`)"},
     {"lidar_timeout_s", &SafetyConfig::lidar_timeout_s, "s", 0.01, 5, "no LiDAR scan for this long: stop (`lidar_stale`)"},
@@ -225,6 +236,7 @@ void forEachSection(Config& c, Visitor&& visit) {
   visit("detour", c.detour, kDetour);
   visit("recovery", c.recovery, kRecovery);
   visit("bridge", c.bridge, kBridge);
+  visit("published", c.published, kPublished);
   visit("safety", c.safety, kSafety);
   visit("end", c.end, kEnd);
 }
@@ -238,6 +250,7 @@ const char* toString(RepeatMethod method) {
     case RepeatMethod::FfiVtr: return "ffi_vtr";
     case RepeatMethod::OdometryReplay: return "odometry_replay";
     case RepeatMethod::Bearnav: return "bearnav";
+    case RepeatMethod::Published: return "published";
   }
   return "?";
 }

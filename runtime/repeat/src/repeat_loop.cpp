@@ -53,7 +53,8 @@ RepeatLoop::RepeatLoop(KeyframeSource& route, vision::FeatureExtractor& extracto
   }
   if (!config_.safety.use_lidar) devices_.lidar = nullptr;
   if (route_.size() == 0) throw std::invalid_argument("the route has no keyframes");
-  if (config_.method != RepeatMethod::FfiVtr) {
+  if (config_.method == RepeatMethod::Published) published_.emplace(config_.published);
+  if (config_.method == RepeatMethod::OdometryReplay || config_.method == RepeatMethod::Bearnav) {
     OdometryReplay::checkRoute(route_);
     by_odometry_.emplace(config_.candidates, config_.bridge.lookahead_m, config_.bridge.end_tolerance_m);
   }
@@ -119,8 +120,10 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
   try {
     if (frame.image.empty()) throw std::runtime_error("the camera delivered an empty image");
     // Localisation (none in odometry replay: no image is looked at).
+    // The published behaviour looks at one frame in decision_every_frames (published_behaviour.hpp).
     const bool replay = config_.method == RepeatMethod::OdometryReplay;
-    const vision::ImageFeatures features = replay ? vision::ImageFeatures{} : localisation_.extract(frame.image);
+    const bool decide = !published_ || published_->decisionDue();
+    const vision::ImageFeatures features = replay || !decide ? vision::ImageFeatures{} : localisation_.extract(frame.image);
     r.timings_ms.extract = msSince(t0);
     const auto t1 = Stopwatch::now();
     auto odometry = devices_.base.odometry();
@@ -143,8 +146,16 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
       tracking.position = along ? along->path.position : static_cast<double>(tracked_);
     } else if (by_odometry_) {
       tracking = localisation_.flowsAt(features, along->keyframe, along->path.position, config_.tracking.min_inliers);  // Bearnav-style
+    } else if (!decide && held_tracking_) {
+      tracking = *held_tracking_;  // published, between decisions: what the last decision saw
     } else {
       tracking = localisation_.track(features, odometry);
+      if (published_) {
+        held_tracking_ = tracking;
+        held_tracking_->matched.clear();
+        held_tracking_->inliers.clear();
+        held_tracking_->match_ms = held_tracking_->verify_ms = 0.0;
+      }
     }
     r.timings_ms.track = msSince(t1);
     r.timings_ms.match = tracking.match_ms;
@@ -221,6 +232,21 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     goal_deg = damper_.update(r.t, goal_deg);  // heading_damper.hpp (off by default)
     r.goal_gain = damper_.gain();
     r.wanted_speed = std::min(guidance.wanted_speed, safetySpeedLimit(in.lidar_configured, tracking.state, config_.safety));
+    if (published_) {  // a goal from the dead band, decided once per decision_every_frames and kept in between
+      if (decide) {
+        std::optional<double> ahead;
+        const std::size_t a = tracking.tracked + static_cast<std::size_t>(published_->config().ahead_keyframes);
+        if (a < route_.size() && tracking.state != TrackingState::Lost) {
+          const vision::PairFlow m = localisation_.flowAgainst(features, a);
+          if (m.flow.valid) ahead = m.value;
+          r.matched.push_back({a, m.flow.inliers});
+        }
+        held_goal_deg_ = published_->goalDeg(tracking.flows.empty() ? std::nullopt : tracking.flows.front(), ahead, frame.image.cols);
+        held_speed_ = guidance.wanted_speed;
+      }
+      goal_deg = held_goal_deg_;
+      r.wanted_speed = std::min(held_speed_, safetySpeedLimit(in.lidar_configured, tracking.state, config_.safety));
+    }
     if (bridge) {  // pure pursuit on the taught odometry path, braking towards the route's end as before a corner
       goal_deg = std::clamp(bridge->goal_deg, -90.0, 90.0);
       const auto& c = config_.candidates;
@@ -312,7 +338,7 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     }
     r.backing_off = recovery.backing_off;
     bool turning = false;
-    if (guidance.turn_on_spot && !bridge && !detour.active && !recovery.backing_off) {
+    if (guidance.turn_on_spot && !bridge && !published_ && !detour.active && !recovery.backing_off) {
       // A taught turn on the spot (guidance.hpp): brake, then turn on the spot towards the taught heading.
       const double spot_goal_deg = std::clamp(guidance.feedforward_deg + r.heading_error_deg.value_or(0.0), -90.0, 90.0);
       if (auto turn = turnTowardsGoal(grid, spot_goal_deg, config_.candidates, current_)) {
@@ -348,7 +374,11 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     if (choice.best) drive = choice.best->command;
     if (!std::isfinite(drive.v) || !std::isfinite(drive.omega)) throw std::runtime_error("the planner produced a non-finite command");
 
-    if (!by_odometry_) arrived = arrival_.update(tracking, route_.size());  // the baselines arrive by odometry only
+    if (published_) {
+      arrived = decide && published_->atEnd(tracking.tracked, route_.size());  // stop_keyframes_before_end before the last
+    } else if (!by_odometry_) {
+      arrived = arrival_.update(tracking, route_.size());  // the other baselines arrive by odometry only
+    }
     if ((bridge && bridge->at_end) || (along && along->path.at_end)) {
       arrived = true;
       arrived_by_odometry_ = true;
@@ -402,6 +432,11 @@ CycleRecord RepeatLoop::stepWithoutFrame(drivers::Nanoseconds now) {
 RepeatOutcome RepeatLoop::run(const std::atomic<bool>* stop_requested) {
   RepeatOutcome outcome;
   start_t_ = devices_.clock.now();
+  if (published_ && hooks_.log) {
+    hooks_.log("repeat.method published (a baseline): one decision per " + std::to_string(config_.published.decision_every_frames) +
+               " frames, K_g and K_g+" + std::to_string(config_.published.ahead_keyframes) + ", a dead band, the end " +
+               std::to_string(config_.published.stop_keyframes_before_end) + " keyframes before the last");
+  }
   if (by_odometry_ && hooks_.log) {
     hooks_.log(config_.method == RepeatMethod::OdometryReplay
                    ? "repeat.method odometry_replay (a baseline): no vision, pure pursuit of the taught odometry path on wheel odometry"

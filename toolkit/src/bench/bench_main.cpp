@@ -120,7 +120,7 @@ int main(int argc, char** argv) {
         }
         if (sel.empty()) continue;
         const CellStats s = cellStats(sel);
-        out.push_back({{"cell", c}, {"method", m}, {"runs", s.runs}, {"arrived", s.arrived}, {"collisions", s.collisions},
+        out.push_back({{"cell", c}, {"method", m}, {"runs", s.runs}, {"arrived", s.arrived}, {"reached", s.reached}, {"collisions", s.collisions},
                        {"end_point_distance_m", {{"mean", s.end_mean}, {"std", s.end_std}}},
                        {"lateral_rmse_m", {{"mean", s.lateral_mean}, {"std", s.lateral_std}}},
                        {"duration_ratio_mean", s.duration_ratio_mean}, {"decisions_per_s_mean", s.decisions_per_s_mean}});

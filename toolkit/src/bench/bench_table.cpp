@@ -50,6 +50,7 @@ CellStats cellStats(const std::vector<const RunResult*>& runs) {
   for (const auto* r : runs) {
     ++s.runs;
     if (r->arrived) ++s.arrived;
+    if (r->arrived && r->end_point_distance_m <= kReachedEndM) ++s.reached;
     s.collisions += r->collisions;
     end.push_back(r->end_point_distance_m);
     lateral.push_back(r->lateral_rmse_m);
@@ -106,7 +107,9 @@ std::string markdownTables(const std::vector<RunResult>& runs, const TableLayout
   table("End-point distance, m (mean +- standard deviation over seeds; every run, arrived or not)",
         [&](const CellStats& s) { return fixed(s.end_mean, 2) + " +- " + fixed(s.end_std, 2) + arrivedNote(s); });
   table("Lateral deviation from the taught path, RMSE, m", [](const CellStats& s) { return fixed(s.lateral_mean, 3) + " +- " + fixed(s.lateral_std, 3); });
-  table("Arrived (runs arrived / runs)", [](const CellStats& s) { return std::to_string(s.arrived) + "/" + std::to_string(s.runs); });
+  table("Arrived (declared arrival / runs; in brackets: of them within 1 m of the taught end)", [](const CellStats& s) {
+    return std::to_string(s.arrived) + "/" + std::to_string(s.runs) + " (" + std::to_string(s.reached) + ")";
+  });
   table("Collisions (sum over runs)", [](const CellStats& s) { return std::to_string(s.collisions); });
   table("Duration / taught duration (mean)", [](const CellStats& s) { return fixed(s.duration_ratio_mean, 2); });
   return md.str();

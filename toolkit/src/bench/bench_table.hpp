@@ -13,8 +13,13 @@
 
 namespace ffi::toolkit::bench {
 
+// A run "reached" the end when it stopped within kReachedEndM of the taught end, whatever it declared:
+// a tracker that runs ahead declares arrival metres short (the published behaviour on the office route:
+// "arrived" 9.5 m off).
+inline constexpr double kReachedEndM = 1.0;
+
 struct CellStats {
-  int runs = 0, arrived = 0, collisions = 0;
+  int runs = 0, arrived = 0, reached = 0, collisions = 0;
   double end_mean = 0.0, end_std = 0.0;          // m, over all runs (arrived or not)
   double lateral_mean = 0.0, lateral_std = 0.0;  // m
   double duration_ratio_mean = 0.0;

@@ -15,6 +15,7 @@
 #include "ffi/repeat/motion_probability.hpp"
 #include "ffi/repeat/obstacle_grid.hpp"
 #include "ffi/repeat/odometry_bridge.hpp"
+#include "ffi/repeat/published_behaviour.hpp"
 #include "ffi/repeat/safety_supervisor.hpp"
 #include "ffi/repeat/stuck_recovery.hpp"
 #include "ffi/repeat/trajectory_candidates.hpp"
@@ -33,6 +34,7 @@ enum class RepeatMethod {
   FfiVtr,          // keyframe tracking by matching, feature flow, movement probability (the paper, DESIGN.md)
   OdometryReplay,  // no vision: pure pursuit of the taught odometry path on wheel odometry (odometry_replay.hpp)
   Bearnav,         // Bearnav-style: the keyframe by odometry distance, the heading corrected by its flow (odometry_replay.hpp)
+  Published,       // the authors' published behaviour: a decision per 40 frames, K_g and K_g+3, a dead band (published_behaviour.hpp)
 };
 const char* toString(RepeatMethod method);
 
@@ -47,6 +49,7 @@ struct RepeatConfig {
   DetourConfig detour;
   RecoveryConfig recovery;
   OdometryBridgeConfig bridge;
+  PublishedBehaviourConfig published;  // repeat.method: published only
   SafetyConfig safety;
   EndOfRouteConfig end;
   vision::VisionConfig vision;

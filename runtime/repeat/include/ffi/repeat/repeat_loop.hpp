@@ -11,7 +11,8 @@
 //   arrival      (last keyframe reached and confirmed; or reached by the bridge's odometry)
 // The baselines (repeat.method, odometry_replay.hpp) take the route position from odometry: odometry_replay
 // steers by pure pursuit of the taught odometry path (no image), bearnav by the flow against the keyframe
-// at that position; both arrive by odometry. Planning and safety are the same for every method.
+// at that position; both arrive by odometry. `published` (published_behaviour.hpp) keeps ffi-vtr's tracker
+// but decides once per 40 frames with a dead band. Planning and safety are the same for every method.
 // and hands what it learnt to the SafetySupervisor, which alone decides drive or stop. Any exception in a
 // stage is a fault: the base is stopped, the record says why, and run() ends with RepeatStatus::Fault.
 // In shadow mode everything is computed and recorded, nothing is commanded.
@@ -30,6 +31,7 @@
 #include "ffi/repeat/localisation.hpp"
 #include "ffi/repeat/odometry_bridge.hpp"
 #include "ffi/repeat/odometry_replay.hpp"
+#include "ffi/repeat/published_behaviour.hpp"
 #include "ffi/repeat/repeat_config.hpp"
 #include "ffi/repeat/stuck_recovery.hpp"
 #include "ffi/vision/feature_extractor.hpp"
@@ -106,6 +108,9 @@ class RepeatLoop {
   StuckRecovery recovery_;
   HeadingDamper damper_;
   OdometryBridge bridge_;
+  std::optional<PublishedBehaviour> published_;  // repeat.method: published
+  std::optional<TrackingResult> held_tracking_;  // published: what the last decision saw
+  double held_goal_deg_ = 0.0, held_speed_ = 0.0;  // published: the last decision
   std::optional<OdometryReplay> by_odometry_;  // the baselines (repeat.method odometry_replay, bearnav): the route position by odometry
   std::optional<drivers::Nanoseconds> odometry_t_;  // when the newest odometry pose arrived
   bool bridging_ = false;             // the last cycle steered by the odometry bridge
