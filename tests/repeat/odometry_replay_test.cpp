@@ -56,17 +56,44 @@ TEST(OdometryReplay, FollowsTheTaughtPathFromTheFirstOdometrySampleAtTheTaughtSp
   EXPECT_NEAR(g->path.goal_deg, std::atan2(0.2, 0.6) * 180.0 / M_PI, 1e-9);
   EXPECT_NEAR(g->wanted_speed, 0.5, 1e-9);
   EXPECT_FALSE(g->path.at_end);
-  // 0.2 m before the end: keyframe 16 (7.8 / 0.5 = 15.6), braked: sqrt(0.01 + 0.6 * 0) = 0.1 at the last
-  // keyframe (the braking counts from the keyframe, not the odometry).
+  // 0.2 m before the end: keyframe 16 (7.8 / 0.5 = 15.6), braked from the odometry's distance to the end:
+  // sqrt(0.01 + 0.6 x 0.2) = 0.36 m/s.
   g = replay.guide(route, odomAt(7.8, 0.0, 0.0));
   ASSERT_TRUE(g);
   EXPECT_EQ(g->keyframe, 16u);
-  EXPECT_NEAR(g->wanted_speed, 0.1, 1e-9);
-  EXPECT_FALSE(g->path.at_end);
+  EXPECT_NEAR(g->wanted_speed, std::sqrt(0.01 + 0.6 * 0.2), 1e-9);
+  // Rounded down (7.7 m: keyframe 15 of 15.4) the end is braked for from the robot, 0.3 m:
+  // sqrt(0.01 + 0.6 x 0.3) = 0.436, not from keyframe 15, 0.5 m (0.557, above the taught 0.5).
+  OdometryReplay later(candidates(), 0.6, 0.05);
+  later.guide(route, odomAt(0.0, 0.0, 0.0));
+  g = later.guide(route, odomAt(7.7, 0.0, 0.0));
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->keyframe, 15u);
+  EXPECT_NEAR(g->wanted_speed, std::sqrt(0.01 + 0.6 * 0.3), 1e-9);
   // At the last keyframe by odometry: arrived.
   g = replay.guide(route, odomAt(7.97, 0.0, 0.0));
   ASSERT_TRUE(g);
   EXPECT_TRUE(g->path.at_end);
+}
+
+TEST(OdometryReplay, BrakesForACornerFromWhereTheOdometryPutsTheRobot) {
+  // Keyframes every 0.5 m along x to x = 8, then turned 90 degrees left (a corner at keyframe 17).
+  std::vector<TaughtPose> p;
+  for (int i = 0; i <= 16; ++i) p.push_back({1, 0.5 * i, 0.0, 0.0, i * kSecond});
+  p.push_back({1, 8.0, 0.0, M_PI / 2, 17 * kSecond});
+  for (int i = 1; i <= 6; ++i) p.push_back({1, 8.0, 0.5 * i, M_PI / 2, (17 + i) * kSecond});
+  PoseOnlyKeyframes route(p);
+  OdometryReplay replay(candidates(), 0.6, 0.05);
+  replay.guide(route, odomAt(0.0, 0.0, 0.0));
+  // At x = 7.0 (keyframe 14): the corner is 1.0 m on, beyond the 0.8 m look-ahead: the taught 0.5 m/s.
+  auto g = replay.guide(route, odomAt(7.0, 0.0, 0.0));
+  ASSERT_TRUE(g);
+  EXPECT_NEAR(g->wanted_speed, 0.5, 1e-9);
+  // At x = 7.9 (position 15.8): 0.5 m from keyframe 15 to the corner, 0.4 m of it driven: braked for
+  // 0.1 m, sqrt(0.01 + 0.6 x 0.1) = 0.265 (the taught speed there is 1.5 m in 4 s = 0.375).
+  g = replay.guide(route, odomAt(7.9, 0.0, 0.0));
+  ASSERT_TRUE(g);
+  EXPECT_NEAR(g->wanted_speed, std::sqrt(0.07), 1e-9);
 }
 
 TEST(OdometryReplay, HasNoDistanceLimitUnlikeTheBridge) {

@@ -987,28 +987,36 @@ TEST(RepeatLoopStep, PublishedBehaviourDecidesOncePerNFramesAndEndsBeforeTheLast
   LoopRig rig(10, c);  // keyframes 0.2 m apart along x
   auto& loop = rig.make();
   rig.base.odom = ffi::msg::Odometry{};
+  // Decision frames see the keyframe's image shifted 80 px (a flow beyond the 28.5 px dead band: a
+  // 45 degree goal); the frames between see it unshifted, and must keep the decision's goal.
+  const auto shifted = [](const cv::Mat& image) {
+    cv::Mat out;
+    const cv::Mat m = (cv::Mat_<double>(2, 3) << 1, 0, 80, 0, 1, 0);
+    cv::warpAffine(image, out, m, image.size(), cv::INTER_LINEAR, cv::BORDER_REFLECT);
+    return out;
+  };
   CycleRecord r;
-  int frames = 0, looked = 0;
+  int frames = 0, looked = 0, turned = 0;
   std::optional<double> held;
   for (int k = 0; k <= 80 && r.decision != Decision::Arrived; ++k, ++frames) {
     const double x = std::min(1.8, 0.025 * k);
     rig.base.odom->x = x;
     rig.lidar.scans.push_back(openScan());
-    r = rig.stepOn(rig.route.images[static_cast<std::size_t>(std::lround(x / 0.2))], k * 66 * kMs);
-    if (k % 4 == 0) {
-      EXPECT_GT(r.features, 0) << k;  // a decision frame
+    const cv::Mat& image = rig.route.images[static_cast<std::size_t>(std::lround(x / 0.2))];
+    r = rig.stepOn(k % 4 == 0 ? shifted(image) : image, k * 66 * kMs);
+    if (r.features > 0) {
       ++looked;
+      EXPECT_EQ(k % 4, 0) << "looked at a frame between decisions: " << k;
       held = r.goal_deg;
-    } else {
-      EXPECT_EQ(r.features, 0) << k;  // not looked at
-      if (held && r.decision == Decision::Drive) {
-        EXPECT_DOUBLE_EQ(r.goal_deg, *held) << k;
-      }
+      if (std::abs(r.goal_deg) == 45.0) ++turned;
+    } else if (held && r.decision == Decision::Drive) {
+      EXPECT_DOUBLE_EQ(r.goal_deg, *held) << k;
     }
   }
   EXPECT_EQ(r.decision, Decision::Arrived);
   EXPECT_TRUE(loop.arrived());
   EXPECT_GE(r.tracked, 6u);  // 3 before the last (9)
   EXPECT_LE(r.tracked, 7u);
-  EXPECT_EQ(looked, (frames + 3) / 4);
+  EXPECT_EQ(looked, (frames + 3) / 4);  // the first frame and every fourth
+  EXPECT_GE(turned, 2) << "no decision was outside the dead band";
 }

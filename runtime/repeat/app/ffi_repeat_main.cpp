@@ -22,6 +22,7 @@
 #include "ffi/repeat/map_vision.hpp"
 #include "ffi/repeat/repeat_loop.hpp"
 #include "ffi/repeat/route_keyframes.hpp"
+#include "ffi/repeat/odometry_replay.hpp"
 #include "ffi/repeat/path_deviation.hpp"
 #include "ffi/repeat/tracking_lag.hpp"
 #include "ffi/robot/robot_factory.hpp"
@@ -170,6 +171,9 @@ int main(int argc, char** argv) {
     }
     if (!robot->base()) throw ffi::config::ConfigError(robot->describe() + " has no base to drive");
     ffi::repeat::validate(config);
+    if (config.method == ffi::repeat::RepeatMethod::OdometryReplay || config.method == ffi::repeat::RepeatMethod::Bearnav) {
+      ffi::repeat::OdometryReplay::checkRoute(*keyframes);  // one segment only: bad input, before anything moves
+    }
     extractor = ffi::vision::makeExtractor(config.vision);
   } catch (const std::exception& e) {
     std::cerr << "ffi-repeat: " << e.what() << "\n";

@@ -44,13 +44,32 @@ std::optional<ReplayGuidance> OdometryReplay::guide(const KeyframeSource& route,
   if (!path) return std::nullopt;
   ReplayGuidance g;
   g.path = *path;
-  g.keyframe = std::min(route.size() - 1, static_cast<std::size_t>(std::lround(std::max(0.0, path->position))));
+  const double position = std::max(0.0, path->position);
+  g.keyframe = std::min(route.size() - 1, static_cast<std::size_t>(std::lround(position)));
   const auto& c = candidates_;
   double fast = c.speed;
   if (c.follow_taught_speed) {
     if (const auto taught = taughtSpeed(route, g.keyframe)) fast = std::clamp(*taught * c.taught_speed_gain, c.slow_speed, std::max(c.slow_speed, c.max_speed));
   }
-  g.wanted_speed = cornerAndEndLimitedSpeed(route, g.keyframe, fast, fast, c);
+  // Braked as ffi-vtr brakes (guidance.hpp), but from where the odometry puts the robot, not from a
+  // keyframe: a corner at the taught distance from the keyframe behind it less the part of the edge
+  // already driven, the end at the odometry's own distance to it.
+  const auto here = static_cast<std::size_t>(std::floor(std::min(position, static_cast<double>(route.size() - 1))));
+  double edge = 0.0;
+  if (here + 1 < route.size() && route.taughtPose(here + 1).segment_id == route.taughtPose(here).segment_id) {
+    const TaughtPose a = route.taughtPose(here), b = route.taughtPose(here + 1);
+    edge = std::hypot(b.x - a.x, b.y - a.y);
+  }
+  const double driven = (position - static_cast<double>(here)) * edge;
+  g.wanted_speed = fast;
+  if (c.corner_decel > 0.0) {
+    const double lookahead = std::max(c.corner_lookahead_m, (fast * fast - c.slow_speed * c.slow_speed) / (2.0 * c.corner_decel));
+    const auto braking = [&](double d) { return std::sqrt(c.slow_speed * c.slow_speed + 2.0 * c.corner_decel * std::max(0.0, d)); };
+    if (const auto d = distanceToCorner(route, here, lookahead + driven, c.corner_turn_deg)) g.wanted_speed = std::min(g.wanted_speed, braking(*d - driven));
+    g.wanted_speed = std::min(g.wanted_speed, braking(path->to_end_m));
+  } else {
+    if (upcomingTurnDeg(route, here, c.corner_lookahead_m + driven) > c.corner_turn_deg || path->to_end_m < c.corner_lookahead_m) g.wanted_speed = c.slow_speed;
+  }
   return g;
 }
 

@@ -179,7 +179,8 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
       r.bridge_m = along->path.travelled_m;
     } else if (by_odometry_) {
       // no odometry: nothing to drive by
-    } else if (tracking.state == TrackingState::Tracking && tracking.tracked_flow && tracking.tracked_flow->flow.inliers >= bc.min_inliers && fresh_odometry) {
+    } else if (decide && tracking.state == TrackingState::Tracking && tracking.tracked_flow && tracking.tracked_flow->flow.inliers >= bc.min_inliers &&
+               fresh_odometry) {  // (published, between decisions: the held match is not a new anchor)
       bridge_.anchor(route_, tracking.position, *odometry_);
     } else if (tracking.state != TrackingState::Tracking && static_cast<int>(features.size()) >= bc.min_features && fresh_odometry) {
       bridge = bridge_.guide(route_, odometry_);
@@ -241,7 +242,8 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
           if (m.flow.valid) ahead = m.value;
           r.matched.push_back({a, m.flow.inliers});
         }
-        held_goal_deg_ = published_->goalDeg(tracking.flows.empty() ? std::nullopt : tracking.flows.front(), ahead, frame.image.cols);
+        const auto& g = tracking.tracked_flow;  // K_g: the tracked keyframe's match
+        held_goal_deg_ = published_->goalDeg(g && g->flow.valid ? std::optional<double>(g->value) : std::nullopt, ahead, frame.image.cols);
         held_speed_ = guidance.wanted_speed;
       }
       goal_deg = held_goal_deg_;
@@ -292,7 +294,7 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     detour_in.blocked_towards_route = !choice.best && !recovery_.backingOff();
     detour_in.free_towards_route = choice.best.has_value();
     detour_in.route_clear = detour_route_clear_;
-    detour_in.lost = tracking.state == TrackingState::Lost;
+    detour_in.lost = tracking.state == TrackingState::Lost && !along;  // the baselines by odometry are never "lost"
     const DetourPlan detour = detour_.update(detour_in);
     if (detour.started && hooks_.log) hooks_.log("detour started at t = " + timeText(now) + " s: the way towards the route stayed blocked");
     if (detour.ended && hooks_.log) hooks_.log("detour ended at t = " + timeText(now) + " s: back on the route");
@@ -315,7 +317,7 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
     recovery_in.odometry = odometry_;  // the newest valid sample (a ROS base hands each message out once)
     recovery_in.moving_candidate = choice.best.has_value();
     recovery_in.cornered = grid.blocked(0.0, 0.0) || choice.free == 0;
-    recovery_in.suspended = paused_ || detour.active || tracking.state == TrackingState::Lost;
+    recovery_in.suspended = paused_ || detour.active || (tracking.state == TrackingState::Lost && !along);
     const auto back_off = config_.recovery.enabled && scan_ && in.lidar_configured
                               ? backOffCandidate(grid, *scan_, config_.recovery, config_.candidates, current_)
                               : std::nullopt;

@@ -9,13 +9,17 @@
 //   bridge       (images stop matching shortly after a confident match: drive on along the taught
 //                 odometry for a bounded distance, odometry_bridge.hpp)
 //   arrival      (last keyframe reached and confirmed; or reached by the bridge's odometry)
-// The baselines (repeat.method, odometry_replay.hpp) take the route position from odometry: odometry_replay
-// steers by pure pursuit of the taught odometry path (no image), bearnav by the flow against the keyframe
-// at that position; both arrive by odometry. `published` (published_behaviour.hpp) keeps ffi-vtr's tracker
-// but decides once per 40 frames with a dead band. Planning and safety are the same for every method.
 // and hands what it learnt to the SafetySupervisor, which alone decides drive or stop. Any exception in a
 // stage is a fault: the base is stopped, the record says why, and run() ends with RepeatStatus::Fault.
 // In shadow mode everything is computed and recorded, nothing is commanded.
+//
+// The baselines for comparison (repeat.method; docs/benchmarks.md) replace localisation and guidance and
+// keep the rest: odometry_replay and bearnav (odometry_replay.hpp) take the route position from odometry,
+// odometry_replay steering by pure pursuit of the taught odometry path (no image), bearnav by the flow
+// against the keyframe at that position, both arriving by odometry and never starting a detour (they
+// have no confident match); published (published_behaviour.hpp) keeps ffi-vtr's tracker but decides
+// once per decision_every_frames frames with a dead band, and does not turn on the spot as taught.
+// The grid, the candidates, the stuck recovery and the SafetySupervisor are the same for every method.
 
 #include <atomic>
 #include <functional>
