@@ -10,12 +10,13 @@ routes:
   campus_path1: {world: ../worlds/campus_path1.yaml}
   campus_path2: {world: ../worlds/campus_path2.yaml}
   office: {world: ../worlds/office.yaml}
+# A run is given up after max_duration_s (about 3 times the teach: ffi-vtr takes 1.1 to 1.3 times).
 cells:
-  - {name: campus_path1_static, route: campus_path1, scenario: static}
-  - {name: campus_path1_dynamic, route: campus_path1, scenario: dynamic}
-  - {name: campus_path2_static, route: campus_path2, scenario: static}
-  - {name: campus_path2_dynamic, route: campus_path2, scenario: dynamic}
-  - {name: office_static, route: office, scenario: static}
+  - {name: campus_path1_static, route: campus_path1, scenario: static, max_duration_s: 450}
+  - {name: campus_path1_dynamic, route: campus_path1, scenario: dynamic, max_duration_s: 450}
+  - {name: campus_path2_static, route: campus_path2, scenario: static, max_duration_s: 600}
+  - {name: campus_path2_dynamic, route: campus_path2, scenario: dynamic, max_duration_s: 600}
+  - {name: office_static, route: office, scenario: static, max_duration_s: 200}
 methods:
   - {name: ffi_vtr}                                        # the defaults
   - {name: ffi_vtr_paper, config: paper_literal.yaml}      # the paper's literal choices

@@ -98,6 +98,13 @@ TEST(BenchMatrix, EveryMistakeIsRefusedNamingTheKey) {
   EXPECT_NE(loadError(dir, mutate("start_offset: [0.5, 10]", "start_offset: [0.5, .nan]")).find("start_offset"), std::string::npos);
   EXPECT_NE(loadError(dir, mutate("cells: [b]", "cells: [c]")).find("quick"), std::string::npos);
   EXPECT_NE(loadError(dir, mutate("path_part: [0, 1]", "path_part: [3, 1]")).find("path_part"), std::string::npos);
+  // Seeds twice would run and record the same run twice; names become folder names.
+  EXPECT_NE(loadError(dir, mutate("seeds: [1, 2, 3]", "seeds: [1, 2, 2]")).find("'2' appears twice"), std::string::npos);
+  EXPECT_NE(loadError(dir, mutate("seeds: [2]}", "seeds: [2, 2]}")).find("quick.seeds"), std::string::npos);
+  EXPECT_NE(loadError(dir, mutate("{name: other}", "{name: ../other}")).find("not a name"), std::string::npos);
+  EXPECT_NE(loadError(dir, mutate("{name: a,", "{name: /tmp/a,")).find("cells[0].name"), std::string::npos);
+  const auto m = loadBenchMatrix(writeMatrix(dir, goodMatrix()));
+  EXPECT_THROW(m.only({"a", "a"}, {}), std::invalid_argument);
 }
 
 TEST(BenchResults, RoundTripAndADamagedOrForeignLineIsReportedNotFatal) {
@@ -119,6 +126,12 @@ TEST(BenchResults, RoundTripAndADamagedOrForeignLineIsReportedNotFatal) {
   ASSERT_EQ(read.problems.size(), 2u);
   EXPECT_NE(read.problems[0].find("line 3: version 99"), std::string::npos) << read.problems[0];
   EXPECT_NE(read.problems[1].find("line 4"), std::string::npos) << read.problems[1];
+  // The next run appended after the cut-short line starts a line of its own and is read back.
+  appendResult(file, run("a", "ffi_vtr", 3, 0.6, 0.09));
+  const auto after = readResults(file);
+  ASSERT_EQ(after.runs.size(), 3u);
+  EXPECT_EQ(after.runs[2].key(), "a/ffi_vtr/3");
+  EXPECT_EQ(after.problems.size(), 2u);
   auto j = toJson(run("a", "m", 1, 0.1, 0.1));
   j.erase("lateral_rmse_m");
   try {

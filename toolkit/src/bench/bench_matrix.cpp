@@ -2,7 +2,9 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cctype>
 #include <set>
+#include <sstream>
 #include <stdexcept>
 
 #include "ffi/config/yaml_section.hpp"
@@ -34,11 +36,22 @@ std::vector<T> listOf(const YAML::Node& node, const std::string& where) {
   return out;
 }
 
-void requireUnique(const std::vector<std::string>& names, const std::string& where) {
-  std::set<std::string> seen;
-  for (const auto& n : names) {
-    if (n.empty()) throw ConfigError(where + ": a name is empty");
-    if (!seen.insert(n).second) throw ConfigError(where + ": '" + n + "' appears twice");
+// Names become folder names in the work folder: letters, digits, '_', '-', '.', and not "." or "..".
+void requireName(const std::string& name, const std::string& where) {
+  const bool ok = !name.empty() && name != "." && name != ".." &&
+                  std::all_of(name.begin(), name.end(), [](char c) { return std::isalnum(static_cast<unsigned char>(c)) || c == '_' || c == '-' || c == '.'; });
+  if (!ok) throw ConfigError(where + ": '" + name + "' is not a name (letters, digits, _ - . only; it becomes a folder name)");
+}
+
+template <class T>
+void requireUnique(const std::vector<T>& values, const std::string& where) {
+  std::set<T> seen;
+  for (const auto& v : values) {
+    if (!seen.insert(v).second) {
+      std::ostringstream text;
+      text << v;
+      throw ConfigError(where + ": '" + text.str() + "' appears twice");
+    }
   }
 }
 
@@ -52,6 +65,12 @@ const RouteSpec& BenchMatrix::route(const std::string& name) const {
 }
 
 BenchMatrix BenchMatrix::only(const std::vector<std::string>& cell_names, const std::vector<std::string>& method_names) const {
+  for (const auto* names : {&cell_names, &method_names}) {
+    std::set<std::string> seen;
+    for (const auto& n : *names) {
+      if (!seen.insert(n).second) throw std::invalid_argument("'" + n + "' is named twice");
+    }
+  }
   BenchMatrix m = *this;
   if (!cell_names.empty()) {
     m.cells.clear();
@@ -91,6 +110,7 @@ BenchMatrix loadBenchMatrix(const std::filesystem::path& file) {
   for (const auto& entry : routes) {
     RouteSpec r;
     r.name = entry.first.as<std::string>();
+    requireName(r.name, where + ": routes");
     YamlSection s(entry.second, where + ": routes." + r.name);
     std::string world;
     std::vector<int> part;
@@ -116,6 +136,7 @@ BenchMatrix loadBenchMatrix(const std::filesystem::path& file) {
     const std::string at = where + ": cells[" + std::to_string(i) + "]";
     YamlSection s(cells[i], at);
     s.read("name", c.name).read("route", c.route).read("scenario", c.scenario).read("max_duration_s", c.max_duration_s);
+    requireName(c.name, at + ".name");
     const auto offset = listOf<double>(cells[i]["start_offset"], at + ".start_offset");
     s.consumed("start_offset");
     s.finish();
@@ -140,6 +161,7 @@ BenchMatrix loadBenchMatrix(const std::filesystem::path& file) {
     YamlSection y(methods[i], at);
     std::string cfg;
     y.read("name", s.name).read("config", cfg);
+    requireName(s.name, at + ".name");
     y.finish();
     if (!cfg.empty()) {
       s.config = resolved(base, cfg);
@@ -150,6 +172,7 @@ BenchMatrix loadBenchMatrix(const std::filesystem::path& file) {
 
   m.seeds = listOf<unsigned>(root["seeds"], where + ": seeds");
   if (m.seeds.empty()) throw ConfigError(where + ": seeds: expected a list of simulator seeds, e.g. [1, 2, 3]");
+  requireUnique(m.seeds, where + ": seeds");
   for (const auto& r : m.routes) {
     if (std::find(m.seeds.begin(), m.seeds.end(), r.teach_seed) != m.seeds.end()) {
       throw ConfigError(where + ": routes." + r.name + ".teach_seed: " + std::to_string(r.teach_seed) +
@@ -164,6 +187,9 @@ BenchMatrix loadBenchMatrix(const std::filesystem::path& file) {
     m.quick_cells = listOf<std::string>(quick["cells"], where + ": quick.cells");
     m.quick_methods = listOf<std::string>(quick["methods"], where + ": quick.methods");
     m.quick_seeds = listOf<unsigned>(quick["seeds"], where + ": quick.seeds");
+    requireUnique(m.quick_cells, where + ": quick.cells");
+    requireUnique(m.quick_methods, where + ": quick.methods");
+    requireUnique(m.quick_seeds, where + ": quick.seeds");
   }
   top.consumed("routes").consumed("cells").consumed("methods").consumed("seeds").consumed("quick");
   top.finish();

@@ -64,8 +64,9 @@ struct BenchMatrix {
 };
 
 // Reads and checks a matrix file: unknown keys, missing fields, a cell naming an unknown route, a
-// method config or world that does not exist, duplicate names, no seeds are config::ConfigError naming
-// the file and the key.
+// method config or world that does not exist, duplicate names or seeds, a name that is not a folder name
+// (letters, digits, _ - .), no seeds are config::ConfigError naming the file and the key. A method's
+// results are keyed by its name: after editing its configuration file, rename it (or remove its lines).
 BenchMatrix loadBenchMatrix(const std::filesystem::path& file);
 
 }  // namespace ffi::toolkit::bench

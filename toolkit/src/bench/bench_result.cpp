@@ -119,7 +119,19 @@ ResultsFile readResults(const std::filesystem::path& file) {
 
 void appendResult(const std::filesystem::path& file, const RunResult& r) {
   if (file.has_parent_path()) std::filesystem::create_directories(file.parent_path());
-  const std::string line = toJson(r).dump() + "\n";
+  std::string line;
+  {
+    // A line cut short (a run killed mid-write) must not swallow this one: start a new line after it.
+    std::ifstream in(file, std::ios::binary);
+    if (in && in.seekg(0, std::ios::end) && in.tellg() > 0) {
+      in.seekg(-1, std::ios::end);
+      char last = '\n';
+      in.get(last);
+      if (last != '\n') line.push_back('\n');
+    }
+  }
+  line += toJson(r).dump();
+  line.push_back('\n');
   const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
   if (fd < 0) throw std::runtime_error("cannot open " + file.string() + " for appending");
   const bool ok = ::write(fd, line.data(), line.size()) == static_cast<ssize_t>(line.size()) && ::fsync(fd) == 0;

@@ -73,10 +73,25 @@ fs::path selfDir() {
 fs::path routeMap(const RouteSpec& route, const BenchTools& tools, const RunnerOptions& options, const std::function<void(const std::string&)>& progress) {
   const fs::path dir = options.work_dir / "routes" / route.name;
   const fs::path map = dir / "map.ffimap";
-  if (fs::exists(map)) return map;
+  // What the map was made from: a route of the same name defined otherwise (another matrix) must not
+  // reuse it.
+  const nlohmann::json made_from{{"world", route.world.string()}, {"teach_scenario", route.teach_scenario}, {"teach_seed", route.teach_seed},
+                                 {"camera_rate_hz", route.camera_rate_hz}, {"features", options.features},
+                                 {"path_part", route.path_part ? nlohmann::json(*route.path_part) : nlohmann::json()}};
+  const fs::path made_from_file = dir / "route.json";
+  if (fs::exists(map)) {
+    std::ifstream in(made_from_file);
+    nlohmann::json stored;
+    if (in) stored = nlohmann::json::parse(in, nullptr, false);
+    if (stored == made_from) return map;
+    throw std::runtime_error("the map of route " + route.name + " in " + dir.string() + " was made from another definition (" +
+                             (stored.is_discarded() || stored.is_null() ? std::string("unknown") : stored.dump()) + ", now " + made_from.dump() +
+                             "): rename the route or remove that folder");
+  }
   fs::create_directories(dir);
+  std::ofstream(made_from_file) << made_from.dump(2) << "\n";
   std::ostringstream teach;
-  teach << quoted(tools.teach) << " --world " << quoted(route.world) << " --scenario " << route.teach_scenario << " --seed " << route.teach_seed
+  teach << quoted(tools.teach) << " --world " << quoted(route.world) << " --scenario " << quoted(route.teach_scenario) << " --seed " << route.teach_seed
         << " --camera-rate " << route.camera_rate_hz << " --force -o " << quoted(dir / "teach.ffisession");
   if (route.path_part) teach << " --path-part " << (*route.path_part)[0] << " " << (*route.path_part)[1];
   progress("teaching route " + route.name + " (" + route.world.filename().string() + ", " + route.teach_scenario + ")");
@@ -85,7 +100,7 @@ fs::path routeMap(const RouteSpec& route, const BenchTools& tools, const RunnerO
   }
   std::ostringstream build;
   build << quoted(tools.map) << " build " << quoted(dir / "teach.ffisession") << " -o " << quoted(map);
-  if (!options.features.empty()) build << " --features " << options.features;
+  if (!options.features.empty()) build << " --features " << quoted(options.features);
   progress("building the map of route " + route.name);
   if (const int code = runLogged(build.str(), dir / "build.log"); code != 0) {
     throw std::runtime_error("ffi-map build failed (exit " + std::to_string(code) + ") for route " + route.name + ":\n" + lastLines(dir / "build.log", 8));
@@ -195,7 +210,7 @@ RunnerSummary runMatrix(const BenchMatrix& matrix, const BenchTools& tools, cons
         config["repeat"]["max_duration_s"] = cell.max_duration_s;
         std::ofstream(dir / "bench-config.yaml") << "# " << method.name << " for cell " << cell.name << " (ffi-bench)\n" << YAML::Dump(config) << "\n";
         std::ostringstream cmd;
-        cmd << quoted(tools.repeat) << " --map " << quoted(*map) << " --world " << quoted(route.world) << " --scenario " << cell.scenario << " --seed "
+        cmd << quoted(tools.repeat) << " --map " << quoted(*map) << " --world " << quoted(route.world) << " --scenario " << quoted(cell.scenario) << " --seed "
             << seed << " --config " << quoted(dir / "bench-config.yaml") << " -o " << quoted(dir);
         if (cell.start_offset) cmd << " --start-offset " << (*cell.start_offset)[0] << " " << (*cell.start_offset)[1];
         const std::string what = cell.name + " / " + method.name + " / seed " + std::to_string(seed);
@@ -208,6 +223,9 @@ RunnerSummary runMatrix(const BenchMatrix& matrix, const BenchTools& tools, cons
                                    lastLines(dir / "ffi-repeat.log", 8));
         }
         RunResult run = readRun(dir);
+        if (run.status == "interrupted") {  // Ctrl-C or SIGTERM reached ffi-repeat: not a result; stop here
+          throw std::runtime_error("interrupted during " + what + " (not recorded; run again to resume)");
+        }
         run.cell = cell.name;
         run.method = method.name;
         run.seed = seed;
@@ -219,6 +237,7 @@ RunnerSummary runMatrix(const BenchMatrix& matrix, const BenchTools& tools, cons
         run.host_note = options.host_note;
         run.taught_path = taught;
         appendResult(options.results, run);
+        done.insert(run.key());
         ++summary.ran;
         char line[320];
         std::snprintf(line, sizeof line, "[%d/%d] %s: %s, end %.3f m, lateral RMSE %.3f m, %d collisions, %.1f s (%.2f x the teach), wall %.0f s, elapsed %s",

@@ -168,7 +168,7 @@ std::vector<std::filesystem::path> drawFigures(const std::vector<RunResult>& run
         have_taught = true;
       }
       ChartSeries s;
-      s.label = layout.methods[m] + " (seed " + std::to_string(r.seed) + (r.arrived ? "" : ", not arrived") + ")";
+      s.label = layout.methods[m] + (r.arrived ? "" : " (not arrived)");
       s.colour = kColours[m % std::size(kColours)];
       for (const auto& p : r.trajectory) {
         s.x.push_back(p[0]);

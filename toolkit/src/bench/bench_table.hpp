@@ -13,9 +13,9 @@
 
 namespace ffi::toolkit::bench {
 
-// A run "reached" the end when it stopped within kReachedEndM of the taught end, whatever it declared:
-// a tracker that runs ahead declares arrival metres short (the published behaviour on the office route:
-// "arrived" 9.5 m off).
+// A run "reached" the end when it declared arrival and stopped within kReachedEndM of the taught end: a
+// tracker that runs ahead declares arrival metres short (the published behaviour on the office route,
+// once: "arrived" 9.5 m off).
 inline constexpr double kReachedEndM = 1.0;
 
 struct CellStats {

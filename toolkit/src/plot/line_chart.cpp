@@ -19,12 +19,17 @@ struct Range {
   }
 };
 
+// A "nice" tick step (1, 2 or 5 times a power of ten) for about five ticks over the range.
+double niceStep(const Range& r) {
+  const double raw = std::max(r.hi - r.lo, 1e-9) / 5.0;
+  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
+  return raw / mag < 1.5 ? mag : raw / mag < 3.5 ? 2 * mag : raw / mag < 7.5 ? 5 * mag : 10 * mag;
+}
+
 // Rounds the range outwards to a "nice" step and returns the step.
 double niceTicks(Range& r) {
   if (r.hi - r.lo < 1e-9) r.hi = r.lo + 1.0;
-  const double raw = (r.hi - r.lo) / 5.0;
-  const double mag = std::pow(10.0, std::floor(std::log10(raw)));
-  const double step = raw / mag < 1.5 ? mag : raw / mag < 3.5 ? 2 * mag : raw / mag < 7.5 ? 5 * mag : 10 * mag;
+  const double step = niceStep(r);
   r.lo = std::floor(r.lo / step) * step;
   r.hi = std::ceil(r.hi / step) * step;
   return step;
@@ -56,27 +61,32 @@ cv::Mat drawLineChart(const ChartSpec& spec, cv::Size size) {
   if (xr.lo > xr.hi) xr = {0, 1};
   if (yl.lo > yl.hi) yl = {0, 1};
   if (yr.lo > yr.hi) yr = {0, 1};
+  double xs = niceTicks(xr), ys = niceTicks(yl);
+  const double ys2 = has_right ? niceTicks(yr) : 1.0;
   if (spec.equal_aspect) {
-    // One metre as many pixels along x as along y: widen the narrower range about its centre.
+    // One metre as many pixels along x as along y: widen the narrower (ticked) range about its centre;
+    // its ticks then start at the first multiple of the step inside it.
     const double per_px = std::max((xr.hi - xr.lo) / plot.width, (yl.hi - yl.lo) / plot.height);
     const double cx = 0.5 * (xr.lo + xr.hi), cy = 0.5 * (yl.lo + yl.hi);
     xr = {cx - 0.5 * per_px * plot.width, cx + 0.5 * per_px * plot.width};
     yl = {cy - 0.5 * per_px * plot.height, cy + 0.5 * per_px * plot.height};
+    xs = std::max(xs, niceStep(xr));
+    ys = std::max(ys, niceStep(yl));
   }
-  const double xs = niceTicks(xr), ys = niceTicks(yl), ys2 = has_right ? niceTicks(yr) : 1.0;
+  const auto firstTick = [](double lo, double step) { return std::ceil(lo / step - 1e-9) * step; };
   const auto px = [&](double x) { return plot.x + static_cast<int>((x - xr.lo) / (xr.hi - xr.lo) * plot.width); };
   const auto py = [&](double y, const Range& r) { return plot.y + plot.height - static_cast<int>((y - r.lo) / (r.hi - r.lo) * plot.height); };
   const cv::Scalar grid(235, 235, 235), ink(60, 60, 60);
-  for (double x = xr.lo; x <= xr.hi + 1e-9; x += xs) {
+  for (double x = firstTick(xr.lo, xs); x <= xr.hi + 1e-9; x += xs) {
     cv::line(img, {px(x), plot.y}, {px(x), plot.y + plot.height}, grid);
     cv::putText(img, label(x, xs), {px(x) - 10, plot.y + plot.height + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
   }
-  for (double y = yl.lo; y <= yl.hi + 1e-9; y += ys) {
+  for (double y = firstTick(yl.lo, ys); y <= yl.hi + 1e-9; y += ys) {
     cv::line(img, {plot.x, py(y, yl)}, {plot.x + plot.width, py(y, yl)}, grid);
     cv::putText(img, label(y, ys), {8, py(y, yl) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
   }
   if (has_right) {
-    for (double y = yr.lo; y <= yr.hi + 1e-9; y += ys2) {
+    for (double y = firstTick(yr.lo, ys2); y <= yr.hi + 1e-9; y += ys2) {
       cv::putText(img, label(y, ys2), {plot.x + plot.width + 8, py(y, yr) + 4}, cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
     }
   }
