@@ -643,6 +643,20 @@ TEST(RepeatLoopStep, StaleCameraStops) {
   EXPECT_EQ(rig.base.stops, 1);
 }
 
+// A cycle without a frame before the camera is stale stops as "no camera frame this cycle", never as
+// "blocked" (no candidate was asked for): that misreport once stopped the ROS repeat on every scan.
+TEST(RepeatLoopStep, ACycleWithoutAFrameIsACameraStopNotABlockedOne) {
+  LoopRig rig;
+  auto& loop = rig.make();
+  rig.lidar.scans.push_back(openScan());
+  EXPECT_EQ(rig.stepOn(rig.route.images[0], 0).decision, Decision::Drive);
+  rig.clock.t = 50 * kMs;
+  const auto r = loop.stepWithoutFrame(50 * kMs);
+  EXPECT_EQ(r.decision, Decision::Stop);
+  EXPECT_EQ(r.stop_reason, StopReason::CameraStale);
+  EXPECT_NE(r.stop_detail.find("no camera frame this cycle"), std::string::npos) << r.stop_detail;
+}
+
 TEST(RepeatLoopStep, LostTrackingStops) {
   RepeatConfig c;
   c.tracking.lost_after_frames = 2;

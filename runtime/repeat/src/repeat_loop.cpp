@@ -417,7 +417,12 @@ CycleRecord RepeatLoop::stepWithoutFrame(drivers::Nanoseconds now) {
   SafetyInputs in;
   in.paused = paused_;
   in.camera_age_s = seconds(now - last_frame_t_.value_or(start_t_));
+  if (last_frame_stamp_) in.camera_age_s = std::max(in.camera_age_s, seconds(now - *last_frame_stamp_));  // as old as its capture
   in.lidar_configured = devices_.lidar != nullptr;
+  // No planning this cycle: what can stop it is the camera's age, the LiDAR's, a pause or a fault (not
+  // "no candidate", which nothing was asked); a verdict to drive becomes a stop below.
+  in.have_candidate = true;
+  in.free_candidates = in.usable_candidates = 1;
   try {
     pollLidar(now);
   } catch (const std::exception& e) {
@@ -487,6 +492,13 @@ RepeatOutcome RepeatLoop::run(const std::atomic<bool>* stop_requested) {
       if (status == drivers::ReadStatus::Error) {
         const std::string why = devices_.camera.lastError();
         throw std::runtime_error("camera " + devices_.camera.describe() + " failed" + (why.empty() ? "" : ": " + why));
+      }
+      if (status == drivers::ReadStatus::Timeout && last_frame_stamp_ && last_frame_t_ &&
+          seconds(now - *last_frame_stamp_) < config_.safety.camera_timeout_s && seconds(now - *last_frame_t_) < config_.safety.camera_timeout_s) {
+        // The wait ended before the newest frame went stale (a frame that arrived late, e.g. through ROS
+        // under load, leaves a short wait): nothing to decide yet, wait on. Stepping here stopped the
+        // robot for "blocked" on every scan (CI, 2026-12-17) and it never got going again.
+        continue;
       }
       record = status == drivers::ReadStatus::Ok ? step(frame, now) : stepWithoutFrame(now);
     } catch (const std::exception& e) {
