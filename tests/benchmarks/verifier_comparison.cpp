@@ -105,6 +105,9 @@ int main(int argc, char** argv) {
     };
     add("fundamental, ransac (default)", [](VerifierConfig&) {});
     add("fundamental, usac", [](VerifierConfig& v) { v.method = RansacMethod::Usac; });
+    for (const int cap : {100, 200, 300, 400, 500, 600, 800, 1000}) {
+      add("fundamental, ransac, at most " + std::to_string(cap) + " draws", [cap](VerifierConfig& v) { v.max_iterations = cap; });
+    }
     for (const double t : {4.0, 8.0, 16.0, 24.0, 32.0}) {
       add("shift_scale " + std::to_string(static_cast<int>(t)) + " px", [t](VerifierConfig& v) {
         v.model = GeometricModel::ShiftScale;

@@ -129,6 +129,8 @@ const RealMatches& realMatches() {
 VerifierConfig verifier(const std::string& name) {
   VerifierConfig config;
   if (name == "usac") config.method = RansacMethod::Usac;
+  if (name == "ransac_2000") config.max_iterations = 2000;  // the default before 2026-12-17
+  if (name == "ransac_500") config.max_iterations = 500;
   if (name == "shift_scale_24px") {
     config.model = GeometricModel::ShiftScale;
     config.shift_scale_threshold_px = 24;
@@ -191,6 +193,8 @@ BENCHMARK_CAPTURE(RansacFundamental, usac, std::string("usac"))->Unit(benchmark:
 BENCHMARK_CAPTURE(RansacFundamental, shift_scale_24px, std::string("shift_scale_24px"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(RansacFundamental, prefilter_24px_usac, std::string("prefilter_24px_usac"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, ransac, std::string("ransac"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, ransac_2000, std::string("ransac_2000"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, ransac_500, std::string("ransac_500"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, usac, std::string("usac"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, shift_scale_24px, std::string("shift_scale_24px"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, prefilter_24px_usac, std::string("prefilter_24px_usac"))->Unit(benchmark::kMillisecond);

@@ -202,6 +202,41 @@ void writeRouteMap(const std::filesystem::path& file, const std::vector<cv::Mat>
 
 }  // namespace
 
+// Matching keyframes side by side changes the time, nothing else: the same walk along a route, with
+// jumps that make the tracker search a window, gives the same matches, inliers, flows and positions on
+// one thread as on three.
+TEST(KeyframeTracker, MatchingOnSeveralThreadsGivesTheSameResultsAsOne) {
+  ffi::test::TempDir dir;
+  const cv::Mat scene = ffi::test::texturedScene({640 + 12 * 30 + 40, 500}, 23);
+  ffi::vision::OrbExtractor orb;
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < 12; ++i) images.push_back(ffi::test::window(scene, 30 * i));
+  writeRouteMap(dir / "r.ffimap", images, orb);
+  const auto map = ffi::mapformat::MapStore::open(dir / "r.ffimap");
+  RouteKeyframes route_one(map, ""), route_three(map, "");
+  TrackingConfig one, three;
+  one.match_threads = 1;
+  three.match_threads = 3;
+  KeyframeTracker sequential(route_one, {}, one), threaded(route_three, {}, three);
+  const cv::Mat elsewhere = ffi::test::texturedScene({640, 480}, 998);
+  int searched = 0;
+  for (int step = 0; step <= 24; ++step) {
+    // Every seventh frame shows another place (the window search runs); every fifth jumps 3 keyframes back.
+    const cv::Mat image = step % 7 == 6 ? elsewhere : ffi::test::window(scene, 15 * (step % 5 == 4 ? std::max(0, step - 6) : step));
+    const auto live = orb.detectAndCompute(image);
+    const auto a = sequential.update(live, BodyMotion{step ? 0.1 : 0.0, 0.0, 0.0});
+    const auto b = threaded.update(live, BodyMotion{step ? 0.1 : 0.0, 0.0, 0.0});
+    ASSERT_EQ(a.matched, b.matched) << step;
+    EXPECT_EQ(a.inliers, b.inliers) << step;
+    EXPECT_EQ(a.flows, b.flows) << step;
+    EXPECT_EQ(a.tracked, b.tracked) << step;
+    EXPECT_EQ(a.state, b.state) << step;
+    EXPECT_DOUBLE_EQ(a.position, b.position) << step;
+    if (a.matched.size() > 2) ++searched;
+  }
+  EXPECT_GT(searched, 0) << "no frame searched a window: only the two-keyframe case was compared";
+}
+
 TEST(KeyframeTracker, FollowsASyntheticRouteAndRelocalisesInAWindow) {
   // A route of 12 keyframes: windows of one scene 30 px apart; the "live" images walk along it.
   ffi::test::TempDir dir;

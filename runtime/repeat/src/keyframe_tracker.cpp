@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <future>
 
 #include "ffi/repeat/odometry_travel.hpp"
 
@@ -25,6 +26,28 @@ vision::PairFlow KeyframeTracker::matchKeyframe(const vision::ImageFeatures& liv
   return estimator_.estimate(live, route_.features(index));  // f(I_t | K_index)
 }
 
+std::vector<vision::PairFlow> KeyframeTracker::matchKeyframes(const vision::ImageFeatures& live, const std::vector<std::size_t>& indices) {
+  std::vector<vision::PairFlow> out(indices.size());
+  const auto threads = std::min<std::size_t>(static_cast<std::size_t>(std::max(1, config_.match_threads)), indices.size());
+  if (threads <= 1) {
+    for (std::size_t i = 0; i < indices.size(); ++i) out[i] = matchKeyframe(live, indices[i]);
+    return out;
+  }
+  // Copies: a keyframe source's reference lasts only until its next call (the descriptors are shared,
+  // not copied).
+  std::vector<vision::ImageFeatures> keyframes;
+  keyframes.reserve(indices.size());
+  for (const std::size_t i : indices) keyframes.push_back(route_.features(i));
+  const auto work = [&](std::size_t first) {
+    for (std::size_t i = first; i < indices.size(); i += threads) out[i] = estimator_.estimate(live, keyframes[i]);
+  };
+  std::vector<std::future<void>> helpers;
+  for (std::size_t t = 1; t < threads; ++t) helpers.push_back(std::async(std::launch::async, work, t));
+  work(0);
+  for (auto& h : helpers) h.get();  // rethrows a helper's exception
+  return out;
+}
+
 TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const BodyMotion& move) {
   const double last = static_cast<double>(route_.size() - 1);
   // Predict: the odometry move projected on the taught edge, in keyframes (odometry_travel.hpp).
@@ -38,8 +61,11 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
   const auto l = static_cast<std::size_t>(std::clamp(std::floor(s_), 0.0, last));
   const std::size_t next = std::min<std::size_t>(l + 1, route_.size() - 1);
   std::vector<std::pair<std::size_t, vision::PairFlow>> matches;
-  matches.emplace_back(l, matchKeyframe(live, l));
-  if (next != l) matches.emplace_back(next, matchKeyframe(live, next));
+  const auto matchAll = [&](const std::vector<std::size_t>& indices) {
+    std::vector<vision::PairFlow> flows = matchKeyframes(live, indices);
+    for (std::size_t i = 0; i < indices.size(); ++i) matches.emplace_back(indices[i], std::move(flows[i]));
+  };
+  matchAll(next != l ? std::vector<std::size_t>{l, next} : std::vector<std::size_t>{l});
   for (const auto& [index, m] : matches) {  // the flow window: K_l, K_l+1
     r.flows.push_back(m.flow.valid ? std::optional<double>(m.value) : std::nullopt);
   }
@@ -94,10 +120,11 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     const int w = static_cast<int>(std::clamp(reach, 2.0, 3.0 * config_.search_window));
     const auto lo = static_cast<std::size_t>(std::max(0, static_cast<int>(l) - w));
     const auto hi = std::min(route_.size() - 1, l + static_cast<std::size_t>(w));
+    std::vector<std::size_t> window;
     for (std::size_t k = lo; k <= hi; ++k) {
-      if (std::any_of(matches.begin(), matches.end(), [k](const auto& m) { return m.first == k; })) continue;
-      matches.emplace_back(k, matchKeyframe(live, k));
+      if (std::none_of(matches.begin(), matches.end(), [k](const auto& m) { return m.first == k; })) window.push_back(k);
     }
+    matchAll(window);
     best = bestOf(matches);
     found = good(matches[best].second) && distinct(best);
     if (failures_ >= config_.lost_after_frames) {
@@ -125,7 +152,9 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     since_advance_ = 0.0;
     const std::size_t before = matches.size();
     const auto hi = std::min(route_.size() - 1, next + static_cast<std::size_t>(config_.search_window));
-    for (std::size_t k = next + 1; k <= hi; ++k) matches.emplace_back(k, matchKeyframe(live, k));
+    std::vector<std::size_t> ahead_of_next;
+    for (std::size_t k = next + 1; k <= hi; ++k) ahead_of_next.push_back(k);
+    matchAll(ahead_of_next);
     const std::size_t ahead = bestOf(matches);
     if (ahead >= before && good(matches[ahead].second) && distinct(ahead)) {
       best = ahead;

@@ -61,7 +61,7 @@ const FieldTable<VerifierConfig> kVerifier{
      "inliers on wrong pairs too (docs/vision.md)"},
     {"ransac_threshold_px", &VerifierConfig::ransac_threshold_px, "px", 0.1, 100, "largest epipolar / reprojection distance of an inlier"},
     {"confidence", &VerifierConfig::confidence, "", 0.5, 0.999999, "RANSAC confidence"},
-    {"max_iterations", &VerifierConfig::max_iterations, "", 1, 1000000, "RANSAC iteration cap"},
+    {"max_iterations", &VerifierConfig::max_iterations, "draws", 1, 1000000, "RANSAC draws at most (adaptive stopping ends sooner on clean pairs); 500: as accurate on the Michigan seasonal pairs as 2000, fewer false inliers, a quarter of the time at 40 % inliers (docs/vision.md)"},
     {"shift_scale_threshold_px", &VerifierConfig::shift_scale_threshold_px, "px", 0.1, 100,
      "shift-scale consensus: largest distance of an inlier from the point the model predicts (it also absorbs parallax)"},
     {"shift_scale_min_scale", &VerifierConfig::shift_scale_min_scale, "", 0.1, 1,

@@ -32,6 +32,7 @@ struct TrackingConfig {
   double stall_probe_keyframes = 2.0;  // odometry moved this far (keyframes) with no advance: match ahead once
   double process_noise = 0.3;      // Kalman: keyframes^2 per keyframe of odometry travel
   double measurement_noise = 0.25; // Kalman: keyframes^2 of a match with 100 inliers (scales 100 / inliers)
+  int match_threads = 2;           // keyframes matched at once (K_l and K_l+1 side by side); 1: one after another
 };
 
 enum class TrackingState { Tracking, Searching, Lost };
@@ -62,6 +63,9 @@ class KeyframeTracker {
   double position() const { return s_; }
   // f(live | K_index) with the tracker's estimator, nothing else changed (the Bearnav-style baseline).
   vision::PairFlow matchKeyframe(const vision::ImageFeatures& live, std::size_t index);
+  // f(live | K_i) for every i of `indices`, in that order, on up to match_threads threads (matching and
+  // verification are pure; the keyframes are loaded first, on the calling thread).
+  std::vector<vision::PairFlow> matchKeyframes(const vision::ImageFeatures& live, const std::vector<std::size_t>& indices);
 
  private:
 

@@ -31,7 +31,11 @@ struct VerifierConfig {
   RansacMethod method = RansacMethod::Ransac;
   double ransac_threshold_px = 3.0;  // maximum reprojection / epipolar distance of an inlier (pixels)
   double confidence = 0.999;         // RANSAC confidence
-  int max_iterations = 2000;         // RANSAC iterations
+  // RANSAC draws at most (adaptive stopping ends sooner on clean pairs). 500, not OpenCV's 2000: on the
+  // 330 Michigan seasonal pairs the flow lands within 15 px as often (290 at 500 and at 2000; 287 to
+  // 290 anywhere from 300 up), different places keep fewer false inliers (15 of 240 pairs reach the
+  // tracker's 30 instead of 28), and a 40 %-inlier pair costs a quarter (docs/vision.md).
+  int max_iterations = 500;
   // Shift-scale consensus (model shift_scale, or the pre-filter): its own inlier distance, since it
   // tolerates the parallax the epipolar constraint absorbs.
   double shift_scale_threshold_px = 8.0;  // (px) largest distance of an inlier from its predicted point
