@@ -325,7 +325,9 @@ TEST(ClosedLoop, ABoxOnTheTaughtPathIsPassedWithABoundedDetour) {
 
 TEST(ClosedLoop, ABoxWithNoWayRoundStopsTheRobotAndSaysWhy) {
   ffi::test::TempDir out;
-  std::ofstream(out / "short.yaml") << "repeat: {max_duration_s: 100, detour: {enabled: true}, candidates: {min_lookahead_m: 0.8}}\n";
+  // The robot meets the box about 35 s in and has given up on a way round 5 s later (idle machine); 65 s
+  // leaves room for a loaded one.
+  std::ofstream(out / "short.yaml") << "repeat: {max_duration_s: 65, detour: {enabled: true}, candidates: {min_lookahead_m: 0.8}}\n";
   const auto summary = repeatRun(campusLegMap(), worldFile("campus_path1"), "--scenario box_narrow --config " + (out / "short.yaml").string(), out,
                                  /*expected_exit=*/1);
   ASSERT_FALSE(summary.is_null());
