@@ -53,6 +53,7 @@ configure_file(cmake/version.hpp.in ${CMAKE_BINARY_DIR}/generated/include/ffi/ve
 install(FILES ${CMAKE_BINARY_DIR}/generated/include/ffi/version.hpp DESTINATION ${CMAKE_INSTALL_INCLUDEDIR}/ffi)
 
 add_subdirectory(drivers/messages)  # header-only, below everything
+add_subdirectory(drivers/cli)       # header-only: command lines of every executable
 add_subdirectory(mapformat)
 add_subdirectory(runtime)
 add_subdirectory(drivers)

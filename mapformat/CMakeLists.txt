@@ -11,7 +11,8 @@ ffi_library(mapformat SOURCES
   src/map_records.cpp
   src/map_meta.cpp
   src/map_store.cpp
-  src/integrity.cpp)
+  src/integrity.cpp
+  src/output_path.cpp)
 # ffi/version.hpp is generated into the build tree.
 target_include_directories(ffi_mapformat PUBLIC $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated/include> PRIVATE src)
 find_package(Threads REQUIRED)

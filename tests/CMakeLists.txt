@@ -103,13 +103,20 @@ ffi_add_gtest(toolkit_tests
           toolkit/ffi_map_cli_test.cpp
           toolkit/keyframe_selector_test.cpp
           toolkit/configuration_doc_test.cpp
+          toolkit/config_sweep_test.cpp
+          toolkit/command_line_test.cpp
           toolkit/map_edit_test.cpp
           toolkit/map_report_test.cpp
           toolkit/telemetry_log_test.cpp
   LIBS ffi::toolkit ffi::mapformat ffi::robot ffi::teach ffi::repeat opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_compile_definitions(toolkit_tests PRIVATE
-  FFI_MAP_EXE="$<TARGET_FILE:ffi-map>" FFI_SAMPLE_SESSION_EXE="$<TARGET_FILE:ffi-sample-session>")
-add_dependencies(toolkit_tests ffi-map ffi-sample-session)
+  FFI_MAP_EXE="$<TARGET_FILE:ffi-map>" FFI_SAMPLE_SESSION_EXE="$<TARGET_FILE:ffi-sample-session>" FFI_REPEAT_EXE="$<TARGET_FILE:ffi-repeat>"
+  FFI_TEACH_EXE="$<TARGET_FILE:ffi-teach>" FFI_SIM_EXE="$<TARGET_FILE:ffi-sim>")
+add_dependencies(toolkit_tests ffi-map ffi-sample-session ffi-repeat ffi-teach ffi-sim)
+if(FFI_HAVE_ROS)
+  target_compile_definitions(toolkit_tests PRIVATE FFI_SIM_ROS_EXE="$<TARGET_FILE:ffi-sim-ros>")
+  add_dependencies(toolkit_tests ffi-sim-ros)
+endif()
 
 ffi_add_gtest(drivers_tests
   SOURCES drivers/carmen_log_test.cpp

@@ -28,7 +28,7 @@ add_executable(ffi-map
   src/match_drawing.cpp
   src/telemetry_command.cpp
   src/import_bag_command.cpp)
-target_link_libraries(ffi-map PRIVATE ffi::toolkit ffi::vision ffi::mapformat opencv_imgcodecs CLI11::CLI11
+target_link_libraries(ffi-map PRIVATE ffi::toolkit ffi::vision ffi::mapformat ffi::cli opencv_imgcodecs CLI11::CLI11
                       nlohmann_json::nlohmann_json ffi_warnings)
 if(FFI_HAVE_ROS)
   # ROS 1 bag import (not part of the installed library: its headers need ROS's).

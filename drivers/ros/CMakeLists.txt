@@ -30,7 +30,7 @@ target_link_libraries(ffi_ros_robot PUBLIC ffi::robot PRIVATE ffi_ros_drivers ff
 
 # ffi-sim-ros: the simulator behind ROS topics, as a robot's drivers publish them (C++20: no ROS header).
 add_executable(ffi-sim-ros app/ffi_sim_ros_main.cpp)
-target_link_libraries(ffi-sim-ros PRIVATE ffi_ros_drivers ffi::robot CLI11::CLI11 nlohmann_json::nlohmann_json ffi_warnings)
+target_link_libraries(ffi-sim-ros PRIVATE ffi_ros_drivers ffi::cli ffi::robot CLI11::CLI11 nlohmann_json::nlohmann_json ffi_warnings)
 install(TARGETS ffi-sim-ros RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 
 # A ROS package for roslaunch (samples/ros/launch): <build>/ros/ffi_vtr holds package.xml, the robot file,

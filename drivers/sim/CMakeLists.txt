@@ -16,5 +16,5 @@ target_link_libraries(ffi_sim PUBLIC ffi::drivers opencv_core opencv_imgproc PRI
 target_compile_definitions(ffi_sim PRIVATE FFI_DEFAULT_SHARED_DIR="${FFI_SHARED_DIR}")
 
 add_executable(ffi-sim app/ffi_sim_main.cpp)
-target_link_libraries(ffi-sim PRIVATE ffi::sim opencv_imgcodecs CLI11::CLI11 nlohmann_json::nlohmann_json ffi_warnings)
+target_link_libraries(ffi-sim PRIVATE ffi::sim ffi::cli opencv_imgcodecs CLI11::CLI11 nlohmann_json::nlohmann_json ffi_warnings)
 install(TARGETS ffi-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})

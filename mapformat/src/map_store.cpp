@@ -14,9 +14,21 @@ using detail::Database;
 using detail::Statement;
 
 struct MapStore::Impl {
-  Impl(Database database, MapInfo map_info) : db(std::move(database)), info(std::move(map_info)) {}
+  Impl(Database database, MapInfo map_info, bool can_write) : db(std::move(database)), info(std::move(map_info)), writable(can_write) {}
+  // A map is written in WAL mode (fast, safe appends) and left in rollback mode when its writer closes:
+  // readers of a finished map then create no -wal/-shm files (one user's `inspect` used to leave files
+  // that locked the owner out of `edit`), and a copy on a read-only mount reads like any file. Not
+  // possible while another connection has it open: then it stays WAL, which readers handle too.
+  ~Impl() {
+    if (!writable || !db.handle()) return;
+    sqlite3_busy_timeout(db.handle(), 0);
+    sqlite3_exec(db.handle(), "PRAGMA journal_mode = DELETE", nullptr, nullptr, nullptr);
+  }
+  Impl(const Impl&) = delete;
+  Impl& operator=(const Impl&) = delete;
   Database db;
   MapInfo info;
+  bool writable = false;
   mutable MapStoreStats stats;
 };
 
@@ -162,14 +174,14 @@ MapStore MapStore::create(const std::filesystem::path& path, MapInfo info, bool 
     detail::writeMeta(db, detail::mapInfoToMeta(info));
     tx.commit();
   }
-  return MapStore(std::make_unique<Impl>(std::move(db), std::move(info)));
+  return MapStore(std::make_unique<Impl>(std::move(db), std::move(info), /*can_write=*/true));
 }
 
 MapStore MapStore::open(const std::filesystem::path& path, MapAccess access) {
   Database db = detail::openVerified(path, FileKind::Map,
                                      access == MapAccess::ReadOnly ? detail::OpenMode::ReadOnly : detail::OpenMode::ReadWrite);
   MapInfo info = detail::mapInfoFromMeta(db, detail::readMeta(db));
-  return MapStore(std::make_unique<Impl>(std::move(db), std::move(info)));
+  return MapStore(std::make_unique<Impl>(std::move(db), std::move(info), access != MapAccess::ReadOnly));
 }
 
 const std::filesystem::path& MapStore::path() const { return impl_->db.path(); }

@@ -1,6 +1,8 @@
 #include "sqlite_database.hpp"
 
+#include <cctype>
 #include <cmath>
+#include <cstdio>
 
 namespace ffi::mapformat::detail {
 
@@ -26,6 +28,24 @@ std::string remedyFor(int rc) {
   }
 }
 
+// "file:/a%20b/map.ffimap?immutable=1": the path percent-encoded where a URI needs it.
+std::string immutableUri(const std::filesystem::path& path) {
+  std::error_code ec;
+  const auto absolute = std::filesystem::absolute(path, ec);
+  const std::string text = (ec ? path : absolute).string();
+  std::string uri = "file:";
+  for (const unsigned char c : text) {
+    if (std::isalnum(c) || c == '/' || c == '.' || c == '_' || c == '-' || c == '~') {
+      uri += static_cast<char>(c);
+    } else {
+      char hex[4];
+      std::snprintf(hex, sizeof hex, "%%%02X", c);
+      uri += hex;
+    }
+  }
+  return uri + "?immutable=1";
+}
+
 }  // namespace
 
 // ---------------------------------------------------------------------------------------------- Database
@@ -43,6 +63,21 @@ Database::Database(std::filesystem::path path, OpenMode mode) : path_(std::move(
   if (rc != SQLITE_OK) fail(rc, "cannot open");
   sqlite3_extended_result_codes(raw, 1);
   sqlite3_busy_timeout(raw, 5000);
+  // A file written in WAL mode needs its -shm (and -wal) beside it even to be read; on a read-only mount
+  // or in someone else's folder they cannot be created and the first read fails ("attempt to write a
+  // readonly database"). Nobody can be writing such a file here, so it is read as immutable instead.
+  if (mode == OpenMode::ReadOnly && sqlite3_exec(raw, "SELECT count(*) FROM sqlite_master", nullptr, nullptr, nullptr) != SQLITE_OK) {
+    const int first = sqlite3_extended_errcode(raw);
+    sqlite3* immutable = nullptr;
+    const int again = sqlite3_open_v2(immutableUri(path_).c_str(), &immutable, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI | SQLITE_OPEN_NOMUTEX, nullptr);
+    if (again == SQLITE_OK && sqlite3_exec(immutable, "SELECT count(*) FROM sqlite_master", nullptr, nullptr, nullptr) == SQLITE_OK) {
+      db_.reset(immutable);
+      sqlite3_extended_result_codes(immutable, 1);
+    } else {
+      sqlite3_close(immutable);
+      fail(first, "cannot read");
+    }
+  }
 }
 
 void Database::fail(int rc, std::string_view what) const {

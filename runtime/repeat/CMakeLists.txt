@@ -34,7 +34,7 @@ target_link_libraries(ffi_repeat PUBLIC ffi::vision ffi::drivers ffi::mapformat 
 # The on-robot executable: the repeat library, the drivers through the robot factory, nothing of the
 # toolkit and no plotting (ffi-map telemetry draws the pictures).
 add_executable(ffi-repeat app/ffi_repeat_main.cpp)
-target_link_libraries(ffi-repeat PRIVATE ffi::repeat ffi::robot ffi::config CLI11::CLI11 ffi_warnings)
+target_link_libraries(ffi-repeat PRIVATE ffi::repeat ffi::robot ffi::config ffi::cli CLI11::CLI11 ffi_warnings)
 if(FFI_HAVE_ROS)
   target_link_libraries(ffi-repeat PRIVATE ffi_ros_robot ffi_ros_drivers)
   target_compile_definitions(ffi-repeat PRIVATE FFI_HAVE_ROS)

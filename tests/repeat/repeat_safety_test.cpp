@@ -251,9 +251,8 @@ TEST(ObstacleGridValidity, BeamsFollowRep117AndAScanWithoutMeasurementsIsNotFree
 TEST(RepeatConfigValidation, EveryParameterIsRangeCheckedNamingKeyValueAndRange) {
   EXPECT_NO_THROW(validate(RepeatConfig{}));
   const auto refused = [](const std::string& yaml, const std::string& key) {
-    const RepeatConfig c = repeatConfigFromYaml(YAML::Load(yaml), "test.yaml");
     try {
-      validate(c);
+      validate(repeatConfigFromYaml(YAML::Load(yaml), "test.yaml"));  // reading validates already
       ADD_FAILURE() << yaml << " was accepted";
     } catch (const ffi::config::ConfigError& e) {
       const std::string what = e.what();
@@ -281,6 +280,18 @@ TEST(RepeatConfigValidation, EveryParameterIsRangeCheckedNamingKeyValueAndRange)
   RepeatConfig twitchy;
   twitchy.safety.command_timeout_s = 0.1;
   EXPECT_THROW(validate(twitchy), ffi::config::ConfigError);
+  // Every key within its range, together seconds of grid checks per cycle: 20 x 201 x 2000 swept points.
+  RepeatConfig costly;
+  costly.candidates.speed_levels = 20;
+  costly.candidates.turn_samples = 201;
+  costly.candidates.horizon_s = 20;
+  costly.candidates.step_s = 0.01;
+  try {
+    validate(costly);
+    ADD_FAILURE() << "80 million swept points per cycle were accepted";
+  } catch (const ffi::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("swept points per control cycle"), std::string::npos) << e.what();
+  }
   // The loop refuses a bad configuration before anything moves.
   ffi::vision::OrbExtractor orb;
   Route route(3);

@@ -65,6 +65,28 @@ TEST(WorldLoader, MalformedFilesNameTheField) {
   EXPECT_THROW(loadWorldFromString(kTextures + kWall + kPath, "w.yaml", "no-such-scenario"), WorldError);
 }
 
+// Issue 14's hostile probe: sensors no computer can simulate were accepted (1e9 LiDAR beams ran for
+// minutes, 2e9 failed with a library message, a 1e9 Hz camera recorded thousands of frames in
+// microseconds, a 100000-pixel camera took a gigabyte), and misspelled keys were skipped silently.
+TEST(WorldLoader, ImpossibleSensorsAndMisspelledKeysAreRefusedByName) {
+  const std::string world = kTextures + kWall + kPath;
+  expectWorldError(world + "lidar: {beams: 1000000000}\n", "lidar.beams: must be within [1, 100000]");
+  expectWorldError(world + "lidar: {beams: 2e9}\n", "lidar.beams: must be within");
+  expectWorldError(world + "lidar: {beams: 90.5}\n", "lidar.beams: must be a whole number");
+  expectWorldError(world + "lidar: {rate_hz: 1e9}\n", "lidar.rate_hz: must be within");
+  expectWorldError(world + "lidar: {fov_deg: 7200}\n", "lidar.fov_deg: must be within");
+  expectWorldError(world + "camera: {rate_hz: 1e9}\n", "camera.rate_hz: must be within [0.1, 200]");
+  expectWorldError(world + "camera: {width: 100000, height: 100000}\n", "camera.width: must be within [16, 4096]");
+  expectWorldError(world + "camera: {width: .nan}\n", "camera.width: must be a finite number");
+  expectWorldError(world + "robot: {max_speed: 1e12}\n", "robot.max_speed: must be at most 20");
+  expectWorldError(world + "camera: {widht: 640}\n", "camera.widht: unknown key");
+  expectWorldError(world + "camerra: {width: 640}\n", "camerra: unknown key");
+  expectWorldError(world + "lidar: {mount: {zz: 1}}\n", "lidar.mount.zz: unknown key");
+  expectWorldError("textures: {grey: {kind: plain, colur: [1, 2, 3]}}\n" + kWall + kPath, "textures.grey.colur: unknown key");
+  expectWorldError(kTextures + "walls: [{from: [0, 2], to: [10, 2], hieght: 2, texture: grey}]\n" + kPath, "walls[0].hieght: unknown key");
+  EXPECT_NO_THROW(loadWorldFromString(world + "camera: {width: 320, height: 240, rate_hz: 30}\nlidar: {beams: 720}\n", "ok.yaml"));
+}
+
 TEST(WorldLoader, TextureFileThatCannotBeReadIsAnError) {
   ffi::test::TempDir dir;
   const auto file = dir / "w.yaml";

@@ -41,16 +41,16 @@ TEST(ConfigurationDocs, EveryKeyIsDocumentedAndEveryDocumentedKeyExists) {
   EXPECT_GT(code.size(), 25u);
 }
 
-// The repeat rows are the field tables' own text: default, unit, range and meaning (`ffi-repeat
-// --config-reference` prints them).
-TEST(ConfigurationDocs, RepeatAndVisionRowsAreGeneratedFromTheFieldTables) {
+// The build, vision and repeat rows are the field tables' own text: default, unit, range and meaning
+// (`ffi-repeat --config-reference` prints them).
+TEST(ConfigurationDocs, BuildRepeatAndVisionRowsAreGeneratedFromTheFieldTables) {
   std::ifstream in(std::string(FFI_SOURCE_DIR) + "/docs/configuration.md");
   std::map<std::string, std::string> documented;
   for (std::string line; std::getline(in, line);) {
-    if (line.rfind("| `repeat.", 0) != 0 && line.rfind("| `vision.", 0) != 0) continue;
+    if (line.rfind("| `repeat.", 0) != 0 && line.rfind("| `vision.", 0) != 0 && line.rfind("| `build.", 0) != 0) continue;
     documented[line.substr(3, line.find('`', 3) - 3)] = line;
   }
-  std::istringstream generated(ffi::vision::visionConfigMarkdown() + ffi::repeat::repeatConfigMarkdown());
+  std::istringstream generated(ffi::toolkit::buildConfigMarkdown() + ffi::vision::visionConfigMarkdown() + ffi::repeat::repeatConfigMarkdown());
   int rows = 0;
   for (std::string line; std::getline(generated, line); ++rows) {
     const std::string key = line.substr(3, line.find('`', 3) - 3);

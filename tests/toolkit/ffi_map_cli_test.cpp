@@ -4,6 +4,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <unistd.h>
+
 #include <fstream>
 #include <opencv2/imgcodecs.hpp>
 
@@ -144,4 +146,71 @@ TEST_F(FfiMapCli, MatchPrintsFlowAndDrawsAndReadsPairs) {
   r = run("match " + path("a.png") + " " + path("missing.png") + " --features orb");
   EXPECT_EQ(r.exit_code, 2);
   EXPECT_NE(r.err.find("cannot read the image"), std::string::npos) << r.err;
+}
+
+// An output that names one of its own inputs is refused before anything is written, even with --force
+// (issue 14: `build S -o S --force` replaced the recording with its map, `report M -o M` the map with
+// HTML); also through another spelling of the same path and through a hard link.
+TEST_F(FfiMapCli, AnOutputThatIsItsOwnInputIsRefusedAndTheInputIsKept) {
+  const auto session = makeSession("s.ffisession", 12);
+  const auto map = makeMap("m.ffimap");
+  const auto session_bytes = std::filesystem::file_size(session), map_bytes = std::filesystem::file_size(map);
+  std::filesystem::create_hard_link(session, path("link.ffisession"));
+  for (const std::string& output : {session, dir_.path().string() + "/./s.ffisession", path("link.ffisession")}) {
+    const auto r = run("build " + session + " -o " + output + " --force --features orb");
+    EXPECT_EQ(r.exit_code, 2) << output;
+    EXPECT_NE(r.err.find("is also an input session"), std::string::npos) << r.err;
+  }
+  auto r = run("report " + map + " -o " + map);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("is the map itself"), std::string::npos) << r.err;
+  EXPECT_EQ(std::filesystem::file_size(session), session_bytes);
+  EXPECT_EQ(std::filesystem::file_size(map), map_bytes);
+  EXPECT_EQ(run("inspect " + session).exit_code, 0);
+  r = run("check " + map);
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+}
+
+// A finished map is left without -wal/-shm files, reads in a folder nobody may write (a read-only
+// mount), and readers leave nothing behind that would lock its owner out of editing.
+TEST_F(FfiMapCli, AFinishedMapReadsFromAReadOnlyFolderAndReadersLeaveNoFiles) {
+  const auto map = makeMap("m.ffimap");
+  EXPECT_FALSE(std::filesystem::exists(map + "-wal"));
+  EXPECT_FALSE(std::filesystem::exists(map + "-shm"));
+  auto r = run("inspect " + map + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(map + "-wal")) << "inspect left a -wal file";
+  EXPECT_FALSE(std::filesystem::exists(map + "-shm")) << "inspect left a -shm file";
+  r = run("edit " + map + " rename m.ffimap renamed");  // the segment is named after its session, m.ffimap.ffisession
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_FALSE(std::filesystem::exists(map + "-wal")) << "an edit left the map in WAL mode";
+
+  // A read-only folder. Root ignores permissions, so the test drops to `nobody` where it runs as root
+  // (CI does), and runs as the user otherwise.
+  std::filesystem::create_directory(path("ro"));
+  std::filesystem::copy_file(map, path("ro/m.ffimap"));
+  std::filesystem::permissions(path("ro"), std::filesystem::perms::owner_write | std::filesystem::perms::group_write | std::filesystem::perms::others_write,
+                               std::filesystem::perm_options::remove);
+  std::filesystem::permissions(dir_.path(), std::filesystem::perms::others_exec | std::filesystem::perms::others_read, std::filesystem::perm_options::add);
+  std::string as_user, ffi_map = kFfiMap;
+  if (geteuid() == 0) {  // `nobody` may not reach the build folder (CI clones into a private one): a copy
+    as_user = "setpriv --reuid=nobody --regid=nogroup --clear-groups ";
+    ffi_map = path("ffi-map");
+    std::filesystem::copy_file(kFfiMap, ffi_map);
+  }
+  for (const std::string command : {"inspect ", "check "}) {
+    r = runCommand(as_user + ffi_map + " " + command + path("ro/m.ffimap"), dir_.path());
+    EXPECT_EQ(r.exit_code, 0) << command << r.out << r.err;
+  }
+  // And a map still in WAL mode (written by an older build, or while another process had it open).
+  std::filesystem::permissions(path("ro"), std::filesystem::perms::owner_write, std::filesystem::perm_options::add);
+  {
+    std::filesystem::copy_file(map, path("ro/wal.ffimap"));
+    const auto w = runCommand("sqlite3 " + path("ro/wal.ffimap") + " 'PRAGMA journal_mode = WAL;'", dir_.path());
+    ASSERT_EQ(w.exit_code, 0) << w.err;
+  }
+  std::filesystem::permissions(path("ro"), std::filesystem::perms::owner_write, std::filesystem::perm_options::remove);
+  r = runCommand(as_user + ffi_map + " inspect " + path("ro/wal.ffimap"), dir_.path());
+  EXPECT_EQ(r.exit_code, 0) << r.err;
+  std::filesystem::permissions(path("ro"), std::filesystem::perms::owner_write, std::filesystem::perm_options::add);  // so the folder can be removed
 }

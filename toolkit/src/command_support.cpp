@@ -17,6 +17,7 @@ vision::VisionConfig VisionOptions::load() const {
   try {
     if (!config_file.empty()) {
       const YAML::Node root = config::loadYamlFile(config_file);
+      config::refuseUnknownSections(root, config_file);
       config = vision::visionConfigFromYaml(config::YamlSection(root["vision"], config_file + ": vision"));
     }
   } catch (const config::ConfigError& e) {

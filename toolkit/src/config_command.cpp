@@ -13,7 +13,13 @@ void addConfigCommand(CLI::App& app) {
   CLI::App* cmd = app.add_subcommand(
       "config", "Print the effective configuration (every key with its value): the defaults, overridden by --config FILE");
   cmd->add_option("--config", *file, "YAML configuration file to check and merge")->check(CLI::ExistingFile);
-  cmd->callback([file] {
+  auto reference = std::make_shared<bool>(false);
+  cmd->add_flag("--reference", *reference, "print every build and vision parameter (default, unit, range, meaning) as Markdown instead");
+  cmd->callback([file, reference] {
+    if (*reference) {
+      std::cout << "| key | default | unit | range | meaning |\n|---|---|---|---|---|\n" << buildConfigMarkdown() << vision::visionConfigMarkdown();
+      return;
+    }
     MapBuildConfig config;
     try {
       if (!file->empty()) config = mapBuildConfigFromYaml(config::loadYamlFile(*file), *file);

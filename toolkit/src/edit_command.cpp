@@ -5,6 +5,7 @@
 #include <sstream>
 
 #include "command_support.hpp"
+#include "ffi/cli/command_line.hpp"
 #include "ffi/config/yaml_section.hpp"
 #include "ffi/mapformat/errors.hpp"
 #include "ffi/toolkit/map_build_config.hpp"
@@ -107,7 +108,7 @@ void addEditCommand(CLI::App& app) {
   CLI::App* merge = edit->add_subcommand("merge", "Append segment SECOND to FIRST (the junction is verified by matching)");
   merge->add_option("first", o->first, "segment that continues")->required();
   merge->add_option("second", o->second, "segment appended to it (and removed)")->required();
-  merge->add_option("--min-inliers", o->min_junction_inliers, "verified matches the junction needs (default 40)");
+  merge->add_option("--min-inliers", o->min_junction_inliers, "verified matches the junction needs (default 40)")->check(ffi::cli::finiteIn(8, 100000));
   merge->callback([o] { runEdit(o->map, o->min_junction_inliers, [&](MapEditor& e) { return e.merge(o->first, o->second); }); });
 
   CLI::App* trim = edit->add_subcommand("trim", "Remove keyframes from a segment's start (--head) and end (--tail)");
@@ -133,7 +134,7 @@ void addStitchCommand(CLI::App& app) {
   cmd->add_option("map", o->map, "map (.ffimap)")->required();
   cmd->add_option("--route", o->route, "name of the new route")->required();
   cmd->add_option("segments", o->segments, "segments in driving order")->required();
-  cmd->add_option("--min-inliers", o->min_inliers, "verified matches a junction needs (default 40)");
+  cmd->add_option("--min-inliers", o->min_inliers, "verified matches a junction needs (default 40)")->check(ffi::cli::finiteIn(8, 100000));
   cmd->callback([o] { runEdit(o->map, o->min_inliers, [&](MapEditor& e) { return e.stitch(o->route, o->segments); }); });
 }
 

@@ -4,6 +4,7 @@
 #include <iostream>
 
 #include "command_support.hpp"
+#include "ffi/mapformat/output_path.hpp"
 #include "ffi/toolkit/map_review.hpp"
 #include "html_report.hpp"
 
@@ -21,6 +22,9 @@ void addReportCommand(CLI::App& app) {
   cmd->add_option("-o,--output", o->output, "HTML file to write")->capture_default_str();
   cmd->add_option("--thumbnails", o->report.max_thumbnails, "at most this many keyframe thumbnails")->capture_default_str();
   cmd->callback([o] {
+    if (mapformat::sameFile(o->map, o->output)) {
+      throw CommandFailure(kExitError, o->output + ": is the map itself; the report must not replace it (choose another -o, e.g. report.html)");
+    }
     const auto map = mapformat::MapStore::open(o->map);
     const std::string html = renderHtmlReport(map, o->report);
     std::ofstream out(o->output, std::ios::binary);

@@ -18,6 +18,7 @@
 #include <iostream>
 #include <thread>
 
+#include "ffi/cli/command_line.hpp"
 #include "ffi/robot/robot_factory.hpp"
 #include "ffi/ros/robot_side_topics.hpp"
 #include "ffi/sim/scripted_operator.hpp"
@@ -42,20 +43,22 @@ int main(int argc, char** argv) {
   app.add_option("--scenario", scenario, "scenario of the world");
   app.add_option("--seed", seed, "simulator seed")->capture_default_str();
   app.add_option("--path-part", path_part, "only waypoints FIRST..LAST of the teach path: the robot starts at FIRST")->expected(2);
-  app.add_option("--start-offset", offset, "start LATERAL_M HEADING_DEG away from the start")->expected(2);
-  app.add_option("--camera-rate", camera_rate, "override the world's camera rate (Hz)");
+  app.add_option("--start-offset", offset, "start LATERAL_M HEADING_DEG away from the start")->expected(2)->check(ffi::cli::finiteIn(-180.0, 180.0));
+  app.add_option("--camera-rate", camera_rate, "override the world's camera rate (Hz)")->check(ffi::cli::finiteIn(0.1, 200.0));
   app.add_flag("--operator", drive_operator, "the scripted operator drives the teach path, publishing cmd_vel as a joystick would; exit at its end");
-  app.add_option("--camera-stops-at", camera_stops_at, "fault injection: the camera publishes nothing after this time (s)");
-  app.add_option("--lidar-stops-at", lidar_stops_at, "fault injection: the LiDAR publishes nothing after this time (s)");
-  app.add_option("--duration", duration, "stop after this many seconds (0: until Ctrl-C, or the operator's end)")->capture_default_str();
+  app.add_option("--camera-stops-at", camera_stops_at, "fault injection: the camera publishes nothing after this time (s)")->check(ffi::cli::finiteIn(0.0, 1e6));
+  app.add_option("--lidar-stops-at", lidar_stops_at, "fault injection: the LiDAR publishes nothing after this time (s)")->check(ffi::cli::finiteIn(0.0, 1e6));
+  app.add_option("--duration", duration, "stop after this many seconds (0: until Ctrl-C, or the operator's end)")
+      ->capture_default_str()
+      ->check(ffi::cli::finiteIn(0.0, 1e6));
   app.add_option("--wait-for-subscribers", wait_subscribers, "start the clock once this many nodes subscribe to the camera (raw and compressed together)")
       ->capture_default_str();
-  app.add_option("--wait-timeout", wait_s, "give up waiting for subscribers after this long (s)")->capture_default_str();
+  app.add_option("--wait-timeout", wait_s, "give up waiting for subscribers after this long (s)")->capture_default_str()->check(ffi::cli::finiteIn(0.0, 3600.0));
   app.add_flag("--clock", publish_clock,
                "publish simulated time on /clock (for nodes with /use_sim_time true; it starts at 1 s) and stamp with it, instead of the wall clock's ROS time");
   app.add_option("--ros-config", ros_config, "ROS robot file: the topic names (samples/ros/ros.yaml)")->check(CLI::ExistingFile);
   app.add_option("--report", report_file, "write the run's ground truth here at the end (JSON: final pose, collisions, clearance, timings)");
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = ffi::cli::parseCommandLine(app, argc, argv)) return *exit_code;
   std::signal(SIGINT, onSignal);
   std::signal(SIGTERM, onSignal);
 
@@ -173,7 +176,7 @@ int main(int argc, char** argv) {
                              {"teach_path_end", {{"x", sim.world().teach_path.back().x}, {"y", sim.world().teach_path.back().y}}},
                              {"distance_m", sim.distanceTravelled()},
                              {"collisions", sim.collisions()},
-                             {"min_clearance_m", min_clearance},
+                             {"min_clearance_m", min_clearance < 1e8 ? nlohmann::json(min_clearance) : nlohmann::json()},  // null: no surface within reach
                              {"frames_published", frames},
                              {"scans_published", scans},
                              {"commands_received", commands_received},

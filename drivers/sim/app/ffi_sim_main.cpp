@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <iostream>
 
+#include "ffi/cli/command_line.hpp"
 #include "ffi/sim/simulation.hpp"
 #include "ffi/sim/world_drawing.hpp"
 #include "ffi/sim/world_loader.hpp"
@@ -22,12 +23,12 @@ int main(int argc, char** argv) {
   CLI::App* render = app.add_subcommand("render", "Write topdown.png, camera.png and lidar.png of WORLD at the start pose or --pose");
   render->add_option("world", world_file, "world file (YAML)")->required()->check(CLI::ExistingFile);
   render->add_option("-o,--output", out_dir, "output folder")->capture_default_str();
-  render->add_option("--pose", pose, "robot pose: X Y THETA_DEG (default: the world's start)")->expected(3);
+  render->add_option("--pose", pose, "robot pose: X Y THETA_DEG (default: the world's start)")->expected(3)->check(ffi::cli::finiteIn(-1e5, 1e5));
   render->add_option("--scenario", scenario, "scenario of the world file to apply");
-  render->add_option("--time", at_time, "simulated time (s) at which to show the agents")->capture_default_str();
+  render->add_option("--time", at_time, "simulated time (s) at which to show the agents")->capture_default_str()->check(ffi::cli::finiteIn(0.0, 1e6));
   CLI::App* list = app.add_subcommand("scenarios", "List the scenarios a world file defines");
   list->add_option("world", world_file, "world file (YAML)")->required()->check(CLI::ExistingFile);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = ffi::cli::parseCommandLine(app, argc, argv)) return *exit_code;
   try {
     if (*list) {
       for (const auto& name : ffi::sim::worldScenarios(world_file)) std::cout << name << "\n";

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <cstdlib>
 #include <filesystem>
 #include <set>
@@ -55,6 +56,39 @@ class Reader {
     return v;
   }
 
+  // A number within [lo, hi] (a camera of 100000 pixels or 1e9 LiDAR beams is a typo, not a sensor).
+  double bounded(const YAML::Node& map, const std::string& key, double fallback, const std::string& field, double lo, double hi) const {
+    const double v = number(map, key, fallback, field);
+    if (v < lo || v > hi) fail(field + "." + key, "must be within [" + shortText(lo) + ", " + shortText(hi) + "], got " + shortText(v));
+    return v;
+  }
+
+  int whole(const YAML::Node& map, const std::string& key, int fallback, const std::string& field, int lo, int hi) const {
+    const double v = bounded(map, key, fallback, field, lo, hi);
+    if (v != std::floor(v)) fail(field + "." + key, "must be a whole number, got " + shortText(v));
+    return static_cast<int>(v);
+  }
+
+  // Refuses the keys of mapping `node` that are not in `known`: a misspelled key (`widht`) would
+  // otherwise be skipped and its default used without a word.
+  void onlyKeys(const YAML::Node& node, std::initializer_list<const char*> known, const std::string& field) const {
+    if (!node.IsMap()) return;
+    for (const auto& entry : node) {
+      const auto key = entry.first.as<std::string>();
+      if (std::none_of(known.begin(), known.end(), [&](const char* k) { return key == k; })) {
+        std::string list;
+        for (const char* k : known) list += (list.empty() ? "" : ", ") + std::string(k);
+        fail(field.empty() ? key : field + "." + key, "unknown key (known here: " + list + ")");
+      }
+    }
+  }
+
+  static std::string shortText(double v) {
+    char text[32];
+    std::snprintf(text, sizeof text, "%.6g", v);
+    return text;
+  }
+
   std::string text(const YAML::Node& map, const std::string& key, const std::string& fallback) const {
     if (!map.IsMap() || !map[key]) return fallback;
     return map[key].as<std::string>();
@@ -98,6 +132,7 @@ std::filesystem::path sharedDataFolder() {
 
 TextureSpec readTexture(const Reader& r, const std::string& name, const YAML::Node& n, const std::string& field, const World& w) {
   static const std::set<std::string> kinds{"bricks", "posters", "foliage", "tiles", "stones", "plain", "file"};
+  r.onlyKeys(n, {"kind", "file", "seed", "colour", "tile_m", "shift_px"}, field);
   TextureSpec t;
   t.name = name;
   t.file = r.text(n, "file", "");
@@ -140,6 +175,8 @@ void readTextures(const Reader& r, const YAML::Node& node, World& w) {
 // A scenario's appearance: textures of the world replaced by name (the same place in another season),
 // the sky's colour, the floor's texture.
 void readAppearanceOverrides(const Reader& r, const YAML::Node& s, const std::string& field, World& w) {
+  if (const YAML::Node sky = s["sky"]) r.onlyKeys(sky, {"colour"}, field + ".sky");
+  if (const YAML::Node floor = s["floor"]) r.onlyKeys(floor, {"texture"}, field + ".floor");
   if (const YAML::Node textures = s["textures"]) {
     if (!textures.IsMap()) r.fail(field + ".textures", "expected a map of texture names");
     for (const auto& entry : textures) {
@@ -169,6 +206,7 @@ void readBoxes(const Reader& r, const YAML::Node& boxes, const std::string& key,
   for (std::size_t i = 0; i < boxes.size(); ++i) {
     const std::string field = key + "[" + std::to_string(i) + "]";
     const YAML::Node& n = boxes[i];
+    r.onlyKeys(n, {"centre", "size", "yaw_deg", "height", "texture"}, field);
     BoxSpec b;
     b.centre = r.vec2(r.require(n, "centre", field), field + ".centre");
     b.size = r.vec2(r.require(n, "size", field), field + ".size");
@@ -188,6 +226,7 @@ void readGeometry(const Reader& r, const YAML::Node& root, World& w) {
     for (std::size_t i = 0; i < walls.size(); ++i) {
       const std::string field = "walls[" + std::to_string(i) + "]";
       const YAML::Node& n = walls[i];
+      r.onlyKeys(n, {"height", "texture", "polyline", "closed", "from", "to"}, field);
       const double height = r.positive(n, "height", 2.5, field);
       const std::string texture = r.require(n, "texture", field).as<std::string>();
       checkTexture(r, w, texture, field + ".texture");
@@ -210,6 +249,7 @@ void readGeometry(const Reader& r, const YAML::Node& root, World& w) {
     for (std::size_t i = 0; i < pillars.size(); ++i) {
       const std::string field = "pillars[" + std::to_string(i) + "]";
       const YAML::Node& n = pillars[i];
+      r.onlyKeys(n, {"centre", "radius", "height", "texture"}, field);
       PillarSpec p;
       p.centre = r.vec2(r.require(n, "centre", field), field + ".centre");
       p.radius = r.positive(n, "radius", 0.2, field);
@@ -226,6 +266,7 @@ void readAgents(const Reader& r, const YAML::Node& node, World& w) {
   for (std::size_t i = 0; i < node.size(); ++i) {
     const std::string field = "agents[" + std::to_string(i) + "]";
     const YAML::Node& n = node[i];
+    r.onlyKeys(n, {"name", "shape", "radius", "height", "texture", "waypoints", "speed", "loop", "start_when_robot_within", "pause_s"}, field);
     AgentSpec a;
     a.name = r.text(n, "name", "agent" + std::to_string(i));
     a.shape = r.text(n, "shape", "cylinder");
@@ -246,9 +287,13 @@ void readAgents(const Reader& r, const YAML::Node& node, World& w) {
 
 void readRobotAndSensors(const Reader& r, const YAML::Node& root, World& w) {
   const YAML::Node robot = section(root, "robot");
+  r.onlyKeys(robot, {"radius", "max_speed", "max_turn_rate", "max_accel", "max_turn_accel", "start"}, "robot");
   w.robot.radius = r.positive(robot, "radius", w.robot.radius, "robot");
+  if (w.robot.radius > 10.0) r.fail("robot.radius", "must be at most 10 m");
   w.robot.max_speed = r.positive(robot, "max_speed", w.robot.max_speed, "robot");
+  if (w.robot.max_speed > 20.0) r.fail("robot.max_speed", "must be at most 20 m/s");
   w.robot.max_turn_rate = r.positive(robot, "max_turn_rate", w.robot.max_turn_rate, "robot");
+  if (w.robot.max_turn_rate > 20.0) r.fail("robot.max_turn_rate", "must be at most 20 rad/s");
   w.robot.max_accel = r.positive(robot, "max_accel", w.robot.max_accel, "robot");
   w.robot.max_turn_accel = r.positive(robot, "max_turn_accel", w.robot.max_turn_accel, "robot");
   if (robot.IsMap() && robot["start"]) {
@@ -258,41 +303,46 @@ void readRobotAndSensors(const Reader& r, const YAML::Node& root, World& w) {
                               r.number(s[2], "robot.start[2]") * M_PI / 180.0);
   }
   const YAML::Node cam = section(root, "camera");
+  r.onlyKeys(cam, {"width", "height", "fx", "fy", "cx", "cy", "rate_hz", "noise_sigma", "exposure_s", "exposure_jitter", "motion_blur", "mount"}, "camera");
   CameraSpec& c = w.camera;
-  c.width = static_cast<int>(r.positive(cam, "width", c.width, "camera"));
-  c.height = static_cast<int>(r.positive(cam, "height", c.height, "camera"));
+  c.width = r.whole(cam, "width", c.width, "camera", 16, 4096);
+  c.height = r.whole(cam, "height", c.height, "camera", 16, 4096);
   c.fx = r.positive(cam, "fx", c.width * 500.0 / 640.0, "camera");
   c.fy = r.positive(cam, "fy", c.fx, "camera");
   c.cx = r.number(cam, "cx", c.width / 2.0, "camera");
   c.cy = r.number(cam, "cy", c.height / 2.0, "camera");
-  c.rate_hz = r.positive(cam, "rate_hz", c.rate_hz, "camera");
+  c.rate_hz = r.bounded(cam, "rate_hz", c.rate_hz, "camera", 0.1, 200.0);
   c.noise_sigma = r.positive(cam, "noise_sigma", c.noise_sigma, "camera", true);
   c.exposure_s = r.positive(cam, "exposure_s", c.exposure_s, "camera", true);
   c.exposure_jitter = r.positive(cam, "exposure_jitter", c.exposure_jitter, "camera", true);
   if (cam.IsMap() && cam["motion_blur"]) c.motion_blur = cam["motion_blur"].as<bool>();
   if (const YAML::Node m = section(cam, "mount")) {
+    r.onlyKeys(m, {"x", "y", "z", "yaw_deg"}, "camera.mount");
     c.mount_x = r.number(m, "x", c.mount_x, "camera.mount");
     c.mount_y = r.number(m, "y", c.mount_y, "camera.mount");
     c.mount_z = r.positive(m, "z", c.mount_z, "camera.mount");
     c.mount_yaw = r.number(m, "yaw_deg", 0.0, "camera.mount") * M_PI / 180.0;
   }
   const YAML::Node lid = section(root, "lidar");
+  r.onlyKeys(lid, {"beams", "fov_deg", "range_min", "range_max", "rate_hz", "noise_sigma", "dropout", "mount"}, "lidar");
   LidarSpec& l = w.lidar;
-  l.beams = static_cast<int>(r.positive(lid, "beams", l.beams, "lidar"));
-  l.fov = r.positive(lid, "fov_deg", l.fov * 180.0 / M_PI, "lidar") * M_PI / 180.0;
+  l.beams = r.whole(lid, "beams", l.beams, "lidar", 1, 100000);
+  l.fov = r.bounded(lid, "fov_deg", l.fov * 180.0 / M_PI, "lidar", 1.0, 360.0) * M_PI / 180.0;
   l.range_min = r.positive(lid, "range_min", l.range_min, "lidar", true);
-  l.range_max = r.positive(lid, "range_max", l.range_max, "lidar");
+  l.range_max = r.bounded(lid, "range_max", l.range_max, "lidar", 0.01, 1000.0);
   if (l.range_max <= l.range_min) r.fail("lidar.range_max", "must be larger than range_min");
-  l.rate_hz = r.positive(lid, "rate_hz", l.rate_hz, "lidar");
+  l.rate_hz = r.bounded(lid, "rate_hz", l.rate_hz, "lidar", 0.1, 200.0);
   l.noise_sigma = r.positive(lid, "noise_sigma", l.noise_sigma, "lidar", true);
   l.dropout = r.positive(lid, "dropout", l.dropout, "lidar", true);
   if (l.dropout > 1.0) r.fail("lidar.dropout", "is a probability, 0..1");
   if (const YAML::Node m = section(lid, "mount")) {
+    r.onlyKeys(m, {"x", "y", "z"}, "lidar.mount");
     l.mount_x = r.number(m, "x", l.mount_x, "lidar.mount");
     l.mount_y = r.number(m, "y", l.mount_y, "lidar.mount");
     l.mount_z = r.positive(m, "z", l.mount_z, "lidar.mount");
   }
   const YAML::Node base = section(root, "base");
+  r.onlyKeys(base, {"latency_s", "command_timeout_s", "slip_sigma", "odom_scale_error", "odom_heading_drift", "odom_noise_sigma"}, "base");
   BaseSpec& b = w.base;
   b.latency_s = r.positive(base, "latency_s", b.latency_s, "base", true);
   b.command_timeout_s = r.positive(base, "command_timeout_s", b.command_timeout_s, "base");
@@ -304,6 +354,7 @@ void readRobotAndSensors(const Reader& r, const YAML::Node& root, World& w) {
 
 void readLighting(const Reader& r, const YAML::Node& node, Lighting& l, const std::string& field) {
   if (!node || node.IsNull()) return;
+  r.onlyKeys(node, {"gain", "gamma"}, field);
   l.gain = r.positive(node, "gain", l.gain, field);
   l.gamma = r.positive(node, "gamma", l.gamma, field);
 }
@@ -342,11 +393,17 @@ void validate(const Reader& r, World& w) {
 World parse(const YAML::Node& root, const std::string& source, const std::string& file, const std::string& scenario) {
   Reader r(source);
   if (!root.IsMap()) r.fail("(top level)", "expected a map of keys");
+  r.onlyKeys(root, {"name", "seed", "textures", "floor", "ceiling", "sky", "lighting", "walls", "boxes", "pillars", "agents", "teach_path", "robot",
+                    "camera", "lidar", "base", "scenarios"},
+             "");
   World w;
   w.file = file;
   w.name = r.text(root, "name", std::filesystem::path(source).stem().string());
   w.seed = static_cast<unsigned>(r.number(root, "seed", 1.0, "(top level)"));
   readTextures(r, section(root, "textures"), w);
+  if (const YAML::Node floor = root["floor"]) r.onlyKeys(floor, {"texture"}, "floor");
+  if (const YAML::Node ceiling = root["ceiling"]) r.onlyKeys(ceiling, {"texture", "height"}, "ceiling");
+  if (const YAML::Node sky = root["sky"]) r.onlyKeys(sky, {"colour"}, "sky");
   if (const YAML::Node floor = root["floor"]) w.floor_texture = r.require(floor, "texture", "floor").as<std::string>();
   if (const YAML::Node ceiling = root["ceiling"]) {
     w.ceiling_texture = r.require(ceiling, "texture", "ceiling").as<std::string>();
@@ -363,6 +420,7 @@ World parse(const YAML::Node& root, const std::string& source, const std::string
     if (!scenarios || !scenarios[scenario]) r.fail("scenarios", "no scenario named '" + scenario + "'");
     const YAML::Node s = scenarios[scenario];
     const std::string field = "scenarios." + scenario;
+    r.onlyKeys(s, {"lighting", "agents", "camera_noise_sigma", "add_boxes", "textures", "sky", "floor"}, field);
     readLighting(r, section(s, "lighting"), w.lighting, field + ".lighting");
     if (s["agents"] && !s["agents"].as<bool>()) w.agents.clear();
     if (s["camera_noise_sigma"]) w.camera.noise_sigma = r.positive(s, "camera_noise_sigma", 0.0, field, true);

@@ -30,6 +30,20 @@ void YamlSection::finish() const {
   if (!unknown.empty()) throw ConfigError(where_ + ": unknown key(s): " + unknown + " (check the spelling in docs/configuration.md)");
 }
 
+void refuseUnknownSections(const YAML::Node& root, const std::string& source) {
+  static const std::set<std::string> kSections{"build", "repeat", "vision"};
+  if (!root.IsDefined() || root.IsNull()) return;  // an empty file: every default
+  if (!root.IsMap()) throw ConfigError(source + ": expected a mapping of sections (build:, vision:, repeat:)");
+  std::string unknown;
+  for (const auto& entry : root) {
+    const auto key = entry.first.as<std::string>();
+    if (!kSections.count(key)) unknown += (unknown.empty() ? "" : ", ") + key;
+  }
+  if (!unknown.empty()) {
+    throw ConfigError(source + ": unknown section(s): " + unknown + " (a configuration file holds build:, vision: and repeat:; check the spelling in docs/configuration.md)");
+  }
+}
+
 std::string shortDecimal(double value) {
   char text[32];
   std::snprintf(text, sizeof text, "%.7g", value);

@@ -11,11 +11,14 @@
 #include "ffi/ros/repeat_status_topics.hpp"
 #include "ffi/ros/ros_robot.hpp"
 #endif
+#include <cmath>
 #include <fstream>
 #include <iostream>
 #include <map>
 #include <mutex>
+#include <optional>
 
+#include "ffi/cli/command_line.hpp"
 #include "ffi/config/yaml_section.hpp"
 #include "ffi/drivers/base_watchdog.hpp"
 #include "ffi/mapformat/map_store.hpp"
@@ -65,26 +68,36 @@ int main(int argc, char** argv) {
   app.add_option("--world", world_file, "simulator world: closed loop")->check(CLI::ExistingFile);
   app.add_option("--scenario", scenario, "scenario of the world");
   app.add_option("--seed", seed, "simulator seed")->capture_default_str();
-  app.add_option("--start-offset", offset, "start LATERAL_M HEADING_DEG away from the taught start (simulator)")->expected(2);
-  app.add_option("--camera-stops-at", camera_stops_at, "fault injection: the simulated camera stops at this time (s)");
-  app.add_option("--lidar-stops-at", lidar_stops_at, "fault injection: the simulated LiDAR stops at this time (s)");
+  app.add_option("--start-offset", offset, "start LATERAL_M HEADING_DEG away from the taught start (simulator; within 5 m and 180 degrees)")
+      ->expected(2)
+      ->check(ffi::cli::finiteIn(-180.0, 180.0));
+  app.add_option("--camera-stops-at", camera_stops_at, "fault injection: the simulated camera stops at this time (s)")->check(ffi::cli::finiteIn(0.0, 1e6));
+  app.add_option("--lidar-stops-at", lidar_stops_at, "fault injection: the simulated LiDAR stops at this time (s)")->check(ffi::cli::finiteIn(0.0, 1e6));
   app.add_flag("--frozen-time", frozen_time,
                "simulator: do not charge the loop's compute time to simulated time (the default charges it, as a robot would see it)");
-  app.add_option("--extra-latency", extra_latency, "simulator: extra delay of every command on top of the compute time (s)")->capture_default_str();
+  app.add_option("--extra-latency", extra_latency, "simulator: extra delay of every command on top of the compute time (s)")
+      ->capture_default_str()
+      ->check(ffi::cli::finiteIn(0.0, 10.0));
   app.add_option("--compute-slowdown", compute_slowdown,
                  "simulator: charge the compute time this many times over, as on a computer that many times slower (>= 1)")
       ->capture_default_str()
-      ->check(CLI::Range(1.0, 100.0));
+      ->check(ffi::cli::finiteIn(1.0, 100.0));
   app.add_flag("--ros", use_ros, "repeat on a ROS 1 robot: camera, LiDAR and odometry from topics, cmd_vel out (docs/ros.md)");
   app.add_option("--ros-config", ros_config, "ROS robot file: topics, body and limits (samples/ros/ros.yaml; default: its defaults)")
       ->check(CLI::ExistingFile);
   app.add_option("--replay", replay, "a recorded session: shadow mode (nothing is commanded)")->check(CLI::ExistingFile);
-  app.add_option("--replay-rate", replay_rate, "replay speed: 1 recorded rate, 0 as fast as possible")->capture_default_str();
+  app.add_option("--replay-rate", replay_rate, "replay speed: 1 recorded rate, 0 as fast as possible")
+      ->capture_default_str()
+      ->check(ffi::cli::finiteIn(0.0, 1000.0));
   app.add_option("--features", features, "check the feature backend (must match the map's)");
   app.add_flag("--no-lidar", no_lidar, "repeat without a LiDAR: no obstacle avoidance, speed capped at repeat.safety.no_lidar_max_speed");
   app.add_flag("--config-reference", config_reference, "print every vision and repeat parameter (default, unit, range, meaning) as Markdown and exit");
   app.add_option("-o,--out", out_dir, "folder for telemetry.jsonl, config.yaml, repeat.log, summary.json")->capture_default_str();
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = ffi::cli::parseCommandLine(app, argc, argv)) return *exit_code;
+  if (!offset.empty() && std::abs(offset[0]) > 5.0) {
+    std::cerr << "ffi-repeat: --start-offset " << offset[0] << " m is more than 5 m from the taught start (the lateral offset is in metres, the heading in degrees)\n";
+    return kExitBadInput;
+  }
   if (config_reference) {
     std::cout << "| key | default | unit | range | meaning |\n|---|---|---|---|---|\n" << ffi::vision::visionConfigMarkdown() << ffi::repeat::repeatConfigMarkdown();
     return 0;
@@ -175,6 +188,8 @@ int main(int argc, char** argv) {
       ffi::repeat::OdometryReplay::checkRoute(*keyframes);  // one segment only: bad input, before anything moves
     }
     extractor = ffi::vision::makeExtractor(config.vision);
+    ffi::repeat::checkExtractorForMap(extractor->identity(), map->info(), map_file);
+    keyframes->verifyAll();  // a damaged keyframe is refused here, before anything moves
   } catch (const std::exception& e) {
     std::cerr << "ffi-repeat: " << e.what() << "\n";
     return kExitBadInput;
@@ -196,7 +211,9 @@ int main(int argc, char** argv) {
     std::cerr << line << "\n";
   };
   ffi::sim::Simulation* sim = robot->simulation();
-  double min_clearance = 1e9;
+  // The closest the footprint came to a surface; none in a world without surfaces within reach (the
+  // simulator's 1e9 m then is a sentinel, never a clearance to print).
+  std::optional<double> min_clearance;
   // Evaluation in the simulator: the tracked keyframe against the one nearest the true pose.
   std::vector<std::optional<ffi::repeat::TruePose>> keyframe_truth;
   for (std::size_t i = 0; i < keyframes->size(); ++i) {
@@ -219,7 +236,7 @@ int main(int argc, char** argv) {
     if (sim) {  // evaluation only: written next to what the loop decided, never read by it
       const auto p = sim->truePose();
       r.ground_truth = ffi::repeat::GroundTruthSample{p.x, p.y, p.theta, sim->clearance()};
-      min_clearance = std::min(min_clearance, r.ground_truth->clearance_m);
+      if (const double c = r.ground_truth->clearance_m; std::isfinite(c) && c < 1e8) min_clearance = std::min(min_clearance.value_or(c), c);
       if (r.frame) lag_meter.add(r.tracked, p.x, p.y, p.theta);
       deviation_meter.add(p.x, p.y);
     }
@@ -301,9 +318,9 @@ int main(int argc, char** argv) {
     const ffi::sim::Vec2 taught_end = last.ground_truth ? ffi::sim::Vec2{last.ground_truth->x, last.ground_truth->y} : sim->world().teach_path.back();
     const auto p = sim->truePose();
     const double end_distance = std::hypot(p.x - taught_end.x, p.y - taught_end.y);
-    summary["end_point_distance_m"] = end_distance;
+    if (std::isfinite(end_distance)) summary["end_point_distance_m"] = end_distance;  // absent: not measured
     summary["collisions"] = sim->collisions();
-    summary["min_clearance_m"] = min_clearance;
+    if (min_clearance) summary["min_clearance_m"] = *min_clearance;
     summary["final_pose"] = {{"x", p.x}, {"y", p.y}, {"theta", p.theta}};
     summary["compute_time_charged"] = !frozen_time;
     if (const auto lag = lag_meter.summary(); lag.frames > 0) {
@@ -320,7 +337,14 @@ int main(int argc, char** argv) {
       summary["lateral_max_m"] = dev.max_m;
       std::printf("lateral deviation from the taught path: RMSE %.3f m, max %.3f m\n", dev.rmse_m, dev.max_m);
     }
-    std::printf("end-point distance: %.3f m (collisions %d, min clearance %.2f m)\n", end_distance, sim->collisions(), min_clearance);
+    const auto metres = [](double v, const char* format) {
+      char text[32];
+      std::snprintf(text, sizeof text, format, v);
+      return std::string(text);
+    };
+    const std::string distance_text = std::isfinite(end_distance) ? metres(end_distance, "%.3f m") : "not measured (the simulated pose is not finite)";
+    const std::string clearance_text = min_clearance ? metres(*min_clearance, "%.2f m") : "not measured (no surface within reach)";
+    std::printf("end-point distance: %s (collisions %d, min clearance %s)\n", distance_text.c_str(), sim->collisions(), clearance_text.c_str());
   }
   if (shadow) summary["shadow"] = true;
   summary["status"] = ffi::repeat::toString(outcome.status);

@@ -25,6 +25,10 @@ bool sameScalar(const YAML::Node& a, const YAML::Node& b) {
 vision::VisionConfig visionForMap(const vision::VisionConfig& configured, const YAML::Node& user_root, const mapformat::MapInfo& map,
                                   const std::string& map_file) {
   vision::VisionConfig out = configured;
+  if (map.features.name != "xfeat" && map.features.name != "orb") {
+    throw config::ConfigError(map_file + ": the map's features are '" + map.features.name +
+                              "', which this build cannot extract (xfeat or orb); rebuild the map from its sessions with ffi-map build");
+  }
   out.backend = map.features.name == "xfeat" ? vision::Backend::XFeat : vision::Backend::Orb;
   if (map.build_parameters_yaml.empty()) return out;  // an old or hand-made map: the defaults
   YAML::Node stored;
@@ -54,6 +58,18 @@ vision::VisionConfig visionForMap(const vision::VisionConfig& configured, const 
   out.xfeat.threads = threads;
   out.orb = from_map.orb;
   return out;
+}
+
+void checkExtractorForMap(const vision::ExtractorIdentity& live, const mapformat::MapInfo& map, const std::string& map_file) {
+  if (live.name != map.features.name) {
+    throw config::ConfigError(map_file + ": the map's features are " + map.features.name + ", the extractor is " + live.name);
+  }
+  if (!map.features.model_sha256.empty() && live.model_sha256 != map.features.model_sha256) {
+    throw config::ConfigError(map_file + ": the map was built with the XFeat model " + map.features.model_sha256.substr(0, 12) +
+                              "..., this model is " + (live.model_sha256.empty() ? std::string("unknown") : live.model_sha256.substr(0, 12) + "...") +
+                              ": descriptors of different models do not match; give the map's model (--config vision.xfeat.model_path, "
+                              "FFI_XFEAT_MODEL) or rebuild the map with this one");
+  }
 }
 
 }  // namespace ffi::repeat

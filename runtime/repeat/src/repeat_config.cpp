@@ -1,5 +1,6 @@
 #include "ffi/repeat/repeat_config.hpp"
 
+#include <cmath>
 #include <map>
 #include <sstream>
 
@@ -39,6 +40,8 @@ const FieldTable<TrackingConfig> kTracking{
     {"process_noise", &TrackingConfig::process_noise, "keyframes^2 per keyframe", 0.001, 100, "Kalman prediction noise of the odometry travel"},
     {"measurement_noise", &TrackingConfig::measurement_noise, "keyframes^2", 0.001, 100,
      "Kalman noise of a match with 100 inliers (scales with 100 / inliers)"},
+    {"match_threads", &TrackingConfig::match_threads, "threads", 1, 16,
+     "keyframes matched and verified at once (K_l and K_l+1 side by side, the search window spread over them); the results do not depend on it, only the cycle's time does; 1: one after another"},
 };
 
 const FieldTable<MotionProbabilityConfig> kProbability{
@@ -256,6 +259,7 @@ const char* toString(RepeatMethod method) {
 }
 
 RepeatConfig repeatConfigFromYaml(const YAML::Node& root, const std::string& source) {
+  config::refuseUnknownSections(root, source);
   RepeatConfig c;
   config::YamlSection r(root["repeat"], source + ": repeat");
   forEachSection(c, [&](const std::string& name, auto& part, const auto& table) {
@@ -269,6 +273,7 @@ RepeatConfig repeatConfigFromYaml(const YAML::Node& root, const std::string& sou
   });
   r.finish();
   c.vision = vision::visionConfigFromYaml(config::YamlSection(root["vision"], source + ": vision"));
+  validate(c);  // a value outside its range is refused where it is read, naming the key
   return c;
 }
 
@@ -280,6 +285,8 @@ YAML::Node toYaml(const RepeatConfig& c) {
   n["vision"] = vision::toYaml(c.vision);
   return n;
 }
+
+constexpr double kMaxSweptPoints = 50000;
 
 void validate(const RepeatConfig& c) {
   vision::validate(c.vision);
@@ -314,6 +321,14 @@ void validate(const RepeatConfig& c) {
   if (c.safety.command_timeout_s < 2.0 * c.candidates.control_period_s) {
     refuse("repeat.safety.command_timeout_s = " + config::shortDecimal(c.safety.command_timeout_s) + " is shorter than two control periods (" +
            "repeat.candidates.control_period_s = " + config::shortDecimal(c.candidates.control_period_s) + "): the watchdog would stop the base between commands");
+  }
+  // Each control cycle checks every candidate's swept points against the grid: bound their number (the
+  // defaults sweep about 1 300; 20 speed sets x 201 turns x 2 000 steps would take seconds per cycle).
+  const double swept = static_cast<double>(c.candidates.speed_levels) * c.candidates.turn_samples * std::ceil(c.candidates.horizon_s / c.candidates.step_s);
+  if (swept > kMaxSweptPoints) {
+    refuse("repeat.candidates.speed_levels x repeat.candidates.turn_samples x (repeat.candidates.horizon_s / repeat.candidates.step_s) = " +
+           config::shortDecimal(swept) + " swept points per control cycle, more than " + config::shortDecimal(kMaxSweptPoints) +
+           ": fewer speed sets or turn samples, a shorter horizon or a longer step");
   }
   if (c.grid.cell_m * 4 > c.grid.size_m) {
     refuse("repeat.grid.cell_m = " + config::shortDecimal(c.grid.cell_m) + " leaves fewer than 4 cells across repeat.grid.size_m = " +

@@ -51,6 +51,10 @@ const vision::ImageFeatures& RouteKeyframes::features(std::size_t i) {
   return cache_.front().second;
 }
 
+void RouteKeyframes::verifyAll() const {
+  for (const auto& h : headers_) (void)vision::fromFeatureSet(map_.loadFeatures(h.id), {h.image_width, h.image_height});
+}
+
 TaughtPose RouteKeyframes::taughtPose(std::size_t i) const {
   const auto& h = headers_.at(i);
   return {h.segment_id, h.odom.x, h.odom.y, h.odom.theta, h.stamp_ns};

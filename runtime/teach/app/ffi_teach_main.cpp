@@ -17,6 +17,7 @@
 #include "ffi/ros/ros_robot.hpp"
 #endif
 
+#include "ffi/cli/command_line.hpp"
 #include "ffi/mapformat/errors.hpp"
 #include "ffi/robot/robot_factory.hpp"
 #include "ffi/sim/scripted_operator.hpp"
@@ -46,14 +47,14 @@ int main(int argc, char** argv) {
   app.add_flag("--ros", use_ros, "a ROS 1 robot: camera, LiDAR, odometry and the operator's cmd_vel from topics (docs/ros.md); Ctrl-C ends the session");
   app.add_option("--ros-config", ros_config, "ROS robot file: topics, body and limits (samples/ros/ros.yaml; default: its defaults)")
       ->check(CLI::ExistingFile);
-  app.add_option("--camera-rate", rate, "override the simulated camera rate (Hz)");
+  app.add_option("--camera-rate", rate, "override the simulated camera rate (Hz)")->check(ffi::cli::finiteIn(0.1, 200.0));
   app.add_option("-o,--output", output, "session file to write")->capture_default_str();
   app.add_option("--encoding", config.encoding, "frame encoding: png or jpeg")->check(CLI::IsMember({"png", "jpeg"}))->capture_default_str();
-  app.add_option("--max-duration", config.max_duration_s, "stop after this many seconds")->capture_default_str();
+  app.add_option("--max-duration", config.max_duration_s, "stop after this many seconds")->capture_default_str()->check(ffi::cli::finiteIn(0.1, 86400.0));
   app.add_flag("--force", force, "replace an existing session file");
   app.add_option("--path-part", path_part, "drive only waypoints FIRST..LAST of the world's teach path (0-based, inclusive): one segment of a multi-segment route")
       ->expected(2);
-  CLI11_PARSE(app, argc, argv);
+  if (const auto exit_code = ffi::cli::parseCommandLine(app, argc, argv)) return *exit_code;
   if ((world_file.empty() ? 0 : 1) + (camera_source.empty() ? 0 : 1) + (use_ros ? 1 : 0) != 1) {
     std::cerr << "ffi-teach: give one of --world (simulator), --camera SOURCE or --ros (a ROS 1 robot)\n";
     return 2;

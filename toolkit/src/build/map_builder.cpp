@@ -12,6 +12,7 @@
 #include <sstream>
 
 #include "ffi/mapformat/map_store.hpp"
+#include "ffi/mapformat/output_path.hpp"
 #include "ffi/mapformat/session_store.hpp"
 #include "ffi/vision/feature_set_codec.hpp"
 #include "ffi/vision/flow_estimator.hpp"
@@ -311,6 +312,11 @@ MapBuilder::MapBuilder(MapBuildConfig config, ProgressCallback progress)
 MapBuildReport MapBuilder::build(const std::vector<std::filesystem::path>& sessions, const std::filesystem::path& output,
                                  bool overwrite) const {
   if (sessions.empty()) throw BuildError("no sessions given");
+  for (const auto& session : sessions) {
+    if (mapformat::sameFile(session, output)) {
+      throw BuildError(output.string() + ": is also an input session; the map must not replace its own recording (choose another output path)");
+    }
+  }
   std::error_code ec;
   if (std::filesystem::exists(output, ec) && !overwrite) {
     throw BuildError(output.string() + ": already exists; refusing to overwrite a map (choose another path or pass --force)");

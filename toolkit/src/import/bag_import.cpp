@@ -14,6 +14,7 @@
 
 #include "ffi/mapformat/errors.hpp"
 #include "ffi/mapformat/message_rows.hpp"
+#include "ffi/mapformat/output_path.hpp"
 #include "ffi/mapformat/session_store.hpp"
 #include "ffi/ros/message_conversions.hpp"
 
@@ -251,6 +252,7 @@ BagImportResult importBag(const std::filesystem::path& bag, const std::filesyste
   if (!(options.coverage_tolerance_s >= 0.0 && options.coverage_tolerance_s <= 10.0)) throw BagImportError("coverage tolerance must be 0..10 s");
   if (!(options.max_uncovered_fraction >= 0.0 && options.max_uncovered_fraction <= 1.0)) throw BagImportError("max uncovered fraction must be 0..1");
   if (!std::filesystem::is_regular_file(bag)) throw BagImportError(bag.string() + ": no such file");
+  if (mapformat::sameFile(bag, out)) throw BagImportError(out.string() + ": is the bag being imported; the session must not replace it (choose another output path)");
   if (std::filesystem::exists(out) && !options.overwrite) {
     throw BagImportError(out.string() + " exists; choose another name or pass --force to replace it");
   }

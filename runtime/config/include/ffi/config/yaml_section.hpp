@@ -75,6 +75,11 @@ class YamlSection {
 // Loads a YAML file; throws ConfigError naming the file on a missing file or a syntax error.
 YAML::Node loadYamlFile(const std::string& path);
 
+// The sections a configuration file may hold (one file may serve every command: build, vision, repeat).
+// Throws ConfigError naming any other top-level key (a misspelled `repaet:` would otherwise be skipped
+// and every repeat parameter silently left at its default) or a document that is not a mapping.
+void refuseUnknownSections(const YAML::Node& root, const std::string& source);
+
 // A number as the short decimal people write (0.05, not 0.0500000007), for writing YAML.
 std::string shortDecimal(double value);
 

@@ -56,8 +56,9 @@ struct RepeatConfig {
   double max_duration_s = 600.0;  // give up after this long (route not completed)
 };
 
-// Reads `repeat:` and `vision:`; unknown keys and wrong types throw config::ConfigError naming the key.
-// Does not validate ranges (a file may set only some keys; the robot's geometry is applied later).
+// Reads `repeat:` and `vision:` and validates the result (the keys not in the file keep their
+// defaults); unknown keys, wrong types and values outside their range throw config::ConfigError naming
+// the key. The repeat loop validates again after the robot's geometry is applied.
 RepeatConfig repeatConfigFromYaml(const YAML::Node& root, const std::string& source);
 YAML::Node toYaml(const RepeatConfig& config);
 // Every value within its documented range, and the few rules between values (slow_speed <= speed, ...).

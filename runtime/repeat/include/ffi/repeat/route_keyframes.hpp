@@ -29,6 +29,9 @@ class RouteKeyframes final : public KeyframeSource {
   // consecutive keyframes of the same segment, summed (segments come from different sessions).
   double taughtDurationS() const;
   std::int64_t featureLoads() const { return loads_; }
+  // Reads and decodes every keyframe's features once, keeping none: a damaged blob is found before the
+  // robot moves, not mid-route. Throws what features() would (the keyframe named).
+  void verifyAll() const;
 
  private:
   const mapformat::MapStore& map_;
