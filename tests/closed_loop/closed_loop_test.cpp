@@ -360,17 +360,17 @@ std::filesystem::path michiganSummerMap() {
 
 // Across seasons (issue 13): repeated in January (scenario "winter": the same walls with the data set's
 // January photographs, snow on the ground). The last 3 m of keyframes match with no more inliers than
-// the noise floor, so the robot crosses them on the odometry bridge and arrives by odometry. Idle, it
-// ended 0.41, 0.33 and 0.31 m off (3 seeds, 2026-12-17), with the other core busy 0.17 to 0.39 m;
-// anchored on weaker matches (30 inliers) and loaded, up to 0.95 m. The test holds 0.75 m (issue 13 asks 0.5): before the bridge the
-// robot stopped lost 1.7 m short and timed out.
+// the noise floor, so the robot crosses them on the odometry bridge and arrives by odometry. With at most
+// 500 RANSAC draws and K_l, K_l+1 verified side by side it ended 0.09, 0.18 and 0.22 m off (3 seeds, idle,
+// 2026-12-17; 0.25 m in a clean-clone CI run); before that 0.31 to 0.41 m, with the other core busy up to
+// 0.39 m. The test holds issue 13's 0.5 m: before the bridge the robot stopped lost 1.7 m short and timed out.
 TEST(ClosedLoop, TaughtInSummerRepeatedInWinterArrivesAtTheEnd) {
   if (!ffi::test::haveXFeatModel()) GTEST_SKIP() << "the seasonal route needs XFeat (ORB does not match across the seasons)";
   const auto map = michiganSummerMap();
   ffi::test::TempDir out;
   std::ofstream(out / "cap.yaml") << "repeat: {max_duration_s: 240}\n";
   const auto summary = repeatRun(map, worldFile("michigan_park"), "--scenario winter --config " + (out / "cap.yaml").string(), out);
-  expectArrived(summary, 0.75);
+  expectArrived(summary, 0.5);
   ASSERT_TRUE(summary.contains("arrival"));
   std::printf("[ info ] arrival by %s (%.2f m on odometry), end-point distance %.3f m (issue 13 asks 0.5 m)\n",
               summary["arrival"].get<std::string>().c_str(), summary.value("arrived_by_odometry_m", 0.0),

@@ -185,7 +185,9 @@ TEST(ObstacleGrid, FiltersNaNSelfHitsAndIsolatedReturns) {
 namespace {
 
 // A one-segment map whose keyframes are the given images, 0.2 m apart.
-void writeRouteMap(const std::filesystem::path& file, const std::vector<cv::Mat>& images, ffi::vision::FeatureExtractor& extractor) {
+// Keyframe i's taught odometry is i x `step` (x m, y m, theta rad): 0.2 m straight ahead by default.
+void writeRouteMap(const std::filesystem::path& file, const std::vector<cv::Mat>& images, ffi::vision::FeatureExtractor& extractor,
+                   cv::Vec3d step = {0.2, 0.0, 0.0}) {
   auto map = ffi::mapformat::MapStore::create(file, ffi::test::sampleMapInfo());
   const auto seg = map.addSegment({0, "s", "", ""});
   for (std::size_t i = 0; i < images.size(); ++i) {
@@ -194,13 +196,55 @@ void writeRouteMap(const std::filesystem::path& file, const std::vector<cv::Mat>
     kf.header.seq = static_cast<int>(i);
     kf.header.image_width = 640;
     kf.header.image_height = 480;
-    kf.header.odom = {0.2 * static_cast<double>(i), 0.0, 0.0};
+    const double n = static_cast<double>(i);
+    kf.header.odom = {step[0] * n, step[1] * n, step[2] * n};
     kf.features = ffi::vision::toFeatureSet(extractor.detectAndCompute(images[i]));
     map.addKeyframe(kf);
   }
 }
 
 }  // namespace
+
+// A turn taught on the spot: keyframes 3 degrees apart (views 30 px apart), the robot turning 1.5 keyframes
+// per frame while its odometry reports half of that. With K_l and K_l+1 alone the measurement can never be
+// ahead of l + 1 and the position falls behind by more than 2 keyframes; with K_l+2 in the window
+// (turn_lookahead_deg) it keeps within 2, and the steering flows are those of the two keyframes matched
+// last (K_l+1, K_l+2) whenever K_l+2 wins.
+TEST(KeyframeTracker, KeepsUpThroughATurnTaughtOnTheSpotWithTheLookahead) {
+  ffi::test::TempDir dir;
+  const cv::Mat scene = ffi::test::texturedScene({640 + 16 * 30 + 40, 500}, 29);
+  ffi::vision::OrbExtractor orb;
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < 16; ++i) images.push_back(ffi::test::window(scene, 30 * i));
+  const double step = 3.0 * M_PI / 180.0;
+  writeRouteMap(dir / "turn.ffimap", images, orb, {0.0, 0.0, step});
+  const auto map = ffi::mapformat::MapStore::open(dir / "turn.ffimap");
+  const auto worstLag = [&](double lookahead_deg) {
+    RouteKeyframes route(map, "");
+    TrackingConfig config;
+    config.turn_lookahead_deg = lookahead_deg;
+    KeyframeTracker tracker(route, {}, config);
+    int worst = 0;
+    for (int t = 0; t <= 9; ++t) {
+      const double truth = 1.5 * t;  // keyframes
+      const auto r = tracker.update(orb.detectAndCompute(ffi::test::window(scene, static_cast<int>(30 * truth))),
+                                    BodyMotion{0.0, 0.0, t ? 0.75 * step : 0.0});  // odometry: half the turn
+      EXPECT_EQ(r.state, TrackingState::Tracking) << t;
+      worst = std::max(worst, static_cast<int>(std::lround(std::abs(truth - static_cast<double>(r.tracked)))));
+      if (lookahead_deg > 0 && r.matched.size() == 3 && r.tracked == r.matched[2]) {
+        EXPECT_EQ(r.flows.size(), 2u);
+        if (r.flows.size() == 2 && r.flows[1]) {
+          EXPECT_LT(std::abs(*r.flows[1]), 45.0) << "the flow of K_l+2, the keyframe the robot is at, steers";
+        } else {
+          ADD_FAILURE() << "no flow of K_l+2 at frame " << t;
+        }
+      }
+    }
+    return worst;
+  };
+  EXPECT_GT(worstLag(0.0), 2) << "without the lookahead the tracker kept up: the test shows nothing";
+  EXPECT_LE(worstLag(2.0), 2);
+}
 
 // Matching keyframes side by side changes the time, nothing else: the same walk along a route, with
 // jumps that make the tracker search a window, gives the same matches, inliers, flows and positions on

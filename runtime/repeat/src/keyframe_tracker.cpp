@@ -48,6 +48,13 @@ std::vector<vision::PairFlow> KeyframeTracker::matchKeyframes(const vision::Imag
   return out;
 }
 
+bool KeyframeTracker::turnTaughtOnTheSpot(std::size_t i) const {
+  const TaughtPose a = route_.taughtPose(i), b = route_.taughtPose(i + 1);
+  if (a.segment_id != b.segment_id) return false;
+  const BodyMotion e = bodyMotion(a.x, a.y, a.theta, b.x, b.y, b.theta);
+  return std::hypot(e.forward_m, e.left_m) < kMinSpacingM && std::abs(e.turn_rad) * 180.0 / M_PI >= config_.turn_lookahead_deg;
+}
+
 TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const BodyMotion& move) {
   const double last = static_cast<double>(route_.size() - 1);
   // Predict: the odometry move projected on the taught edge, in keyframes (odometry_travel.hpp).
@@ -65,8 +72,15 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     std::vector<vision::PairFlow> flows = matchKeyframes(live, indices);
     for (std::size_t i = 0; i < indices.size(); ++i) matches.emplace_back(indices[i], std::move(flows[i]));
   };
-  matchAll(next != l ? std::vector<std::size_t>{l, next} : std::vector<std::size_t>{l});
-  for (const auto& [index, m] : matches) {  // the flow window: K_l, K_l+1
+  std::vector<std::size_t> window{l};
+  if (next != l) window.push_back(next);
+  // In a turn taught on the spot the keyframes are a few degrees apart and the robot passes more than
+  // one per frame; with K_l and K_l+1 alone the measurement can never be ahead of l + 1 and the
+  // position fell 3 to 5 keyframes behind through such corners. There the window reaches K_l+2.
+  if (config_.turn_lookahead_deg > 0 && next != l && next + 1 < route_.size() && turnTaughtOnTheSpot(next)) window.push_back(next + 1);
+  matchAll(window);
+  for (std::size_t k = 0; k < matches.size() && k < 2; ++k) {  // the flow window: K_l, K_l+1
+    const auto& m = matches[k].second;
     r.flows.push_back(m.flow.valid ? std::optional<double>(m.value) : std::nullopt);
   }
 
@@ -120,11 +134,11 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     const int w = static_cast<int>(std::clamp(reach, 2.0, 3.0 * config_.search_window));
     const auto lo = static_cast<std::size_t>(std::max(0, static_cast<int>(l) - w));
     const auto hi = std::min(route_.size() - 1, l + static_cast<std::size_t>(w));
-    std::vector<std::size_t> window;
+    std::vector<std::size_t> search;
     for (std::size_t k = lo; k <= hi; ++k) {
-      if (std::none_of(matches.begin(), matches.end(), [k](const auto& m) { return m.first == k; })) window.push_back(k);
+      if (std::none_of(matches.begin(), matches.end(), [k](const auto& m) { return m.first == k; })) search.push_back(k);
     }
-    matchAll(window);
+    matchAll(search);
     best = bestOf(matches);
     found = good(matches[best].second) && distinct(best);
     if (failures_ >= config_.lost_after_frames) {
@@ -153,7 +167,9 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     const std::size_t before = matches.size();
     const auto hi = std::min(route_.size() - 1, next + static_cast<std::size_t>(config_.search_window));
     std::vector<std::size_t> ahead_of_next;
-    for (std::size_t k = next + 1; k <= hi; ++k) ahead_of_next.push_back(k);
+    for (std::size_t k = next + 1; k <= hi; ++k) {
+      if (std::none_of(matches.begin(), matches.end(), [k](const auto& m) { return m.first == k; })) ahead_of_next.push_back(k);
+    }
     matchAll(ahead_of_next);
     const std::size_t ahead = bestOf(matches);
     if (ahead >= before && good(matches[ahead].second) && distinct(ahead)) {
@@ -167,6 +183,15 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     r.inliers.push_back(m.flow.inliers);
     r.match_ms += m.match_ms;
     r.verify_ms += m.verify_ms;
+  }
+  // K_l+2 (a turn on the spot) matched best: steering follows the keyframes the robot is between now,
+  // K_l+1 and K_l+2, not the one it has turned past.
+  if (found && !r.relocalised && window.size() == 3 && matches[best].first == window[2]) {
+    r.flows.clear();
+    for (std::size_t k = 1; k < 3; ++k) {
+      const auto& m = matches[k].second;
+      r.flows.push_back(m.flow.valid ? std::optional<double>(m.value) : std::nullopt);
+    }
   }
   if (found) {
     failures_ = 0;

@@ -33,6 +33,9 @@ struct TrackingConfig {
   double process_noise = 0.3;      // Kalman: keyframes^2 per keyframe of odometry travel
   double measurement_noise = 0.25; // Kalman: keyframes^2 of a match with 100 inliers (scales 100 / inliers)
   int match_threads = 2;           // keyframes matched at once (K_l and K_l+1 side by side); 1: one after another
+  // K_l+2 is matched too where the taught edge K_l+1 -> K_l+2 turns by at least this much (degrees) within
+  // kMinSpacingM of travel (a turn on the spot: keyframes a few degrees apart); 0: never.
+  double turn_lookahead_deg = 0.0;
 };
 
 enum class TrackingState { Tracking, Searching, Lost };
@@ -68,6 +71,7 @@ class KeyframeTracker {
   std::vector<vision::PairFlow> matchKeyframes(const vision::ImageFeatures& live, const std::vector<std::size_t>& indices);
 
  private:
+  bool turnTaughtOnTheSpot(std::size_t i) const;  // the taught edge i -> i+1 (config_.turn_lookahead_deg)
 
   KeyframeSource& route_;
   vision::FlowEstimator estimator_;
