@@ -1,7 +1,10 @@
 #include "ffi/mapformat/integrity.hpp"
 
+#include <cmath>
 #include <functional>
+#include <optional>
 
+#include "ffi/mapformat/map_store.hpp"
 #include "schema.hpp"
 
 namespace ffi::mapformat {
@@ -86,6 +89,69 @@ void checkMapBlobs(Database& db, IntegrityReport& report) {
           });
 }
 
+// What every reader of a map would refuse, found by reading the whole map as they do (the meta values,
+// each segment's keyframe headers, every keyframe's features and image, the edges, routes and edit
+// history), plus the values that readers further up refuse: a feature backend this build cannot
+// extract, camera intrinsics that cannot project, routes that run backwards or loop back on themselves.
+// A map `check` calls ok is a map every command opens.
+void checkMapReads(const std::filesystem::path& path, IntegrityReport& report) {
+  const auto problem = [&](const std::string& check, const std::string& message) { report.problems.push_back({check, message}); };
+  const auto attempt = [&](const std::string& what, const std::function<void()>& read) {
+    try {
+      read();
+    } catch (const std::exception& e) {
+      problem("read", what + ": " + e.what());
+    }
+  };
+  std::optional<MapStore> map;
+  attempt("meta", [&] { map.emplace(MapStore::open(path)); });
+  if (!map) return;
+  const MapInfo& info = map->info();
+  if (info.features.name != "xfeat" && info.features.name != "orb") {
+    problem("value", "meta.feature_backend is '" + info.features.name + "', not a feature backend of this build (xfeat, orb): the map cannot be repeated");
+  }
+  if (const auto& c = info.camera) {
+    const bool finite = std::isfinite(c->fx) && std::isfinite(c->fy) && std::isfinite(c->cx) && std::isfinite(c->cy);
+    if (!finite || c->fx <= 0 || c->fy <= 0 || c->width <= 0 || c->height <= 0) {
+      problem("value", "meta.camera_intrinsics: focal lengths and image size must be positive and finite (fx " + std::to_string(c->fx) + ", fy " +
+                           std::to_string(c->fy) + ", " + std::to_string(c->width) + "x" + std::to_string(c->height) + ")");
+    }
+  }
+  std::vector<Segment> segments;
+  attempt("segments", [&] { segments = map->segments(); });
+  int bad_keyframes = 0;
+  for (const Segment& segment : segments) {
+    std::vector<KeyframeHeader> headers;
+    attempt("segment '" + segment.name + "'", [&] { headers = map->keyframeHeaders(segment.id); });
+    for (const KeyframeHeader& h : headers) {
+      const std::size_t before = report.problems.size();
+      attempt("keyframe " + std::to_string(h.id) + " features", [&] { (void)map->loadFeatures(h.id); });
+      attempt("keyframe " + std::to_string(h.id) + " image", [&] { (void)map->loadImage(h.id); });
+      if (report.problems.size() > before && ++bad_keyframes > 20) {
+        problem("read", "more keyframes unreadable; stopped after 20");
+        return;
+      }
+    }
+  }
+  attempt("edges", [&] { (void)map->edges(); });
+  attempt("edit history", [&] { (void)map->history(); });
+  std::vector<Route> routes;
+  attempt("routes", [&] { routes = map->routes(); });
+  for (const Route& route : routes) {
+    for (std::size_t i = 0; i < route.spans.size(); ++i) {
+      const RouteSpan& span = route.spans[i];
+      const std::string where = "route '" + route.name + "' span " + std::to_string(i + 1);
+      if (span.first_seq && span.last_seq && *span.first_seq > *span.last_seq) {
+        problem("value", where + " runs backwards (seq " + std::to_string(*span.first_seq) + " to " + std::to_string(*span.last_seq) +
+                             "): a repeat drives a route forwards only");
+      }
+      if (i > 0 && route.spans[i - 1].segment_id == span.segment_id) {
+        problem("value", where + " repeats the segment of the span before it: the route loops back on itself (drive it as two routes, or split the segment)");
+      }
+    }
+  }
+}
+
 }  // namespace
 
 IntegrityReport checkIntegrity(const std::filesystem::path& path) {
@@ -108,6 +174,7 @@ IntegrityReport checkIntegrity(const std::filesystem::path& path) {
       checkSessionBlobs(db, report);
     } else {
       checkMapBlobs(db, report);
+      if (report.ok()) checkMapReads(path, report);  // after the blob checks: those name the damage more precisely
     }
   } catch (const MapFormatError& e) {
     report.problems.push_back({"open", e.what()});

@@ -68,6 +68,15 @@ Database::Database(std::filesystem::path path, OpenMode mode) : path_(std::move(
   // readonly database"). Nobody can be writing such a file here, so it is read as immutable instead.
   if (mode == OpenMode::ReadOnly && sqlite3_exec(raw, "SELECT count(*) FROM sqlite_master", nullptr, nullptr, nullptr) != SQLITE_OK) {
     const int first = sqlite3_extended_errcode(raw);
+    // Only where the -shm could not be made, and only when no writer left anything behind: a -journal
+    // (a rollback to apply) or a non-empty -wal (commits not yet in the file) would be ignored by an
+    // immutable read, which would then see old or torn data. A busy file is not read around either.
+    std::error_code ec;
+    const auto wal_bytes = std::filesystem::file_size(path_.string() + "-wal", ec);
+    const bool pending_wal = !ec && wal_bytes > 0;
+    const bool journal = std::filesystem::exists(path_.string() + "-journal", ec);
+    const bool no_shm = ((first & 0xff) == SQLITE_READONLY && first != SQLITE_READONLY_ROLLBACK) || (first & 0xff) == SQLITE_CANTOPEN;
+    if (!no_shm || pending_wal || journal) fail(first, "cannot read");
     sqlite3* immutable = nullptr;
     const int again = sqlite3_open_v2(immutableUri(path_).c_str(), &immutable, SQLITE_OPEN_READONLY | SQLITE_OPEN_URI | SQLITE_OPEN_NOMUTEX, nullptr);
     if (again == SQLITE_OK && sqlite3_exec(immutable, "SELECT count(*) FROM sqlite_master", nullptr, nullptr, nullptr) == SQLITE_OK) {

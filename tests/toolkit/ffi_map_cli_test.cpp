@@ -214,3 +214,51 @@ TEST_F(FfiMapCli, AFinishedMapReadsFromAReadOnlyFolderAndReadersLeaveNoFiles) {
   EXPECT_EQ(r.exit_code, 0) << r.err;
   std::filesystem::permissions(path("ro"), std::filesystem::perms::owner_write, std::filesystem::perm_options::add);  // so the folder can be removed
 }
+
+// `check` finds everything another command would refuse (issue 14: it said "ok" to maps that inspect,
+// report and repeat refused): each damage below, made with the sqlite3 shell on a copy of a good map,
+// is reported with exit 1, naming what is wrong.
+TEST_F(FfiMapCli, CheckFindsWhatEveryReaderRefuses) {
+  const auto map = makeMap("good.ffimap");
+  ASSERT_EQ(run("check " + map).exit_code, 0);
+  const std::string first_keyframe = "(SELECT min(id) FROM keyframes)", first_segment = "(SELECT min(id) FROM segments)";
+  const std::vector<std::pair<std::string, std::string>> damages{
+      {"UPDATE keyframes SET gt_x = 1.0, gt_y = NULL, gt_theta = 0.0 WHERE id = " + first_keyframe, "partial ground-truth pose"},
+      {"UPDATE meta SET value = 'superpoint' WHERE key = 'feature_backend'", "not a feature backend of this build"},
+      {"INSERT OR REPLACE INTO meta (key, value) VALUES ('camera_intrinsics', "
+       "'{\"cx\":320.0,\"cy\":240.0,\"distortion\":[],\"fx\":0.0,\"fy\":500.0,\"height\":480,\"width\":640}')",
+       "camera_intrinsics"},
+      {"INSERT OR REPLACE INTO meta (key, value) VALUES ('camera_intrinsics', 'not json')", "meta"},
+      {"UPDATE keyframe_features SET keypoints = X'0000C07F' || substr(keypoints, 5) WHERE keyframe_id = " + first_keyframe, "keyframe"},
+      {"INSERT INTO routes (id, name, created_utc) VALUES (50, 'back', '2026-12-17T00:00:00Z'); "
+       "INSERT INTO route_spans VALUES (50, 0, " + first_segment + ", 5, 2)",
+       "runs backwards"},
+      {"INSERT INTO routes (id, name, created_utc) VALUES (51, 'loop', '2026-12-17T00:00:00Z'); "
+       "INSERT INTO route_spans VALUES (51, 0, " + first_segment + ", NULL, NULL); INSERT INTO route_spans VALUES (51, 1, " + first_segment + ", NULL, NULL)",
+       "loops back"},
+  };
+  for (std::size_t i = 0; i < damages.size(); ++i) {
+    const auto copy = path("damaged" + std::to_string(i) + ".ffimap");
+    std::filesystem::copy_file(map, copy);
+    std::ofstream(path("damage.sql")) << damages[i].first << ";\n";
+    const auto w = runCommand("sqlite3 " + copy + " < " + path("damage.sql"), dir_.path());
+    ASSERT_EQ(w.exit_code, 0) << damages[i].first << ": " << w.err;
+    const auto r = run("check " + copy);
+    EXPECT_EQ(r.exit_code, 1) << damages[i].first << ": " << r.out << r.err;
+    EXPECT_NE(r.out.find(damages[i].second), std::string::npos) << damages[i].first << ": " << r.out;
+  }
+}
+
+// File names need not be UTF-8 (Linux allows any bytes but '/' and NUL): `build --json` and `inspect
+// --json` aborted with a JSON library message on such a name; the bytes are now replaced in the JSON.
+TEST_F(FfiMapCli, FileNamesThatAreNotUtf8AreReportedNotFatal) {
+  const auto session = makeSession("s.ffisession", 12);
+  const std::string odd = path("caf\xe9-\xff.ffisession"), odd_map = path("caf\xe9-\xff.ffimap");
+  std::filesystem::copy_file(session, odd);
+  auto r = run("build '" + odd + "' -o '" + odd_map + "' --features orb --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::accept(r.out)) << r.out;
+  r = run("inspect '" + odd_map + "' --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  EXPECT_TRUE(nlohmann::json::accept(r.out)) << r.out;
+}

@@ -101,6 +101,25 @@ TEST_F(MapEditing, StitchFindsAndVerifiesTheJunction) {
   EXPECT_EQ(junctions, 1);
   EXPECT_EQ(map.history().back().command, "stitch");
   EXPECT_TRUE(checkIntegrity(file).ok());
+  // A second route over the same junction shares its edge (it failed with a raw "UNIQUE constraint
+  // failed" before); a segment that follows itself is refused.
+  {
+    auto writable = MapStore::open(file, MapAccess::ReadWrite);
+    MapEditor editor(writable);
+    EXPECT_NO_THROW(editor.stitch("office_again", {"a", "b"}));
+    try {
+      editor.stitch("loop", {"a", "a"});
+      ADD_FAILURE() << "a route looping back on one segment was accepted";
+    } catch (const ffi::toolkit::EditError& e) {
+      EXPECT_NE(std::string(e.what()).find("follows itself"), std::string::npos) << e.what();
+    }
+  }
+  const auto after = MapStore::open(file);
+  EXPECT_EQ(after.routes().size(), 2u);
+  int shared = 0;
+  for (const auto& e : after.edges()) shared += e.kind == EdgeKind::Junction ? 1 : 0;
+  EXPECT_EQ(shared, 1);
+  EXPECT_TRUE(checkIntegrity(file).ok());
 }
 
 TEST_F(MapEditing, StitchRefusesSegmentsThatDoNotConnect) {

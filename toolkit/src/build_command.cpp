@@ -85,7 +85,7 @@ int runBuild(const BuildOptions& o) {
   }
   bar.done();
   if (o.json) {
-    std::cout << toJson(report).dump(2) << "\n";
+    std::cout << toJson(report).dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     printSummary(report);
   }

@@ -24,7 +24,7 @@ int runCheck(const CheckOptions& o) {
     j["kind"] = report.kind ? nlohmann::json(mapformat::toString(*report.kind)) : nlohmann::json(nullptr);
     j["problems"] = nlohmann::json::array();
     for (const auto& p : report.problems) j["problems"].push_back({{"check", p.check}, {"message", p.message}});
-    std::cout << j.dump(2) << "\n";
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     if (report.ok()) {
       std::cout << o.file << ": ok (" << mapformat::toString(*report.kind) << ", schema version " << report.schema_version

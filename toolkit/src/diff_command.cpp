@@ -33,7 +33,7 @@ void addDiffCommand(CLI::App& app) {
       for (const auto& d : diff.differences) {
         j["differences"].push_back({{"what", d.what}, {"change", d.change}, {"key", d.key}, {"detail", d.detail}});
       }
-      std::cout << j.dump(2) << "\n";
+      std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     } else if (diff.same()) {
       std::cout << "same\n";
     } else {

@@ -70,7 +70,7 @@ void addImportBagCommand(CLI::App& app) {
                           {"skipped_frames", r.skipped_frames}, {"odometry", r.odometry}, {"scans", r.scans},
                           {"commands", r.commands},  {"stamps_from_bag", r.stamps_from_bag}, {"duration_s", r.duration_s},
                           {"intrinsics", r.intrinsics}, {"image_type", r.image_type}, {"topics", r.topics}, {"seconds", wall}};
-      std::cout << j.dump(2) << "\n";
+      std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     } else {
       std::cout << o->out << ": " << r.frames << " frames (" << r.image_type << "), " << r.odometry << " odometry, " << r.scans << " scans, "
                 << r.commands << " commands over " << r.duration_s << " s" << (r.intrinsics ? "; camera intrinsics from CameraInfo" : "; no CameraInfo")

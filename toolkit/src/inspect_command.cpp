@@ -157,7 +157,7 @@ int runInspect(const InspectOptions& o) {
     j = describeSession(mapformat::SessionReader(o.file));
   }
   if (o.json) {
-    std::cout << j.dump(2) << "\n";
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else if (probe.kind == mapformat::FileKind::Map) {
     printMap(j, o.keyframes);
   } else {

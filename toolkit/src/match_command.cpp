@@ -99,7 +99,7 @@ int runPairs(const MatchOptions& o, vision::FeatureExtractor& extractor, const v
       j = {{"ref", ref}, {"query", query}, {"flow", nullptr}, {"inliers", 0}, {"error", e.what()}};
     }
     if (o.json) {
-      std::cout << j.dump() << "\n" << std::flush;
+      std::cout << j.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) << "\n" << std::flush;
     } else if (j.contains("error")) {
       std::cout << ref << " " << query << " error: " << j["error"].get<std::string>() << "\n";
     } else {
@@ -137,7 +137,7 @@ int runMatch(const MatchOptions& o) {
   if (o.json) {
     auto j = toJson(o.reference, o.query, result, fr.size(), fq.size());
     j["backend"] = extractor->identity().name;
-    std::cout << j.dump(2) << "\n";
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     printHuman(o.reference, o.query, result, fr.size(), fq.size());
   }

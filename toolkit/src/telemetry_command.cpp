@@ -89,7 +89,7 @@ int runTelemetry(const TelemetryOptions& o) {
     j["warnings"] = log.warnings;
     if (!o.plot.empty()) j["plot"] = o.plot;
     if (!o.trajectory.empty()) j["trajectory"] = o.trajectory;
-    std::cout << j.dump(2) << "\n";
+    std::cout << j.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   } else {
     printSummary(log, summary);
     if (!o.plot.empty()) std::cout << "wrote " << o.plot << " (tracked keyframe, direction and inliers over time)\n";

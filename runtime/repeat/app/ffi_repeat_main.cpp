@@ -364,7 +364,7 @@ int main(int argc, char** argv) {
     if (outcome.arrived_by_odometry_m) summary["arrived_by_odometry_m"] = *outcome.arrived_by_odometry_m;
   }
   if (!outcome.fault.empty()) summary["fault"] = outcome.fault;
-  std::ofstream(path("summary.json")) << summary.dump(2) << "\n";
+  std::ofstream(path("summary.json")) << summary.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   std::cout << "status: " << ffi::repeat::toString(outcome.status) << " after " << outcome.frames << " frames (" << outcome.frames_dropped
             << " dropped), " << outcome.duration_s << " s; tracked keyframe " << outcome.final_keyframe << " of " << keyframes->size() - 1
             << "\nwrote " << out_dir << "/{summary.json, telemetry.jsonl, config.yaml, repeat.log}; pictures: ffi-map telemetry " << out_dir

@@ -27,6 +27,17 @@ RouteKeyframes::RouteKeyframes(const mapformat::MapStore& map, const std::string
                              std::to_string(segments.size()) + " segments; choose one with --route (stitch segments with ffi-map stitch)");
   }
   name_ = chosen->name;
+  for (std::size_t i = 0; i < chosen->spans.size(); ++i) {  // what `ffi-map check` reports as well
+    const auto& span = chosen->spans[i];
+    if (span.first_seq && span.last_seq && *span.first_seq > *span.last_seq) {
+      throw std::runtime_error(map.path().string() + ": route '" + name_ + "' span " + std::to_string(i + 1) +
+                               " runs backwards; a route is driven forwards only (stitch it again)");
+    }
+    if (i > 0 && chosen->spans[i - 1].segment_id == span.segment_id) {
+      throw std::runtime_error(map.path().string() + ": route '" + name_ + "' span " + std::to_string(i + 1) +
+                               " repeats the segment before it: the route loops back on itself (stitch it again)");
+    }
+  }
   for (const auto& span : chosen->spans) {
     for (const auto& h : map.keyframeHeaders(span.segment_id)) {
       if (span.first_seq && h.seq < *span.first_seq) continue;

@@ -126,7 +126,7 @@ int main(int argc, char** argv) {
                        {"duration_ratio_mean", s.duration_ratio_mean}, {"decisions_per_s_mean", s.decisions_per_s_mean}});
       }
     }
-    std::cout << out.dump(2) << "\n";
+    std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
     return 0;
   }
   const std::string md = markdownTables(file.runs, layout);

@@ -130,7 +130,7 @@ void appendResult(const std::filesystem::path& file, const RunResult& r) {
       if (last != '\n') line.push_back('\n');
     }
   }
-  line += toJson(r).dump();
+  line += toJson(r).dump(-1, ' ', false, nlohmann::json::error_handler_t::replace);
   line.push_back('\n');
   const int fd = ::open(file.c_str(), O_WRONLY | O_CREAT | O_APPEND, 0644);
   if (fd < 0) throw std::runtime_error("cannot open " + file.string() + " for appending");

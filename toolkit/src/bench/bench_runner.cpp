@@ -85,11 +85,11 @@ fs::path routeMap(const RouteSpec& route, const BenchTools& tools, const RunnerO
     if (in) stored = nlohmann::json::parse(in, nullptr, false);
     if (stored == made_from) return map;
     throw std::runtime_error("the map of route " + route.name + " in " + dir.string() + " was made from another definition (" +
-                             (stored.is_discarded() || stored.is_null() ? std::string("unknown") : stored.dump()) + ", now " + made_from.dump() +
+                             (stored.is_discarded() || stored.is_null() ? std::string("unknown") : stored.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace)) + ", now " + made_from.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace) +
                              "): rename the route or remove that folder");
   }
   fs::create_directories(dir);
-  std::ofstream(made_from_file) << made_from.dump(2) << "\n";
+  std::ofstream(made_from_file) << made_from.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";
   std::ostringstream teach;
   teach << quoted(tools.teach) << " --world " << quoted(route.world) << " --scenario " << quoted(route.teach_scenario) << " --seed " << route.teach_seed
         << " --camera-rate " << route.camera_rate_hz << " --force -o " << quoted(dir / "teach.ffisession");
@@ -126,6 +126,10 @@ RunResult readRun(const fs::path& dir) {
   r.status = s.value("status", "");
   r.arrived = r.status == "arrived";
   r.arrival = s.value("arrival", "");
+  // A run that could not be measured is not scored as a perfect one.
+  for (const char* needed : {"end_point_distance_m", "min_clearance_m"}) {
+    if (!s.contains(needed)) throw std::runtime_error((dir / "summary.json").string() + " has no " + needed + ": the run was not measured and cannot be scored");
+  }
   r.end_point_distance_m = s.value("end_point_distance_m", 0.0);
   r.lateral_rmse_m = s.value("lateral_rmse_m", 0.0);
   r.lateral_max_m = s.value("lateral_max_m", 0.0);

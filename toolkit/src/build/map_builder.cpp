@@ -351,7 +351,7 @@ MapBuildReport MapBuilder::build(const std::vector<std::filesystem::path>& sessi
       nlohmann::json parameters;
       for (const auto& path : sessions) parameters["sessions"].push_back(path.string());
       parameters["output"] = output.string();
-      map.appendHistory({0, "", "build", parameters.dump(), ""});
+      map.appendHistory({0, "", "build", parameters.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace), ""});
     });
   } catch (...) {
     for (const char* suffix : {"", "-wal", "-shm"}) std::filesystem::remove(partial.string() + suffix, ec);

@@ -86,7 +86,7 @@ EditSummary MapEditor::prune(const std::vector<std::int64_t>& keyframe_ids) {
     for (std::int64_t id : ids) map_.removeKeyframe(id);
     for (std::int64_t seg : segments) rejoin(seg, summary);
     summary.keyframes_removed = static_cast<int>(ids.size());
-    record("prune", nlohmann::json{{"keyframes", std::vector<std::int64_t>(ids.begin(), ids.end())}}.dump());
+    record("prune", nlohmann::json{{"keyframes", std::vector<std::int64_t>(ids.begin(), ids.end())}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   });
   summary.description = "removed " + std::to_string(summary.keyframes_removed) + " keyframe(s), recomputed " +
                         std::to_string(summary.edges_recomputed) + " edge(s)";
@@ -115,7 +115,7 @@ EditSummary MapEditor::pruneRedundant(const std::string& segment) {
     summary.keyframes_removed = static_cast<int>(removed.size());
     record("prune", nlohmann::json{{"segment", segment}, {"redundant", true}, {"keyframes", removed},
                                    {"min_inliers", config_.redundant_min_inliers}, {"max_flow_px", config_.redundant_max_flow_px}}
-                        .dump());
+                        .dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   });
   summary.description = "removed " + std::to_string(summary.keyframes_removed) + " redundant keyframe(s) from '" + segment + "'";
   return summary;
@@ -134,7 +134,7 @@ EditSummary MapEditor::split(const std::string& segment, int at_seq, const std::
     for (auto it = at; it != headers.end(); ++it) map_.moveKeyframe(it->id, part, seq++);
     rejoin(seg.id, summary);
     rejoin(part, summary);
-    record("split", nlohmann::json{{"segment", segment}, {"at_seq", at_seq}, {"new_segment", new_name}}.dump());
+    record("split", nlohmann::json{{"segment", segment}, {"at_seq", at_seq}, {"new_segment", new_name}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   });
   summary.description = "split '" + segment + "' at seq " + std::to_string(at_seq) + " into '" + segment + "' and '" + new_name + "'";
   return summary;
@@ -161,7 +161,7 @@ EditSummary MapEditor::merge(const std::string& first, const std::string& second
     for (const auto& h : hb) map_.moveKeyframe(h.id, a.id, seq++);
     map_.removeSegment(b.id);
     rejoin(a.id, summary);
-    record("merge", nlohmann::json{{"first", first}, {"second", second}, {"junction_inliers", junction.flow.inliers}}.dump());
+    record("merge", nlohmann::json{{"first", first}, {"second", second}, {"junction_inliers", junction.flow.inliers}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   });
   summary.description = "appended '" + second + "' to '" + first + "'";
   return summary;
@@ -184,7 +184,7 @@ EditSummary MapEditor::trim(const std::string& segment, int head, int tail) {
     for (std::int64_t id : ids) map_.removeKeyframe(id);
     rejoin(seg.id, summary);
     summary.keyframes_removed = static_cast<int>(ids.size());
-    record("trim", nlohmann::json{{"segment", segment}, {"head", head}, {"tail", tail}}.dump());
+    record("trim", nlohmann::json{{"segment", segment}, {"head", head}, {"tail", tail}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   });
   summary.description = "trimmed " + std::to_string(head) + " keyframe(s) from the start and " + std::to_string(tail) +
                         " from the end of '" + segment + "'";
@@ -196,7 +196,7 @@ EditSummary MapEditor::rename(const std::string& segment, const std::string& new
   EditSummary summary;
   map_.transaction([&] {
     map_.renameSegment(seg.id, new_name);
-    record("rename", nlohmann::json{{"segment", segment}, {"new_name", new_name}}.dump());
+    record("rename", nlohmann::json{{"segment", segment}, {"new_name", new_name}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   });
   summary.description = "renamed '" + segment + "' to '" + new_name + "'";
   return summary;
@@ -215,6 +215,9 @@ EditSummary MapEditor::stitch(const std::string& route, const std::vector<std::s
       const auto seg = requireSegment(segments[i]);
       if (i + 1 < segments.size()) {
         const auto next = requireSegment(segments[i + 1]);
+        if (next.id == seg.id) {
+          throw EditError("stitch: segment '" + segments[i] + "' follows itself: a route would loop back on itself (drive it as two routes, or split the segment)");
+        }
         const auto ha = map_.keyframeHeaders(seg.id), hb = map_.keyframeHeaders(next.id);
         // The best match of this segment's end among the first keyframes of the next one.
         int best_inliers = -1;
@@ -235,7 +238,12 @@ EditSummary MapEditor::stitch(const std::string& route, const std::vector<std::s
                           " keyframes of '" + segments[i + 1] + "' with at most " + std::to_string(std::max(best_inliers, 0)) +
                           " verified matches (" + std::to_string(config_.min_junction_inliers) + " needed)");
         }
-        map_.addEdge(edgeFrom(best_flow, EdgeKind::Junction, ha.back().id, hb[best].id));
+        // A junction another route already verified is shared, not added twice.
+        const auto existing = map_.edgesFrom(ha.back().id);
+        const bool known = std::any_of(existing.begin(), existing.end(), [&](const mapformat::Edge& e) {
+          return e.kind == EdgeKind::Junction && e.to_keyframe == hb[best].id;
+        });
+        if (!known) map_.addEdge(edgeFrom(best_flow, EdgeKind::Junction, ha.back().id, hb[best].id));
         junctions.push_back({{"from_segment", segments[i]}, {"to_segment", segments[i + 1]}, {"to_seq", hb[best].seq}, {"inliers", best_inliers}});
         r.spans.push_back({seg.id, first_seq, std::nullopt});
         first_seq = hb[best].seq;
@@ -244,7 +252,7 @@ EditSummary MapEditor::stitch(const std::string& route, const std::vector<std::s
       }
     }
     map_.addRoute(r);
-    record("stitch", nlohmann::json{{"route", route}, {"segments", segments}, {"junctions", junctions}}.dump());
+    record("stitch", nlohmann::json{{"route", route}, {"segments", segments}, {"junctions", junctions}}.dump(-1, ' ', false, nlohmann::json::error_handler_t::replace));
   });
   summary.description = "route '" + route + "' through " + std::to_string(segments.size()) + " segment(s), " +
                         std::to_string(junctions.size()) + " verified junction(s)";

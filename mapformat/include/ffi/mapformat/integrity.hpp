@@ -13,7 +13,7 @@
 namespace ffi::mapformat {
 
 struct IntegrityProblem {
-  std::string check;    // "open", "sqlite", "foreign_keys", "blob_size", "value", "reference"
+  std::string check;    // "open", "sqlite", "foreign_keys", "blob_size", "value", "reference", "read" (what a reader refuses)
   std::string message;  // what is wrong and where (table, row)
 };
 
