@@ -1,15 +1,21 @@
 include(GoogleTest)
 
-# ffi_add_gtest(<target> SOURCES ... LIBS ... [TIMEOUT s]): one GoogleTest executable, its tests registered
-# with CTest under their GoogleTest names (Suite.Case), so `ctest -R Sigkill` selects them.
+# ffi_add_gtest(<target> SOURCES ... LIBS ... [TIMEOUT s] [PRECOMPILE header...]): one GoogleTest
+# executable, its tests registered with CTest under their GoogleTest names (Suite.Case), so
+# `ctest -R Sigkill` selects them. Executables of five sources or more precompile GoogleTest and the
+# PRECOMPILE headers.
 function(ffi_add_gtest target)
-  cmake_parse_arguments(ARG "" "TIMEOUT;RESOURCE_LOCK" "SOURCES;LIBS" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT;RESOURCE_LOCK" "SOURCES;LIBS;PRECOMPILE" ${ARGN})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
   add_executable(${target} ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main ffi_warnings)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  list(LENGTH ARG_SOURCES source_count)
+  if(source_count GREATER_EQUAL 5)
+    ffi_precompile_headers(${target} string vector gtest/gtest.h ${ARG_PRECOMPILE})
+  endif()
   target_compile_definitions(${target} PRIVATE
     FFI_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FFI_SHARED_DIR_DEFAULT="${FFI_SHARED_DIR}"
     FFI_TEST_FIXTURE_DIR="${CMAKE_BINARY_DIR}/test-fixtures")
@@ -73,7 +79,9 @@ ffi_add_gtest(mapformat_tests
           mapformat/sigkill_test.cpp
           mapformat/schema_doc_test.cpp
           mapformat/message_rows_test.cpp
-  LIBS ffi::mapformat SQLite::SQLite3)
+          mapformat/schema_migration_test.cpp
+  LIBS ffi::mapformat SQLite::SQLite3
+  PRECOMPILE filesystem)
 
 add_subdirectory(install)
 
@@ -84,7 +92,8 @@ ffi_add_gtest(vision_tests
           vision/matcher_test.cpp
           vision/vision_config_test.cpp
           vision/shift_scale_ransac_test.cpp
-  LIBS ffi::vision opencv_imgcodecs)
+  LIBS ffi::vision opencv_imgcodecs
+  PRECOMPILE opencv2/core.hpp opencv2/imgproc.hpp)
 
 if(FFI_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
@@ -96,6 +105,10 @@ if(FFI_BUILD_BENCHMARKS)
   target_link_libraries(verifier_comparison PRIVATE ffi::vision CLI11::CLI11 opencv_imgcodecs ffi_warnings)
   target_include_directories(verifier_comparison PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
   target_compile_definitions(verifier_comparison PRIVATE FFI_SHARED_DIR_DEFAULT="${FFI_SHARED_DIR}")
+  add_executable(storage_comparison benchmarks/storage_comparison.cpp)
+  target_link_libraries(storage_comparison PRIVATE ffi::vision ffi::sim CLI11::CLI11 opencv_imgcodecs ffi_warnings)
+  target_include_directories(storage_comparison PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
+  target_compile_definitions(storage_comparison PRIVATE FFI_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FFI_SHARED_DIR_DEFAULT="${FFI_SHARED_DIR}")
 endif()
 
 ffi_add_gtest(toolkit_tests
@@ -108,7 +121,8 @@ ffi_add_gtest(toolkit_tests
           toolkit/map_edit_test.cpp
           toolkit/map_report_test.cpp
           toolkit/telemetry_log_test.cpp
-  LIBS ffi::toolkit ffi::mapformat ffi::robot ffi::teach ffi::repeat opencv_imgcodecs nlohmann_json::nlohmann_json)
+  LIBS ffi::toolkit ffi::mapformat ffi::robot ffi::teach ffi::repeat opencv_imgcodecs nlohmann_json::nlohmann_json
+  PRECOMPILE nlohmann/json.hpp opencv2/core.hpp)
 target_compile_definitions(toolkit_tests PRIVATE
   FFI_MAP_EXE="$<TARGET_FILE:ffi-map>" FFI_SAMPLE_SESSION_EXE="$<TARGET_FILE:ffi-sample-session>" FFI_REPEAT_EXE="$<TARGET_FILE:ffi-repeat>"
   FFI_TEACH_EXE="$<TARGET_FILE:ffi-teach>" FFI_SIM_EXE="$<TARGET_FILE:ffi-sim>")
@@ -124,13 +138,15 @@ ffi_add_gtest(drivers_tests
           drivers/session_replay_test.cpp
           drivers/base_watchdog_test.cpp
           drivers/ros_robot_file_test.cpp
-  LIBS ffi::drivers ffi::robot opencv_videoio opencv_imgproc)
+  LIBS ffi::drivers ffi::robot opencv_videoio opencv_imgproc
+  PRECOMPILE opencv2/core.hpp)
 
 ffi_add_gtest(sim_tests
   SOURCES sim/sim_geometry_test.cpp
           sim/sim_dynamics_test.cpp
           sim/world_loader_test.cpp
-  LIBS ffi::sim opencv_imgcodecs)
+  LIBS ffi::sim opencv_imgcodecs
+  PRECOMPILE opencv2/core.hpp)
 target_compile_definitions(sim_tests PRIVATE FFI_SIM_EXE="$<TARGET_FILE:ffi-sim>")
 add_dependencies(sim_tests ffi-sim)
 
@@ -155,7 +171,8 @@ ffi_add_gtest(repeat_tests
           repeat/stuck_recovery_test.cpp
           repeat/heading_damper_test.cpp
           repeat/heading_controller_test.cpp
-  LIBS ffi::repeat ffi::vision)
+  LIBS ffi::repeat ffi::vision
+  PRECOMPILE nlohmann/json.hpp opencv2/core.hpp)
 
 if(FFI_BUILD_BENCHMARKS)
   add_executable(repeat_benchmark benchmarks/repeat_benchmark.cpp)

@@ -12,6 +12,7 @@ std::string_view toString(ErrorKind kind) {
     case ErrorKind::ForeignFile: return "foreign file";
     case ErrorKind::WrongKind: return "wrong kind of file";
     case ErrorKind::NewerVersion: return "newer schema version";
+    case ErrorKind::OlderVersion: return "older schema version";
     case ErrorKind::MissingTable: return "missing table or column";
     case ErrorKind::BadBlob: return "bad blob";
     case ErrorKind::BadValue: return "bad value";

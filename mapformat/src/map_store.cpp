@@ -38,8 +38,8 @@ constexpr const char* kHeaderColumns =
     "SELECT id, segment_id, seq, stamp_ns, image_width, image_height, feature_count, odom_x, odom_y, odom_theta, "
     "gt_x, gt_y, gt_theta FROM keyframes";
 constexpr const char* kEdgeColumns =
-    "SELECT id, kind, from_keyframe, to_keyframe, flow_mean, flow_median, flow_mode, matches, inliers, scale_ratio "
-    "FROM edges";
+    "SELECT id, kind, from_keyframe, to_keyframe, flow_mean, flow_median, flow_mode, matches, inliers, scale_ratio, "
+    "flow_statistic FROM edges";
 
 KeyframeHeader decodeHeader(Statement& st, const Database& db) {
   KeyframeHeader h;
@@ -74,12 +74,23 @@ Edge decodeEdge(Statement& st, const Database& db) {
   e.kind = kind == "temporal" ? EdgeKind::Temporal : EdgeKind::Junction;
   e.from_keyframe = st.int64(2);
   e.to_keyframe = st.int64(3);
-  e.flow_mean = st.real(4);
+  e.flow_mean = st.optionalReal(4);
   e.flow_median = st.real(5);
   e.flow_mode = st.real(6);
   e.matches = st.integer(7);
   e.inliers = st.integer(8);
   e.scale_ratio = st.real(9);
+  const std::string statistic = st.text(10);
+  const auto parsed = edgeFlowStatisticFromString(statistic);
+  if (!parsed) {
+    throw MapFormatError(ErrorKind::BadValue, db.path(), "edge " + std::to_string(e.id) + " has unknown flow statistic '" + statistic + "'",
+                         "run `ffi-map check`");
+  }
+  e.flow_statistic = *parsed;
+  if (e.flow_statistic == EdgeFlowStatistic::Mean && !e.flow_mean) {
+    throw MapFormatError(ErrorKind::BadValue, db.path(), "edge " + std::to_string(e.id) + " takes the mean as its flow but has no flow_mean",
+                         "run `ffi-map check`");
+  }
   return e;
 }
 
@@ -420,9 +431,13 @@ std::int64_t MapStore::addEdge(const Edge& e) {
   requireKeyframeId(impl_->db, e.to_keyframe);
   Statement st(impl_->db,
                "INSERT INTO edges (kind, from_keyframe, to_keyframe, flow_mean, flow_median, flow_mode, matches, inliers, "
-               "scale_ratio) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?)");
+               "scale_ratio, flow_statistic) VALUES (?, ?, ?, ?, ?, ?, ?, ?, ?, ?)");
+  if (e.flow_statistic == EdgeFlowStatistic::Mean && !e.flow_mean) {
+    throw MapFormatError(ErrorKind::InvalidArgument, impl_->db.path(), "an edge taking the mean as its flow needs flow_mean");
+  }
   st.bind(1, toString(e.kind)).bind(2, e.from_keyframe).bind(3, e.to_keyframe).bind(4, e.flow_mean);
   st.bind(5, e.flow_median).bind(6, e.flow_mode).bind(7, e.matches).bind(8, e.inliers).bind(9, e.scale_ratio);
+  st.bind(10, toString(e.flow_statistic));
   st.run();
   return impl_->db.lastInsertId();
 }

@@ -99,7 +99,7 @@ SchemaSpec makeMapSchema() {
         {{"keyframe_id", "INTEGER PRIMARY KEY REFERENCES keyframes (id) ON DELETE CASCADE"},
          {"keypoints", "BLOB NOT NULL"},
          {"scores", "BLOB NOT NULL"},
-         {"descriptor_encoding", "TEXT NOT NULL CHECK (descriptor_encoding IN ('f32', 'f16', 'binary'))"},
+         {"descriptor_encoding", "TEXT NOT NULL CHECK (descriptor_encoding IN ('f32', 'f16', 'i8', 'binary'))"},
          {"descriptor_dim", "INTEGER NOT NULL CHECK (descriptor_dim >= 0)"},
          {"descriptors", "BLOB NOT NULL"}}},
        {"keyframe_images",
@@ -111,12 +111,13 @@ SchemaSpec makeMapSchema() {
          {"kind", "TEXT NOT NULL CHECK (kind IN ('temporal', 'junction'))"},
          {"from_keyframe", "INTEGER NOT NULL REFERENCES keyframes (id) ON DELETE CASCADE"},
          {"to_keyframe", "INTEGER NOT NULL REFERENCES keyframes (id) ON DELETE CASCADE"},
-         {"flow_mean", "REAL NOT NULL"},
+         {"flow_mean", "REAL"},
          {"flow_median", "REAL NOT NULL"},
          {"flow_mode", "REAL NOT NULL"},
          {"matches", "INTEGER NOT NULL"},
          {"inliers", "INTEGER NOT NULL"},
-         {"scale_ratio", "REAL NOT NULL"}},
+         {"scale_ratio", "REAL NOT NULL"},
+         {"flow_statistic", "TEXT NOT NULL CHECK (flow_statistic IN ('mean', 'median', 'mode'))"}},
         "UNIQUE (kind, from_keyframe, to_keyframe)"},
        {"routes",
         {{"id", "INTEGER PRIMARY KEY"}, {"name", "TEXT NOT NULL UNIQUE"}, {"created_utc", "TEXT NOT NULL"}}},
@@ -148,12 +149,45 @@ std::string createTableSql(const TableSpec& table) {
   return sql + ")";
 }
 
-// Migrations from version v to v + 1, index v - 1. Version 1 is the first schema, so there is nothing to
-// migrate yet; a future version appends its step here and bumps k*SchemaVersion.
+// Migrations from version v to v + 1, index v - 1, each run inside the opening transaction. A step
+// writes its own SQL (not the current schema's, which a later version changes again); a new version
+// appends its step here and bumps k*SchemaVersion.
 using Migration = std::function<void(Database&)>;
-const std::vector<Migration>& migrations(FileKind) {
-  static const std::vector<Migration> none;
-  return none;
+
+// Map 1 -> 2: descriptors may be int8 ('i8'); edges.flow_mean becomes the mean (NULL where unknown) and
+// edges.flow_statistic names the statistic taken as the edge's flow. Schema 1's builder stored that
+// statistic's value in flow_mean, bit for bit a copy of flow_mode (the default) or flow_median; such an edge
+// migrates with flow_statistic 'mode' (or 'median') and flow_mean NULL, any other with 'mean'.
+void migrateMap1To2(Database& db) {
+  db.exec("CREATE TABLE keyframe_features_2 (keyframe_id INTEGER PRIMARY KEY REFERENCES keyframes (id) ON DELETE CASCADE, "
+          "keypoints BLOB NOT NULL, scores BLOB NOT NULL, "
+          "descriptor_encoding TEXT NOT NULL CHECK (descriptor_encoding IN ('f32', 'f16', 'i8', 'binary')), "
+          "descriptor_dim INTEGER NOT NULL CHECK (descriptor_dim >= 0), descriptors BLOB NOT NULL)");
+  db.exec("INSERT INTO keyframe_features_2 (keyframe_id, keypoints, scores, descriptor_encoding, descriptor_dim, descriptors) "
+          "SELECT keyframe_id, keypoints, scores, descriptor_encoding, descriptor_dim, descriptors FROM keyframe_features");
+  db.exec("DROP TABLE keyframe_features");
+  db.exec("ALTER TABLE keyframe_features_2 RENAME TO keyframe_features");
+  db.exec("CREATE TABLE edges_2 (id INTEGER PRIMARY KEY, kind TEXT NOT NULL CHECK (kind IN ('temporal', 'junction')), "
+          "from_keyframe INTEGER NOT NULL REFERENCES keyframes (id) ON DELETE CASCADE, "
+          "to_keyframe INTEGER NOT NULL REFERENCES keyframes (id) ON DELETE CASCADE, "
+          "flow_mean REAL, flow_median REAL NOT NULL, flow_mode REAL NOT NULL, matches INTEGER NOT NULL, inliers INTEGER NOT NULL, "
+          "scale_ratio REAL NOT NULL, flow_statistic TEXT NOT NULL CHECK (flow_statistic IN ('mean', 'median', 'mode')), "
+          "UNIQUE (kind, from_keyframe, to_keyframe))");
+  db.exec("INSERT INTO edges_2 (id, kind, from_keyframe, to_keyframe, flow_mean, flow_median, flow_mode, matches, inliers, scale_ratio, "
+          "flow_statistic) SELECT id, kind, from_keyframe, to_keyframe, "
+          "CASE WHEN flow_mean = flow_mode OR flow_mean = flow_median THEN NULL ELSE flow_mean END, flow_median, flow_mode, matches, "
+          "inliers, scale_ratio, CASE WHEN flow_mean = flow_mode THEN 'mode' WHEN flow_mean = flow_median THEN 'median' ELSE 'mean' END "
+          "FROM edges");
+  db.exec("DROP TABLE edges");
+  db.exec("ALTER TABLE edges_2 RENAME TO edges");
+  db.exec("CREATE INDEX edges_by_from ON edges (from_keyframe)");
+  db.exec("CREATE INDEX edges_by_to ON edges (to_keyframe)");
+}
+
+const std::vector<Migration>& migrations(FileKind kind) {
+  static const std::vector<Migration> session_steps;
+  static const std::vector<Migration> map_steps{migrateMap1To2};
+  return kind == FileKind::Session ? session_steps : map_steps;
 }
 
 struct SqliteHeader {
@@ -295,15 +329,17 @@ Database openVerified(const std::filesystem::path& path, FileKind kind, OpenMode
   const SchemaSpec& schema = schemaFor(kind);
   if (version < schema.version) {
     if (mode == OpenMode::ReadOnly) {
-      throw MapFormatError(ErrorKind::NewerVersion, path,
-                           "schema version " + std::to_string(version) + " is older than " +
-                               std::to_string(schema.version) + " and the file is opened read-only",
-                           "open it once for writing (for example `ffi-map check --upgrade`) to migrate it");
+      throw MapFormatError(ErrorKind::OlderVersion, path,
+                           std::string("written with ") + toString(kind) + " schema version " + std::to_string(version) +
+                               ", older than version " + std::to_string(schema.version) + " that this build reads",
+                           "migrate it in place with `ffi-map upgrade " + path.string() +
+                               "` (keep a copy if an older ffi-vtr must still read it)");
     }
     const auto& steps = migrations(kind);
     Transaction tx(db);
     for (; version < schema.version; ++version) {
       steps.at(static_cast<std::size_t>(version - 1))(db);
+      db.exec("UPDATE meta SET value = '" + std::to_string(version + 1) + "' WHERE key = 'schema_version'");
       db.exec("PRAGMA user_version = " + std::to_string(version + 1));
     }
     tx.commit();

@@ -79,7 +79,9 @@ TEST(MapStore, RoundTripsTheKeyframeGraph) {
 
   const auto edges = map.edgesOfSegment(seg);
   ASSERT_EQ(edges.size(), 3u);
-  EXPECT_DOUBLE_EQ(edges[2].flow_mean, -7.0);
+  ASSERT_TRUE(edges[2].flow_mean.has_value());
+  EXPECT_DOUBLE_EQ(*edges[2].flow_mean, -7.0);
+  EXPECT_EQ(edges[2].flow_statistic, ffi::mapformat::EdgeFlowStatistic::Mode);
   EXPECT_EQ(edges[2].inliers, 58);
   EXPECT_EQ(map.edgesFrom(ids[0]).size(), 1u);
 

@@ -51,7 +51,7 @@ std::filesystem::path bagWith(const ffi::test::TempDir& dir, const ffi::test::Sy
 TEST(BagImport, ImagesOdometryScansCommandsAndIntrinsicsBecomeASession) {
   ffi::test::TempDir dir;
   cv::Mat original;
-  const auto r = importBag(dir, bagWith(dir, {}, &original), "--json");
+  const auto r = importBag(dir, bagWith(dir, {}, &original), "--json --encoding png");
   ASSERT_EQ(r.result.exit_code, 0) << r.result.err;
   const auto j = nlohmann::json::parse(r.result.out);
   EXPECT_EQ(j["frames"], 40);
@@ -65,7 +65,7 @@ TEST(BagImport, ImagesOdometryScansCommandsAndIntrinsicsBecomeASession) {
   ASSERT_TRUE(session.info().camera);
   EXPECT_DOUBLE_EQ(session.info().camera->fx, 500.0);
   EXPECT_EQ(session.info().camera->distortion.size(), 5u);
-  // Frames are stored losslessly: the first is the bag's first image, pixel for pixel.
+  // With --encoding png frames are stored losslessly: the first is the bag's first image, pixel for pixel.
   const auto first = *session.frames().begin();
   EXPECT_EQ(first.encoding, "png");
   EXPECT_EQ(first.stamp_ns, 1'000'000'000'000);
@@ -77,12 +77,28 @@ TEST(BagImport, ImagesOdometryScansCommandsAndIntrinsicsBecomeASession) {
   EXPECT_DOUBLE_EQ(odom.v, 0.3);
 }
 
+// By default raw images are stored as JPEG (issue 14: a session a robot can afford), close to the original.
+TEST(BagImport, RawImagesAreStoredAsJpegByDefault) {
+  ffi::test::TempDir dir;
+  cv::Mat original;
+  const auto r = importBag(dir, bagWith(dir, {}, &original));
+  ASSERT_EQ(r.result.exit_code, 0) << r.result.err;
+  const ffi::mapformat::SessionReader session(r.out);
+  const auto first = *session.frames().begin();
+  EXPECT_EQ(first.encoding, "jpeg");
+  const cv::Mat stored = cv::imdecode(first.data, cv::IMREAD_COLOR);
+  ASSERT_EQ(stored.size(), original.size());
+  // The synthetic image is noise-like texture (JPEG's hardest case): within 8 grey levels on average.
+  EXPECT_LT(cv::norm(stored, original, cv::NORM_L1) / static_cast<double>(original.total() * original.channels()), 8.0)
+      << "mean absolute difference per value, in grey levels";
+}
+
 TEST(BagImport, RgbIsStoredAsColourAndCompressedImagesKeepTheirBytes) {
   ffi::test::TempDir dir;
   ffi::test::SyntheticBag rgb;
   rgb.encoding = "rgb8";
   cv::Mat original;
-  const auto a = importBag(dir, bagWith(dir, rgb, &original));
+  const auto a = importBag(dir, bagWith(dir, rgb, &original), "--encoding png");
   ASSERT_EQ(a.result.exit_code, 0) << a.result.err;
   {
     const ffi::mapformat::SessionReader session(a.out);

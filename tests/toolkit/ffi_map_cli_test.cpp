@@ -42,7 +42,7 @@ class FfiMapCli : public ::testing::Test {
 }  // namespace
 
 TEST_F(FfiMapCli, EveryCommandHasHelp) {
-  for (const char* command : {"", "build", "inspect", "report", "edit", "stitch", "diff", "check", "match", "config", "telemetry"}) {
+  for (const char* command : {"", "build", "inspect", "report", "edit", "stitch", "diff", "check", "match", "config", "telemetry", "upgrade"}) {
     const auto r = run(std::string(command) + " --help");
     EXPECT_EQ(r.exit_code, 0) << command;
     EXPECT_NE(r.out.find("Usage"), std::string::npos) << command;
@@ -261,4 +261,40 @@ TEST_F(FfiMapCli, FileNamesThatAreNotUtf8AreReportedNotFatal) {
   r = run("inspect '" + odd_map + "' --json");
   ASSERT_EQ(r.exit_code, 0) << r.err;
   EXPECT_TRUE(nlohmann::json::accept(r.out)) << r.out;
+}
+
+// A map of schema 1 (tests/data/schema1_orb.ffimap, written by the last build that wrote schema 1):
+// readers refuse it naming `ffi-map upgrade`, which migrates it in place; a second upgrade has nothing
+// to do; the migrated map reads everywhere and its history says what happened.
+TEST_F(FfiMapCli, UpgradeMigratesASchema1MapInPlace) {
+  const auto map = path("old.ffimap");
+  std::filesystem::copy_file(std::filesystem::path(FFI_SOURCE_DIR) / "tests" / "data" / "schema1_orb.ffimap", map);
+  auto r = run("inspect " + map);
+  EXPECT_EQ(r.exit_code, 2);
+  EXPECT_NE(r.err.find("ffi-map upgrade " + map), std::string::npos) << r.err;
+  r = run("check " + map);
+  EXPECT_EQ(r.exit_code, 1);
+  EXPECT_NE(r.out.find("ffi-map upgrade"), std::string::npos) << r.out;
+
+  r = run("upgrade " + map + " --json");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto j = nlohmann::json::parse(r.out);
+  EXPECT_EQ(j["from_schema"], 1);
+  EXPECT_EQ(j["schema"], 2);
+  EXPECT_EQ(j["migrated"], true);
+  r = run("upgrade " + map);
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_NE(r.out.find("nothing to do"), std::string::npos) << r.out;
+
+  r = run("check " + map);
+  EXPECT_EQ(r.exit_code, 0) << r.out;
+  r = run("inspect " + map + " --json --keyframes");
+  ASSERT_EQ(r.exit_code, 0) << r.err;
+  const auto inspected = nlohmann::json::parse(r.out);
+  EXPECT_EQ(inspected["segments"][0]["keyframe_table"][0]["next_flow_statistic"], "mode");
+  EXPECT_EQ(inspected["edits"], 3);  // build and stitch by the old build, then the upgrade
+
+  // Not a map or session: refused, exit 2.
+  std::ofstream(path("notes.txt")) << "hello";
+  EXPECT_EQ(run("upgrade " + path("notes.txt")).exit_code, 2);
 }

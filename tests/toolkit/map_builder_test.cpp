@@ -10,6 +10,8 @@
 #include "ffi/mapformat/map_store.hpp"
 #include "ffi/mapformat/session_store.hpp"
 #include "ffi/toolkit/map_builder.hpp"
+#include "ffi/vision/feature_set_codec.hpp"
+#include "ffi/vision/flow_estimator.hpp"
 #include "fixtures.hpp"
 #include "run_command.hpp"
 #include "synthetic_images.hpp"
@@ -87,12 +89,27 @@ TEST(MapBuilder, BuildsKeyframesEdgesAndProvenance) {
   ASSERT_EQ(edges.size(), headers.size() - 1);
   // The sample turns left in its first half: the edges there carry negative flow, positive on the way back.
   const auto [lowest, highest] = std::minmax_element(edges.begin(), edges.end(),
-                                                     [](const Edge& a, const Edge& b) { return a.flow_mean < b.flow_mean; });
-  EXPECT_LT(lowest->flow_mean, -10.0);
-  EXPECT_GT(highest->flow_mean, 10.0);
+                                                     [](const Edge& a, const Edge& b) { return a.flow() < b.flow(); });
+  EXPECT_LT(lowest->flow(), -10.0);
+  EXPECT_GT(highest->flow(), 10.0);
   EXPECT_LT(lowest - edges.begin(), highest - edges.begin());
-  EXPECT_LT(edges.front().flow_mean, 0.0);
-  for (const auto& e : edges) EXPECT_GT(e.inliers, 30);
+  EXPECT_LT(edges.front().flow(), 0.0);
+  for (const auto& e : edges) {
+    EXPECT_GT(e.inliers, 30);
+    // The edge's flow is the configured statistic (the histogram mode by default); flow_mean is the mean.
+    EXPECT_EQ(e.flow_statistic, ffi::mapformat::EdgeFlowStatistic::Mode);
+    EXPECT_DOUBLE_EQ(e.flow(), e.flow_mode);
+    ASSERT_TRUE(e.flow_mean.has_value());
+  }
+  // flow_mean is what its name says: the mean of the flow between the two keyframes' stored features
+  // (schema 1 stored the mode there). Estimated again from the map, it is the same number.
+  const auto& first = edges.front();
+  const auto fa = ffi::vision::fromFeatureSet(map.loadFeatures(first.from_keyframe), {640, 480});
+  const auto fb = ffi::vision::fromFeatureSet(map.loadFeatures(first.to_keyframe), {640, 480});
+  const auto again = ffi::vision::FlowEstimator(orbConfig().vision.estimator).estimate(fb, fa);
+  ASSERT_TRUE(again.flow.valid);
+  EXPECT_DOUBLE_EQ(*first.flow_mean, again.flow.mean);
+  EXPECT_DOUBLE_EQ(first.flow_mode, again.flow.mode);
   EXPECT_TRUE(map.loadImage(headers[1].id).has_value());
   ASSERT_EQ(map.history().size(), 1u);
   EXPECT_EQ(map.history()[0].command, "build");
@@ -111,7 +128,8 @@ TEST(MapBuilder, KeyframeSpacingFollowsTheDisplacementThreshold) {
   auto map = MapStore::open(dir / "a.ffimap");
   for (const auto& e : map.edges()) {
     if (e.to_keyframe != map.keyframeCount()) {
-      EXPECT_NEAR(e.flow_mean, 30.0, 1.0);
+      EXPECT_NEAR(e.flow(), 30.0, 1.0);
+      EXPECT_NEAR(e.flow_mean.value_or(0.0), 30.0, 1.0);
     }
   }
 }
@@ -188,4 +206,33 @@ TEST(MapBuilder, TwoSessionsMakeTwoSegmentsWithDistinctNames) {
   EXPECT_EQ(report.segments[0].segment_name, "same");
   EXPECT_EQ(report.segments[1].segment_name, "same-2");
   EXPECT_EQ(MapStore::open(dir / "two.ffimap").info().source_sessions.size(), 2u);
+}
+
+// Issue 14's sizes: keyframe images are stored as JPEG by default (the sample session's frames are PNG:
+// re-encoded, a fraction of the size), as PNG on request; the stored JPEG decodes to the frame's size.
+TEST(MapBuilder, KeyframeImagesAreStoredAsJpegUnlessPngIsAsked) {
+  TempDir dir;
+  const auto session = sampleSession(dir, "teach.ffisession", 20);
+  MapBuildConfig config = orbConfig();
+  MapBuilder(config).build({session}, dir / "jpeg.ffimap", false);
+  config.image_encoding = ffi::toolkit::KeyframeImageEncoding::Png;
+  MapBuilder(config).build({session}, dir / "png.ffimap", false);
+  auto jpeg = MapStore::open(dir / "jpeg.ffimap");
+  auto png = MapStore::open(dir / "png.ffimap");
+  const auto jh = jpeg.keyframeHeaders(jpeg.segments().front().id);
+  const auto ph = png.keyframeHeaders(png.segments().front().id);
+  ASSERT_EQ(jh.size(), ph.size());
+  std::size_t jpeg_bytes = 0, png_bytes = 0;
+  for (std::size_t i = 0; i < jh.size(); ++i) {
+    const auto a = jpeg.loadImage(jh[i].id), b = png.loadImage(ph[i].id);
+    ASSERT_TRUE(a && b);
+    EXPECT_EQ(a->encoding, "jpeg");
+    EXPECT_EQ(b->encoding, "png");
+    jpeg_bytes += a->data.size();
+    png_bytes += b->data.size();
+    const cv::Mat decoded = cv::imdecode(a->data, cv::IMREAD_COLOR);
+    EXPECT_EQ(decoded.cols, jh[i].image_width);
+    EXPECT_EQ(decoded.rows, jh[i].image_height);
+  }
+  EXPECT_LT(jpeg_bytes * 3, png_bytes) << jpeg_bytes << " bytes of JPEG against " << png_bytes << " of PNG";
 }

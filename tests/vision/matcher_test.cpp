@@ -2,6 +2,7 @@
 
 #include <gtest/gtest.h>
 
+#include <limits>
 #include <random>
 
 #include "ffi/vision/feature_matcher.hpp"
@@ -113,4 +114,36 @@ TEST(FeatureSetCodec, Float16RoundTripKeepsMatchingQuality) {
   const ImageFeatures back = fromFeatureSet(stored, {640, 480});
   EXPECT_LT(cv::norm(f.descriptors, back.descriptors, cv::NORM_INF), 1e-3);
   EXPECT_EQ(FeatureMatcher().match(back, f).size(), 200u);  // every descriptor still finds itself
+}
+
+TEST(FeatureSetCodec, Int8KeepsEachDescriptorsDirectionAndMatching) {
+  const ImageFeatures f = randomFloat(200, 11);
+  const auto stored = toFeatureSet(f, ffi::mapformat::DescriptorEncoding::Int8);
+  EXPECT_EQ(stored.encoding, ffi::mapformat::DescriptorEncoding::Int8);
+  EXPECT_EQ(stored.descriptors.size(), 200u * 64u);  // one byte per value: a quarter of float32
+  // Each row's largest |value| is stored as 127 (the whole int8 range is used).
+  const cv::Mat bytes(200, 64, CV_8S, const_cast<std::uint8_t*>(stored.descriptors.data()));
+  double lowest = 0, highest = 0;
+  cv::minMaxLoc(cv::abs(bytes.row(17)), &lowest, &highest);
+  EXPECT_EQ(highest, 127.0);
+  const ImageFeatures back = fromFeatureSet(stored, {640, 480});
+  for (int r = 0; r < 200; ++r) {
+    EXPECT_NEAR(cv::norm(back.descriptors.row(r)), 1.0, 1e-5);      // read back as unit vectors
+    EXPECT_GT(back.descriptors.row(r).dot(f.descriptors.row(r)), 0.9998);  // along the original
+  }
+  EXPECT_EQ(FeatureMatcher().match(back, f).size(), 200u);
+}
+
+TEST(FeatureSetCodec, Int8RefusesNonFiniteDescriptorsAndKeepsZeroRows) {
+  ImageFeatures f = randomFloat(3, 12);
+  f.descriptors.row(0).setTo(0.f);
+  const ImageFeatures back = fromFeatureSet(toFeatureSet(f, ffi::mapformat::DescriptorEncoding::Int8), {640, 480});
+  EXPECT_EQ(cv::norm(back.descriptors.row(0)), 0.0);  // no division by zero
+  f.descriptors.at<float>(1, 5) = std::numeric_limits<float>::quiet_NaN();
+  try {
+    (void)toFeatureSet(f, ffi::mapformat::DescriptorEncoding::Int8);
+    FAIL() << "a NaN value was quantised";
+  } catch (const VisionError& e) {
+    EXPECT_NE(std::string(e.what()).find("descriptor 1"), std::string::npos) << e.what();
+  }
 }

@@ -53,7 +53,7 @@ nlohmann::json describeMap(const mapformat::MapStore& map, bool with_keyframes) 
       length += std::hypot(headers[i].odom.x - headers[i - 1].odom.x, headers[i].odom.y - headers[i - 1].odom.y);
     }
     for (const auto& [from, e] : next) {
-      flow_sum += std::abs(e.flow_mean);
+      flow_sum += std::abs(e.flow());
       inlier_sum += e.inliers;
       ++edges;
     }
@@ -72,7 +72,8 @@ nlohmann::json describeMap(const mapformat::MapStore& map, bool with_keyframes) 
                             {"features", h.feature_count}, {"odom", poseJson(h.odom)}};
         if (h.ground_truth) k["ground_truth"] = poseJson(*h.ground_truth);
         if (const auto it = next.find(h.id); it != next.end()) {
-          k["next_flow_px"] = it->second.flow_mean;
+          k["next_flow_px"] = it->second.flow();
+          k["next_flow_statistic"] = mapformat::toString(it->second.flow_statistic);
           k["next_inliers"] = it->second.inliers;
         }
         s["keyframe_table"].push_back(k);

@@ -17,6 +17,7 @@
 #include "match_command.hpp"
 #include "report_command.hpp"
 #include "telemetry_command.hpp"
+#include "upgrade_command.hpp"
 
 int main(int argc, char** argv) {
   // Our own messages say what went wrong; OpenCV's warnings on stderr would only repeat it.
@@ -35,6 +36,7 @@ int main(int argc, char** argv) {
   ffi::toolkit::addConfigCommand(app);
   ffi::toolkit::addTelemetryCommand(app);
   ffi::toolkit::addImportBagCommand(app);
+  ffi::toolkit::addUpgradeCommand(app);
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {

@@ -8,10 +8,21 @@ namespace ffi::toolkit {
 
 namespace {
 
+using config::enumMember;
 using config::FieldTable;
+
+const std::map<std::string, KeyframeImageEncoding> kImageEncodings{
+    {"jpeg", KeyframeImageEncoding::Jpeg}, {"png", KeyframeImageEncoding::Png}, {"source", KeyframeImageEncoding::Source}};
+const std::map<std::string, StoredDescriptors> kDescriptorEncodings{
+    {"f16", StoredDescriptors::Float16}, {"f32", StoredDescriptors::Float32}, {"i8", StoredDescriptors::Int8}};
 
 const FieldTable<MapBuildConfig> kBuild{
     {"store_images", &MapBuildConfig::store_images, "", 0, 0, "keep each keyframe's encoded image in the map (reports, thumbnails, re-extraction)"},
+    {"image_encoding", enumMember(&MapBuildConfig::image_encoding, kImageEncodings), "", 0, 0,
+     "stored keyframe images: JPEG (re-encoded where the session's frame is not JPEG; 83 to 92 kB for a simulated 640x480 frame at quality 85), lossless PNG (about 600 kB), or the session's encoding as it is"},
+    {"image_quality", &MapBuildConfig::image_quality, "", 1, 100, "JPEG quality of stored keyframe images that are re-encoded"},
+    {"descriptors", enumMember(&MapBuildConfig::descriptors, kDescriptorEncodings), "", 0, 0,
+     "stored float descriptors: int8 (each row's direction in signed bytes, 64 B per XFeat keypoint), float16 (128 B) or float32 (256 B); binary ones (ORB) as they are"},
     {"workers", &MapBuildConfig::workers, "threads", 1, 64, "frames decoded and featurised in parallel (one extractor each)"},
     {"max_gap_s", &MapBuildConfig::max_gap_s, "s", 0.001, 3600, "a longer pause between consecutive usable frames is reported as a warning"},
     {"min_features", &MapBuildConfig::min_features, "features", 1, 100000, "frames with fewer features are unusable (too dark, blurred, lens covered)"},

@@ -14,6 +14,7 @@
 #include "ffi/mapformat/map_store.hpp"
 #include "ffi/mapformat/output_path.hpp"
 #include "ffi/mapformat/session_store.hpp"
+#include "ffi/vision/edge_record.hpp"
 #include "ffi/vision/feature_set_codec.hpp"
 #include "ffi/vision/flow_estimator.hpp"
 #include "pose_track.hpp"
@@ -213,6 +214,34 @@ class SegmentBuilder {
     }
   }
 
+  static mapformat::DescriptorEncoding storedDescriptorEncoding(StoredDescriptors d) {
+    switch (d) {
+      case StoredDescriptors::Float32: return mapformat::DescriptorEncoding::Float32;
+      case StoredDescriptors::Int8: return mapformat::DescriptorEncoding::Int8;
+      case StoredDescriptors::Float16: break;
+    }
+    return mapformat::DescriptorEncoding::Float16;
+  }
+
+  // The keyframe's image as build.image_encoding says: the session's bytes where they already have that
+  // encoding (no second JPEG generation), else decoded and encoded again.
+  void storeImage(const mapformat::CameraFrame& frame, mapformat::Keyframe& kf) const {
+    const bool as_is = config_.image_encoding == KeyframeImageEncoding::Source ||
+                       (config_.image_encoding == KeyframeImageEncoding::Jpeg && frame.encoding == "jpeg") ||
+                       (config_.image_encoding == KeyframeImageEncoding::Png && frame.encoding == "png");
+    if (as_is) {
+      kf.image_encoding = frame.encoding;
+      kf.image = frame.data;
+      return;
+    }
+    const cv::Mat image = cv::imdecode(frame.data, cv::IMREAD_UNCHANGED);
+    if (image.empty()) throw BuildError("frame " + std::to_string(frame.id) + ": its " + frame.encoding + " image cannot be decoded");
+    const bool jpeg = config_.image_encoding == KeyframeImageEncoding::Jpeg;
+    cv::imencode(jpeg ? ".jpg" : ".png", image, kf.image,
+                 jpeg ? std::vector<int>{cv::IMWRITE_JPEG_QUALITY, config_.image_quality} : std::vector<int>{});
+    kf.image_encoding = jpeg ? "jpeg" : "png";
+  }
+
   static FrameMatch toMatch(const vision::PairFlow& p) {
     return {p.flow.valid, p.flow.inliers, p.flow.mean_displacement, p.value};
   }
@@ -237,17 +266,12 @@ class SegmentBuilder {
     kf.header.image_height = c.frame.frame.height;
     kf.header.odom = odometry_.at(c.frame.frame.stamp_ns).value_or(mapformat::Pose2D{});
     kf.header.ground_truth = ground_truth_.at(c.frame.frame.stamp_ns);
-    kf.features = vision::toFeatureSet(c.frame.features);
-    if (config_.store_images) {
-      kf.image_encoding = c.frame.frame.encoding;
-      kf.image = c.frame.frame.data;
-    }
+    kf.features = vision::toFeatureSet(c.frame.features, storedDescriptorEncoding(config_.descriptors));
+    if (config_.store_images) storeImage(c.frame.frame, kf);
     const std::int64_t id = map_.addKeyframe(kf);
     if (with_edge && keyframe_id_) {
       const auto& f = c.flow.flow;
-      map_.addEdge({0, mapformat::EdgeKind::Temporal, *keyframe_id_, id, f.valid ? c.flow.value : 0.0,
-                    f.valid ? f.median : 0.0, f.valid ? f.mode : 0.0, f.matches, f.valid ? f.inliers : 0,
-                    f.valid ? f.scale_ratio : 1.0});
+      map_.addEdge(vision::edgeFromFlow(c.flow, estimator_.config().statistic, mapformat::EdgeKind::Temporal, *keyframe_id_, id));
       if (f.valid) {
         flows_.push_back(std::abs(c.flow.value));
         inliers_.push_back(f.inliers);

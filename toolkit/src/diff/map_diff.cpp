@@ -111,7 +111,10 @@ MapDiff diffMaps(const MapStore& a, const MapStore& b, const DiffTolerance& tol)
   });
   compareMaps(sa.edges, sb.edges, "edge", out, [&](const Edge& x, const Edge& y) {
     std::string d;
-    if (std::abs(x.flow_mean - y.flow_mean) > tol.flow_px) d += "flow " + number(x.flow_mean) + " -> " + number(y.flow_mean) + " px; ";
+    if (x.flow_statistic != y.flow_statistic) {
+      d += "flow statistic " + std::string(mapformat::toString(x.flow_statistic)) + " -> " + std::string(mapformat::toString(y.flow_statistic)) + "; ";
+    }
+    if (std::abs(x.flow() - y.flow()) > tol.flow_px) d += "flow " + number(x.flow()) + " -> " + number(y.flow()) + " px; ";
     if (std::abs(x.inliers - y.inliers) > tol.inliers) d += "inliers " + std::to_string(x.inliers) + " -> " + std::to_string(y.inliers) + "; ";
     return d;
   });

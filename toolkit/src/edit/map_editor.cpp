@@ -5,6 +5,7 @@
 #include <nlohmann/json.hpp>
 #include <set>
 
+#include "ffi/vision/edge_record.hpp"
 #include "ffi/vision/feature_set_codec.hpp"
 
 namespace ffi::toolkit {
@@ -30,16 +31,6 @@ vision::PairFlow MapEditor::flowBetween(std::int64_t from_keyframe, std::int64_t
   return estimator_.estimate(fb, fa);  // f(to | from)
 }
 
-namespace {
-
-Edge edgeFrom(const vision::PairFlow& p, EdgeKind kind, std::int64_t from, std::int64_t to) {
-  const auto& f = p.flow;
-  return {0, kind, from, to, f.valid ? p.value : 0.0, f.valid ? f.median : 0.0, f.valid ? f.mode : 0.0, f.matches,
-          f.valid ? f.inliers : 0, f.valid ? f.scale_ratio : 1.0};
-}
-
-}  // namespace
-
 void MapEditor::rejoin(std::int64_t segment_id, EditSummary& summary) {
   const auto headers = map_.keyframeHeaders(segment_id);
   std::set<std::pair<std::int64_t, std::int64_t>> present;
@@ -49,7 +40,7 @@ void MapEditor::rejoin(std::int64_t segment_id, EditSummary& summary) {
   for (std::size_t i = 1; i < headers.size(); ++i) {
     const auto key = std::pair{headers[i - 1].id, headers[i].id};
     if (present.count(key)) continue;
-    map_.addEdge(edgeFrom(flowBetween(key.first, key.second), EdgeKind::Temporal, key.first, key.second));
+    map_.addEdge(vision::edgeFromFlow(flowBetween(key.first, key.second), estimator_.config().statistic, EdgeKind::Temporal, key.first, key.second));
     ++summary.edges_recomputed;
   }
   // Temporal edges that no longer join neighbours (after a split or a move) are stale.
@@ -243,7 +234,7 @@ EditSummary MapEditor::stitch(const std::string& route, const std::vector<std::s
         const bool known = std::any_of(existing.begin(), existing.end(), [&](const mapformat::Edge& e) {
           return e.kind == EdgeKind::Junction && e.to_keyframe == hb[best].id;
         });
-        if (!known) map_.addEdge(edgeFrom(best_flow, EdgeKind::Junction, ha.back().id, hb[best].id));
+        if (!known) map_.addEdge(vision::edgeFromFlow(best_flow, estimator_.config().statistic, EdgeKind::Junction, ha.back().id, hb[best].id));
         junctions.push_back({{"from_segment", segments[i]}, {"to_segment", segments[i + 1]}, {"to_seq", hb[best].seq}, {"inliers", best_inliers}});
         r.spans.push_back({seg.id, first_seq, std::nullopt});
         first_seq = hb[best].seq;

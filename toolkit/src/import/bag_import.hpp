@@ -23,8 +23,8 @@ struct BagImportOptions {
   std::string scan_topic;         // sensor_msgs/LaserScan (optional)
   std::string cmd_topic;          // geometry_msgs/Twist, the operator's commands (optional)
   std::string camera_info_topic;  // sensor_msgs/CameraInfo; empty: <image topic's namespace>/camera_info if the bag has it
-  std::string encoding = "png";   // how frames are stored: png (lossless) or jpeg; CompressedImage bytes are kept as they are
-  int jpeg_quality = 95;          // 1..100, for encoding jpeg
+  std::string encoding = "jpeg";  // how frames are stored: jpeg or png (lossless); CompressedImage bytes are kept as they are
+  int jpeg_quality = 85;          // 1..100, for encoding jpeg (as ffi-teach)
   double coverage_tolerance_s = 0.2;     // an image this close outside the odometry's time span still counts as covered
   double max_uncovered_fraction = 0.1;   // more images than this outside the odometry span: refused
   std::string robot;              // free text for the session's metadata

@@ -74,8 +74,8 @@ std::vector<MapWarning> reviewMap(const mapformat::MapStore& map, const ReviewTh
         out.push_back({seg.name, "few_inliers", "only " + std::to_string(e.inliers) + " verified matches between keyframes " +
                                                     std::to_string(h.id) + " and " + std::to_string(n.id), h.id});
       }
-      if (std::abs(e.flow_mean) > t.sharp_turn_px) {
-        out.push_back({seg.name, "sharp_turn", format("flow of %.0f px between keyframes ", e.flow_mean) + std::to_string(h.id) + " and " +
+      if (std::abs(e.flow()) > t.sharp_turn_px) {
+        out.push_back({seg.name, "sharp_turn", format("flow of %.0f px between keyframes ", e.flow()) + std::to_string(h.id) + " and " +
                                                    std::to_string(n.id) + ": a sharp turn covered by few keyframes", h.id});
       }
     }
@@ -98,20 +98,25 @@ cv::Mat drawFlowPlot(const mapformat::MapStore& map, const mapformat::Segment& s
   spec.y_label = "flow (px)";
   spec.y2_label = "inliers";
   spec.horizontal_lines = {0.0};
-  ChartSeries flow{"flow (px)", {}, {}, cv::Scalar(200, 120, 30), false, false};
-  ChartSeries mode{"median (px)", {}, {}, cv::Scalar(90, 180, 250), false, true};
+  // The edges' flow (the statistic the build took, named in the legend) and the median beside it, unless
+  // the median is that statistic; schema 1 maps migrate without a mean, so the mean is not drawn.
+  const auto statistic = next.empty() ? mapformat::EdgeFlowStatistic::Mode : next.begin()->second.flow_statistic;
+  ChartSeries flow{"flow, " + std::string(mapformat::toString(statistic)) + " (px)", {}, {}, cv::Scalar(200, 120, 30), false, false};
+  ChartSeries median{"median (px)", {}, {}, cv::Scalar(90, 180, 250), false, true};
   ChartSeries inliers{"inliers", {}, {}, cv::Scalar(40, 140, 40), true, false};
   for (std::size_t i = 0; i < headers.size(); ++i) {
     const auto it = next.find(headers[i].id);
     if (it == next.end()) continue;
     flow.x.push_back(static_cast<double>(i));
-    flow.y.push_back(it->second.flow_mean);
-    mode.x.push_back(static_cast<double>(i));
-    mode.y.push_back(it->second.flow_median);
+    flow.y.push_back(it->second.flow());
+    median.x.push_back(static_cast<double>(i));
+    median.y.push_back(it->second.flow_median);
     inliers.x.push_back(static_cast<double>(i));
     inliers.y.push_back(it->second.inliers);
   }
-  spec.series = {flow, mode, inliers};
+  spec.series = {flow};
+  if (statistic != mapformat::EdgeFlowStatistic::Median) spec.series.push_back(median);
+  spec.series.push_back(inliers);
   return drawLineChart(spec);
 }
 

@@ -18,6 +18,7 @@ enum class ErrorKind {
   ForeignFile,     // an SQLite database, but not one of ours
   WrongKind,       // a map where a session was expected, or the other way round
   NewerVersion,    // written by a newer schema version than this build understands
+  OlderVersion,    // an older schema version, opened read-only (`ffi-map upgrade` migrates it)
   MissingTable,    // a table or column of the schema is absent
   BadBlob,         // a blob whose size does not match its declared shape
   BadValue,        // NaN, infinity, NULL or a non-number where a number belongs

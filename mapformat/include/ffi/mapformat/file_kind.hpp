@@ -9,7 +9,7 @@ enum class FileKind { Session, Map };
 
 // Schema version this build writes, and the newest it reads.
 inline constexpr int kSessionSchemaVersion = 1;
-inline constexpr int kMapSchemaVersion = 1;
+inline constexpr int kMapSchemaVersion = 2;  // 2: int8 descriptors, edges.flow_mean the mean, edges.flow_statistic
 
 // File name extensions the tools use (any name opens; the header decides what a file is).
 inline constexpr const char* kSessionExtension = ".ffisession";

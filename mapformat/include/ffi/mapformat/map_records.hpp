@@ -11,9 +11,11 @@
 
 namespace ffi::mapformat {
 
-// How a descriptor row is stored. Float32/Float16 rows are float vectors (XFeat: 64 values);
+// How a descriptor row is stored. Float32/Float16 rows are float vectors (XFeat: 64 values); Int8 rows
+// are their directions, one signed byte per value, the row scaled to a largest |value| of 127 (map
+// schema 2 on; read back as unit vectors);
 // Binary rows are bit strings compared by Hamming distance (ORB: 32 bytes).
-enum class DescriptorEncoding { Float32, Float16, Binary };
+enum class DescriptorEncoding { Float32, Float16, Int8, Binary };
 
 std::string_view toString(DescriptorEncoding encoding);
 std::optional<DescriptorEncoding> descriptorEncodingFromString(std::string_view text);
@@ -65,19 +67,29 @@ struct Keyframe {
 enum class EdgeKind { Temporal, Junction };
 std::string_view toString(EdgeKind kind);
 
-// A directed edge K_from -> K_to. flow_* are the feature flow f(K_to | K_from) in pixels:
-// mean over inliers of (u_from.x - u_to.x); see docs/map-format.md for the sign.
+// Which statistic of the inliers' horizontal displacements an edge's builder took as "the" flow
+// (vision.estimator.statistic); stored per edge (map schema 2 on).
+enum class EdgeFlowStatistic { Mean, Median, Mode };
+std::string_view toString(EdgeFlowStatistic statistic);
+std::optional<EdgeFlowStatistic> edgeFlowStatisticFromString(std::string_view text);
+
+// A directed edge K_from -> K_to. flow_* are statistics of the feature flow f(K_to | K_from) in pixels
+// over the inliers' (u_from.x - u_to.x); see docs/map-format.md for the sign.
 struct Edge {
   std::int64_t id = 0;
   EdgeKind kind = EdgeKind::Temporal;
   std::int64_t from_keyframe = 0;
   std::int64_t to_keyframe = 0;
-  double flow_mean = 0.0;    // px
-  double flow_median = 0.0;  // px
-  double flow_mode = 0.0;    // px, histogram mode
-  int matches = 0;           // mutual matches before geometric verification
-  int inliers = 0;           // after RANSAC
-  double scale_ratio = 1.0;  // spread of the K_to points over spread of the K_from points
+  std::optional<double> flow_mean;  // px, mean; unknown in edges migrated from schema 1 (which stored the statistic here)
+  double flow_median = 0.0;         // px
+  double flow_mode = 0.0;           // px, histogram mode
+  int matches = 0;                  // mutual matches before geometric verification
+  int inliers = 0;                  // after RANSAC
+  double scale_ratio = 1.0;         // spread of the K_to points over spread of the K_from points
+  EdgeFlowStatistic flow_statistic = EdgeFlowStatistic::Mode;  // the statistic flow() returns
+
+  // The edge's flow: the value of flow_statistic (px).
+  double flow() const;
 };
 
 // One part of a route: a segment, optionally restricted to a seq range (inclusive).

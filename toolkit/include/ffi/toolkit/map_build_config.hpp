@@ -11,10 +11,21 @@
 
 namespace ffi::toolkit {
 
+// How a keyframe's image is stored in the map: as JPEG (re-encoded unless the session's frame already is
+// JPEG), as lossless PNG, or with the session's encoding as it is.
+enum class KeyframeImageEncoding { Jpeg, Png, Source };
+
+// How a keyframe's descriptors are stored: float16, float32 or int8 (round(127 x) of unit-length
+// descriptors; binary descriptors are always stored as they are).
+enum class StoredDescriptors { Float16, Float32, Int8 };
+
 struct MapBuildConfig {
   KeyframeSelectionConfig keyframes;
   vision::VisionConfig vision;
   bool store_images = true;  // keep each keyframe's encoded image in the map (reports, thumbnails)
+  KeyframeImageEncoding image_encoding = KeyframeImageEncoding::Jpeg;
+  int image_quality = 85;    // JPEG quality of re-encoded keyframe images (1..100)
+  StoredDescriptors descriptors = StoredDescriptors::Int8;
   int workers = 2;           // frames decoded and featurised in parallel
   double max_gap_s = 1.0;    // a longer pause between consecutive frames is reported (seconds)
   int min_features = 30;     // frames with fewer features are unusable (too dark, blurred, covered)

@@ -23,8 +23,8 @@ struct TeachConfig {
   int min_features = 150;            // fewer features: "too few features" (checked every feature_check_every frames)
   int feature_check_every = 10;
   double max_speed_mps = 1.0;        // faster: "driving too fast for the keyframe budget"
-  std::string encoding = "png";      // png (lossless) or jpeg
-  int jpeg_quality = 92;
+  std::string encoding = "jpeg";     // jpeg (default: 83 to 92 kB per simulated 640x480 frame) or png (lossless, about 600 kB)
+  int jpeg_quality = 85;             // 1..100 (docs/benchmarks.md "Files a robot can afford")
 };
 
 // The operator: a command for now, or nullopt when the operator is done (end of the teach run).
