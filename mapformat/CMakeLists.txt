@@ -17,4 +17,4 @@ ffi_library(mapformat SOURCES
 target_include_directories(ffi_mapformat PUBLIC $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated/include> PRIVATE src)
 find_package(Threads REQUIRED)
 target_link_libraries(ffi_mapformat PUBLIC ffi::messages Threads::Threads PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json)
-ffi_precompile_headers(ffi_mapformat string vector nlohmann/json.hpp)
+

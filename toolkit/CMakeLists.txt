@@ -12,7 +12,7 @@ ffi_library(toolkit SOURCES
   src/review/map_review.cpp)
 target_link_libraries(ffi_toolkit PUBLIC ffi::vision ffi::mapformat ffi::repeat nlohmann_json::nlohmann_json
                       PRIVATE opencv_imgcodecs opencv_imgproc)
-ffi_precompile_headers(ffi_toolkit string vector nlohmann/json.hpp opencv2/core.hpp opencv2/imgproc.hpp)
+
 add_executable(ffi-map
   src/main.cpp
   src/command_support.cpp
@@ -28,10 +28,10 @@ add_executable(ffi-map
   src/match_drawing.cpp
   src/telemetry_command.cpp
   src/import_bag_command.cpp
-  src/upgrade_command.cpp)
+  src/upgrade_command.cpp
+  src/pairs_file.cpp)
 target_link_libraries(ffi-map PRIVATE ffi::toolkit ffi::vision ffi::mapformat ffi::cli opencv_imgcodecs CLI11::CLI11
                       nlohmann_json::nlohmann_json ffi_warnings)
-ffi_precompile_headers(ffi-map string vector CLI/CLI.hpp nlohmann/json.hpp opencv2/core.hpp)
 if(FFI_HAVE_ROS)
   # ROS 1 bag import (not part of the installed library: its headers need ROS's).
   add_library(ffi_bag_import STATIC src/import/bag_import.cpp)
@@ -54,7 +54,6 @@ add_library(ffi_bench STATIC
 target_include_directories(ffi_bench PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src/bench)
 target_link_libraries(ffi_bench PUBLIC ffi::toolkit ffi::repeat ffi::mapformat ffi::config nlohmann_json::nlohmann_json yaml-cpp
                       PRIVATE opencv_imgcodecs ffi_warnings)
-ffi_precompile_headers(ffi_bench string vector nlohmann/json.hpp yaml-cpp/yaml.h)
 target_compile_definitions(ffi_bench PRIVATE FFI_BENCH_TEACH_EXE="$<TARGET_FILE:ffi-teach>" FFI_BENCH_MAP_EXE="$<TARGET_FILE:ffi-map>"
                            FFI_BENCH_REPEAT_EXE="$<TARGET_FILE:ffi-repeat>")
 add_executable(ffi-bench src/bench/bench_main.cpp)

@@ -12,7 +12,6 @@ ffi_library(sim SOURCES
   src/simulation.cpp
   src/world_drawing.cpp)
 target_link_libraries(ffi_sim PUBLIC ffi::drivers opencv_core opencv_imgproc PRIVATE yaml-cpp opencv_imgcodecs)
-ffi_precompile_headers(ffi_sim string vector opencv2/core.hpp opencv2/imgproc.hpp)
 # World files may take textures from the shared data folder ("shared:datasets/..."): $FFI_SHARED_DIR, else this.
 target_compile_definitions(ffi_sim PRIVATE FFI_DEFAULT_SHARED_DIR="${FFI_SHARED_DIR}")
 

@@ -30,7 +30,7 @@ ffi_library(repeat SOURCES
 target_include_directories(ffi_repeat SYSTEM PRIVATE ${PCL_INCLUDE_DIRS})
 target_link_libraries(ffi_repeat PUBLIC ffi::vision ffi::drivers ffi::mapformat ffi::config nlohmann_json::nlohmann_json
                       PRIVATE ${PCL_LIBRARIES})
-ffi_precompile_headers(ffi_repeat string vector nlohmann/json.hpp opencv2/core.hpp)
+
 # The on-robot executable: the repeat library, the drivers through the robot factory, nothing of the
 # toolkit and no plotting (ffi-map telemetry draws the pictures).
 add_executable(ffi-repeat app/ffi_repeat_main.cpp)
@@ -44,5 +44,5 @@ install(TARGETS ffi-repeat RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
 # PCL's Debian build uses the baseline x86-64 instruction set; Eigen's alignment must match it in the
 # one file that hands Eigen-holding PCL objects back and forth, or memory is freed with the wrong layout.
 if(FFI_HAS_X86_64_V3)
-  set_source_files_properties(src/obstacle_grid.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64" SKIP_PRECOMPILE_HEADERS ON)
+  set_source_files_properties(src/obstacle_grid.cpp PROPERTIES COMPILE_OPTIONS "-march=x86-64")
 endif()

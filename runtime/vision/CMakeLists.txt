@@ -18,5 +18,4 @@ ffi_library(vision SOURCES
 target_link_libraries(ffi_vision
   PUBLIC ffi::mapformat ffi::config opencv_core opencv_imgproc opencv_features2d opencv_calib3d opencv_dnn
   PRIVATE Eigen3::Eigen ffi_warnings)
-ffi_precompile_headers(ffi_vision string vector opencv2/core.hpp opencv2/imgproc.hpp)
 target_compile_definitions(ffi_vision PRIVATE FFI_DEFAULT_SHARED_DIR="${FFI_SHARED_DIR}")
