@@ -1,21 +1,19 @@
 include(GoogleTest)
 
-# ffi_add_gtest(<target> SOURCES ... LIBS ... [TIMEOUT s] [PRECOMPILE header...]): one GoogleTest
-# executable, its tests registered with CTest under their GoogleTest names (Suite.Case), so
-# `ctest -R Sigkill` selects them. Executables of five sources or more precompile GoogleTest and the
-# PRECOMPILE headers.
+# ffi_add_gtest(<target> SOURCES ... LIBS ... [TIMEOUT s]): one GoogleTest executable, its tests registered
+# with CTest under their GoogleTest names (Suite.Case), so `ctest -R Sigkill` selects them. Test code is
+# compiled at -O1: a quarter less compile time than the build type's -O3 (21.4 -> 15.3 s for the largest
+# file); it runs long only where it calls the libraries (built with the build type's flags) or the
+# executables.
 function(ffi_add_gtest target)
-  cmake_parse_arguments(ARG "" "TIMEOUT;RESOURCE_LOCK" "SOURCES;LIBS;PRECOMPILE" ${ARGN})
+  cmake_parse_arguments(ARG "" "TIMEOUT;RESOURCE_LOCK" "SOURCES;LIBS" ${ARGN})
   if(NOT ARG_TIMEOUT)
     set(ARG_TIMEOUT 300)
   endif()
   add_executable(${target} ${ARG_SOURCES})
   target_link_libraries(${target} PRIVATE ${ARG_LIBS} GTest::gtest GTest::gtest_main ffi_warnings)
   target_include_directories(${target} PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/support)
-  list(LENGTH ARG_SOURCES source_count)
-  if(source_count GREATER_EQUAL 5)
-    ffi_precompile_headers(${target} string vector gtest/gtest.h ${ARG_PRECOMPILE})
-  endif()
+  target_compile_options(${target} PRIVATE -O1)
   target_compile_definitions(${target} PRIVATE
     FFI_SOURCE_DIR="${CMAKE_SOURCE_DIR}" FFI_SHARED_DIR_DEFAULT="${FFI_SHARED_DIR}"
     FFI_TEST_FIXTURE_DIR="${CMAKE_BINARY_DIR}/test-fixtures")
@@ -80,8 +78,7 @@ ffi_add_gtest(mapformat_tests
           mapformat/schema_doc_test.cpp
           mapformat/message_rows_test.cpp
           mapformat/schema_migration_test.cpp
-  LIBS ffi::mapformat SQLite::SQLite3
-  PRECOMPILE filesystem)
+  LIBS ffi::mapformat SQLite::SQLite3)
 
 add_subdirectory(install)
 
@@ -92,8 +89,7 @@ ffi_add_gtest(vision_tests
           vision/matcher_test.cpp
           vision/vision_config_test.cpp
           vision/shift_scale_ransac_test.cpp
-  LIBS ffi::vision opencv_imgcodecs
-  PRECOMPILE opencv2/core.hpp opencv2/imgproc.hpp)
+  LIBS ffi::vision opencv_imgcodecs)
 
 if(FFI_BUILD_BENCHMARKS)
   find_package(benchmark REQUIRED)
@@ -121,8 +117,7 @@ ffi_add_gtest(toolkit_tests
           toolkit/map_edit_test.cpp
           toolkit/map_report_test.cpp
           toolkit/telemetry_log_test.cpp
-  LIBS ffi::toolkit ffi::mapformat ffi::robot ffi::teach ffi::repeat opencv_imgcodecs nlohmann_json::nlohmann_json
-  PRECOMPILE nlohmann/json.hpp opencv2/core.hpp)
+  LIBS ffi::toolkit ffi::mapformat ffi::robot ffi::teach ffi::repeat opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_compile_definitions(toolkit_tests PRIVATE
   FFI_MAP_EXE="$<TARGET_FILE:ffi-map>" FFI_SAMPLE_SESSION_EXE="$<TARGET_FILE:ffi-sample-session>" FFI_REPEAT_EXE="$<TARGET_FILE:ffi-repeat>"
   FFI_TEACH_EXE="$<TARGET_FILE:ffi-teach>" FFI_SIM_EXE="$<TARGET_FILE:ffi-sim>")
@@ -138,15 +133,13 @@ ffi_add_gtest(drivers_tests
           drivers/session_replay_test.cpp
           drivers/base_watchdog_test.cpp
           drivers/ros_robot_file_test.cpp
-  LIBS ffi::drivers ffi::robot opencv_videoio opencv_imgproc
-  PRECOMPILE opencv2/core.hpp)
+  LIBS ffi::drivers ffi::robot opencv_videoio opencv_imgproc)
 
 ffi_add_gtest(sim_tests
   SOURCES sim/sim_geometry_test.cpp
           sim/sim_dynamics_test.cpp
           sim/world_loader_test.cpp
-  LIBS ffi::sim opencv_imgcodecs
-  PRECOMPILE opencv2/core.hpp)
+  LIBS ffi::sim opencv_imgcodecs)
 target_compile_definitions(sim_tests PRIVATE FFI_SIM_EXE="$<TARGET_FILE:ffi-sim>")
 add_dependencies(sim_tests ffi-sim)
 
@@ -171,8 +164,7 @@ ffi_add_gtest(repeat_tests
           repeat/stuck_recovery_test.cpp
           repeat/heading_damper_test.cpp
           repeat/heading_controller_test.cpp
-  LIBS ffi::repeat ffi::vision
-  PRECOMPILE nlohmann/json.hpp opencv2/core.hpp)
+  LIBS ffi::repeat ffi::vision)
 
 if(FFI_BUILD_BENCHMARKS)
   add_executable(repeat_benchmark benchmarks/repeat_benchmark.cpp)
@@ -194,3 +186,4 @@ ffi_add_gtest(bench_smoke_tests
   RESOURCE_LOCK closed_loop_cpu)
 add_dependencies(bench_smoke_tests ffi-bench ffi-map ffi-teach ffi-repeat)
 target_compile_definitions(bench_smoke_tests PRIVATE FFI_BENCH_EXE="$<TARGET_FILE:ffi-bench>")
+add_subdirectory(fuzz)
