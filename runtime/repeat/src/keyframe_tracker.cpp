@@ -23,7 +23,7 @@ KeyframeTracker::KeyframeTracker(KeyframeSource& route, vision::FlowEstimatorCon
       furthest_(static_cast<std::size_t>(std::max(0.0, std::floor(start_position)))) {}
 
 vision::PairFlow KeyframeTracker::matchKeyframe(const vision::ImageFeatures& live, std::size_t index) {
-  return estimator_.estimate(live, route_.features(index));  // f(I_t | K_index)
+  return estimator_.estimate(live, *route_.features(index));  // f(I_t | K_index)
 }
 
 std::vector<vision::PairFlow> KeyframeTracker::matchKeyframes(const vision::ImageFeatures& live, const std::vector<std::size_t>& indices) {
@@ -33,13 +33,12 @@ std::vector<vision::PairFlow> KeyframeTracker::matchKeyframes(const vision::Imag
     for (std::size_t i = 0; i < indices.size(); ++i) out[i] = matchKeyframe(live, indices[i]);
     return out;
   }
-  // Copies: a keyframe source's reference lasts only until its next call (the descriptors are shared,
-  // not copied).
-  std::vector<vision::ImageFeatures> keyframes;
+  // Loaded here, on this thread (the source is not thread-safe); the helpers share ownership.
+  std::vector<std::shared_ptr<const vision::ImageFeatures>> keyframes;
   keyframes.reserve(indices.size());
   for (const std::size_t i : indices) keyframes.push_back(route_.features(i));
   const auto work = [&](std::size_t first) {
-    for (std::size_t i = first; i < indices.size(); i += threads) out[i] = estimator_.estimate(live, keyframes[i]);
+    for (std::size_t i = first; i < indices.size(); i += threads) out[i] = estimator_.estimate(live, *keyframes[i]);
   };
   std::vector<std::future<void>> helpers;
   for (std::size_t t = 1; t < threads; ++t) helpers.push_back(std::async(std::launch::async, work, t));

@@ -48,7 +48,7 @@ RouteKeyframes::RouteKeyframes(const mapformat::MapStore& map, const std::string
   if (headers_.empty()) throw std::runtime_error(map.path().string() + ": route '" + name_ + "' has no keyframes");
 }
 
-const vision::ImageFeatures& RouteKeyframes::features(std::size_t i) {
+std::shared_ptr<const vision::ImageFeatures> RouteKeyframes::features(std::size_t i) {
   for (auto it = cache_.begin(); it != cache_.end(); ++it) {
     if (it->first == i) {
       cache_.splice(cache_.begin(), cache_, it);
@@ -56,7 +56,7 @@ const vision::ImageFeatures& RouteKeyframes::features(std::size_t i) {
     }
   }
   const auto& h = headers_.at(i);
-  cache_.emplace_front(i, vision::fromFeatureSet(map_.loadFeatures(h.id), {h.image_width, h.image_height}));
+  cache_.emplace_front(i, std::make_shared<const vision::ImageFeatures>(vision::fromFeatureSet(map_.loadFeatures(h.id), {h.image_width, h.image_height})));
   ++loads_;
   if (cache_.size() > cache_size_) cache_.pop_back();
   return cache_.front().second;

@@ -5,6 +5,11 @@
 // Opening reads only the meta table. Keyframe headers are small and read per segment; features and
 // images are read on demand, one keyframe at a time, so a long map never sits in memory whole.
 // stats() counts those reads so callers and tests can see what was pulled in.
+//
+// Threads: a MapStore is used by one thread at a time, const methods included (they read through one
+// SQLite connection opened without its mutex, and count into stats()); a thread that needs the map
+// concurrently opens its own MapStore. The repeat runtime loads on its control thread and hands the
+// decoded features to its matching threads with shared ownership (repeat/keyframe_source.hpp).
 
 #include <filesystem>
 #include <functional>

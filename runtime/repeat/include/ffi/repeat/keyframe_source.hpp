@@ -5,6 +5,7 @@
 
 #include <cstddef>
 #include <cstdint>
+#include <memory>
 
 #include "ffi/vision/image_features.hpp"
 
@@ -21,8 +22,9 @@ class KeyframeSource {
   virtual ~KeyframeSource() = default;
   virtual std::size_t size() const = 0;
   virtual TaughtPose taughtPose(std::size_t i) const = 0;
-  // May load on demand; the reference stays valid until the next call. Throws on a damaged keyframe.
-  virtual const vision::ImageFeatures& features(std::size_t i) = 0;
+  // May load on demand; the caller shares ownership, so the features outlive any cache eviction (and
+  // may be read from other threads). Throws on a damaged keyframe.
+  virtual std::shared_ptr<const vision::ImageFeatures> features(std::size_t i) = 0;
 };
 
 }  // namespace ffi::repeat

@@ -21,7 +21,7 @@ class RouteKeyframes final : public KeyframeSource {
   std::size_t size() const override { return headers_.size(); }
   TaughtPose taughtPose(std::size_t i) const override;
   // Loads on demand; a damaged feature blob throws (mapformat's error names the keyframe).
-  const vision::ImageFeatures& features(std::size_t i) override;
+  std::shared_ptr<const vision::ImageFeatures> features(std::size_t i) override;
 
   const mapformat::KeyframeHeader& header(std::size_t i) const { return headers_[i]; }
   const std::string& name() const { return name_; }
@@ -38,7 +38,7 @@ class RouteKeyframes final : public KeyframeSource {
   std::string name_;
   std::vector<mapformat::KeyframeHeader> headers_;
   std::size_t cache_size_;
-  std::list<std::pair<std::size_t, vision::ImageFeatures>> cache_;  // most recent first
+  std::list<std::pair<std::size_t, std::shared_ptr<const vision::ImageFeatures>>> cache_;  // most recent first
   std::int64_t loads_ = 0;
 };
 
