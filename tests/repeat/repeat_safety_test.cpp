@@ -47,9 +47,9 @@ class MemoryKeyframes final : public KeyframeSource {
   }
   std::size_t size() const override { return features_.size(); }
   TaughtPose taughtPose(std::size_t i) const override { return poses_.at(i); }
-  const ffi::vision::ImageFeatures& features(std::size_t i) override {
+  std::shared_ptr<const ffi::vision::ImageFeatures> features(std::size_t i) override {
     if (damaged && *damaged == i) throw std::runtime_error("keyframe " + std::to_string(i) + ": feature blob is damaged (checksum mismatch)");
-    return features_.at(i);
+    return std::make_shared<const ffi::vision::ImageFeatures>(features_.at(i));
   }
   std::optional<std::size_t> damaged;
 

@@ -15,7 +15,7 @@ class PoseOnlyKeyframes final : public repeat::KeyframeSource {
   explicit PoseOnlyKeyframes(std::vector<repeat::TaughtPose> poses) : poses_(std::move(poses)) {}
   std::size_t size() const override { return poses_.size(); }
   repeat::TaughtPose taughtPose(std::size_t i) const override { return poses_.at(i); }
-  const vision::ImageFeatures& features(std::size_t) override { throw std::logic_error("no features in this test"); }
+  std::shared_ptr<const vision::ImageFeatures> features(std::size_t) override { throw std::logic_error("no features in this test"); }
 
  private:
   std::vector<repeat::TaughtPose> poses_;

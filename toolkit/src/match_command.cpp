@@ -10,6 +10,7 @@
 #include <sstream>
 
 #include "command_support.hpp"
+#include "pairs_file.hpp"
 #include "ffi/vision/vision_error.hpp"
 #include "match_drawing.hpp"
 
@@ -69,8 +70,7 @@ void printHuman(const std::string& ref, const std::string& query, const vision::
 int runPairs(const MatchOptions& o, vision::FeatureExtractor& extractor, const vision::FlowEstimator& estimator) {
   std::ifstream in(o.pairs_file);
   if (!in) throw CommandFailure(kExitError, o.pairs_file + ": cannot read the pairs file");
-  std::string line;
-  int line_no = 0, failures = 0;
+  int failures = 0;
   // Consecutive lines often share an image: keep the last few extractions.
   std::vector<std::pair<std::string, std::shared_ptr<const vision::ImageFeatures>>> cache;
   const auto featuresOf = [&](const std::string& path) {
@@ -81,15 +81,12 @@ int runPairs(const MatchOptions& o, vision::FeatureExtractor& extractor, const v
     cache.emplace_back(path, std::make_shared<const vision::ImageFeatures>(extractor.detectAndCompute(readImage(path))));
     return cache.back().second;
   };
-  while (std::getline(in, line)) {
-    ++line_no;
-    std::istringstream fields(line);
-    std::string ref, query;
-    if (!(fields >> ref)) continue;  // blank line
-    if (ref[0] == '#') continue;     // comment
+  for (const PairLine& pair : readPairLines(in, o.pairs_file)) {
+    const std::string& ref = pair.reference;
+    const std::string& query = pair.query;
     nlohmann::json j;
     try {
-      if (!(fields >> query)) throw std::runtime_error(o.pairs_file + ":" + std::to_string(line_no) + ": expected two image paths");
+      if (!pair.error.empty()) throw std::runtime_error(pair.error);
       const auto fr = featuresOf(ref);
       const auto fq = featuresOf(query);
       const auto result = estimator.estimate(*fq, *fr);

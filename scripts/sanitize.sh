@@ -1,0 +1,24 @@
+#!/usr/bin/env bash
+# The test suite under AddressSanitizer and UndefinedBehaviorSanitizer (issue 14; docs/reliability.md):
+#   scripts/sanitize.sh [CTEST_ARGS...]
+# Builds into $FFI_SANITIZE_BUILD_DIR (default ./build-sanitize) with g++ -fsanitize=address,undefined,
+# then runs every test except the long closed-loop routes, plus one short closed-loop route (the camera
+# that stops, on the office route). Any ASan report, leak (third-party leaks in tests/sanitizer/lsan.supp)
+# or UBSan finding fails its test. Extra arguments go to ctest (e.g. -R MapStore).
+set -euo pipefail
+root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
+build=${FFI_SANITIZE_BUILD_DIR:-$root/build-sanitize}
+shared=${FFI_SHARED_DIR:-$root/../shared}
+flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g -O1"
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFFI_SHARED_DIR="$shared" -DFFI_BUILD_BENCHMARKS=OFF \
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined"
+cmake --build "$build" -j2
+export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:allocator_may_return_null=1}
+export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/tests/sanitizer/lsan.supp:print_suppressions=0}
+export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+status=0
+ctest --test-dir "$build" -j2 --output-on-failure -E 'ClosedLoop|RosClosedLoop|BenchSmoke' "$@" || status=1
+if [ $# -eq 0 ]; then
+  ctest --test-dir "$build" --output-on-failure -R 'ClosedLoop.CameraThatStopsStopsTheRobotWithinAControlCycle' || status=1
+fi
+exit $status

@@ -1,0 +1,3 @@
+repeat:
+  candidates:
+    step_s: .nan
