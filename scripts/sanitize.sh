@@ -9,8 +9,13 @@ set -euo pipefail
 root=$(cd "$(dirname "${BASH_SOURCE[0]}")/.." && pwd)
 build=${FFI_SANITIZE_BUILD_DIR:-$root/build-sanitize}
 shared=${FFI_SHARED_DIR:-$root/../shared}
-flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g -O1"
-cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFFI_SHARED_DIR="$shared" -DFFI_BUILD_BENCHMARKS=OFF \
+# Eigen switches to its own aligned allocator under AddressSanitizer, while Debian's PCL (not
+# instrumented, baseline x86-64) allocates with plain malloc: an Eigen-holding PCL object made in PCL and
+# freed in our code would then be freed the wrong way. So this build is baseline x86-64 throughout (no
+# AVX: 16-byte alignment, which glibc's malloc gives) and tells Eigen that malloc is aligned, as it is
+# in the normal build.
+flags="-fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g -O1 -DEIGEN_MALLOC_ALREADY_ALIGNED=1"
+cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFFI_SHARED_DIR="$shared" -DFFI_BUILD_BENCHMARKS=OFF -DFFI_NATIVE_ARCH=OFF \
   -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" -DCMAKE_SHARED_LINKER_FLAGS="-fsanitize=address,undefined"
 cmake --build "$build" -j2
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:allocator_may_return_null=1}

@@ -18,10 +18,10 @@ RosNode::~RosNode() {
 }
 
 RosNode& RosNode::start(const std::string& name, double master_timeout_s, const std::vector<std::pair<std::string, std::string>>& remappings) {
-  static std::unique_ptr<RosNode> node;
   static std::mutex mutex;
   std::lock_guard lock(mutex);
-  if (node) return *node;
+  static RosNode* started = nullptr;
+  if (started) return *started;
   ros::M_string remap;
   for (const auto& [from, to] : remappings) remap[from] = to;
   ros::init(remap, name, ros::init_options::NoSigintHandler | ros::init_options::AnonymousName);
@@ -33,10 +33,18 @@ RosNode& RosNode::start(const std::string& name, double master_timeout_s, const 
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
-  node.reset(new RosNode());
-  node->handle_ = std::make_unique<ros::NodeHandle>();
-  node->spinner_ = std::make_unique<ros::AsyncSpinner>(2);
-  node->spinner_->start();
+  // Made here, after ros::init, with the node handle that starts roscpp's singletons: statics are
+  // destroyed in the reverse order of their construction, so at exit this node goes before them. Made
+  // before them (a static declared first), it outlived them and its NodeHandle's destructor read
+  // roscpp's freed state (AddressSanitizer: heap-use-after-free at exit, scripts/sanitize.sh).
+  static const std::unique_ptr<RosNode> node = [] {
+    std::unique_ptr<RosNode> made(new RosNode());
+    made->handle_ = std::make_unique<ros::NodeHandle>();
+    made->spinner_ = std::make_unique<ros::AsyncSpinner>(2);
+    made->spinner_->start();
+    return made;
+  }();
+  started = node.get();
   return *node;
 }
 
