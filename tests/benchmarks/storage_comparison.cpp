@@ -35,6 +35,7 @@
 #include "ffi/vision/orb_extractor.hpp"
 #include "ffi/vision/vision_config.hpp"
 #include "ffi/vision/xfeat_extractor.hpp"
+#include "michigan_dataset.hpp"
 #include "shared_data.hpp"
 
 using namespace ffi::vision;
@@ -42,7 +43,8 @@ using ffi::mapformat::DescriptorEncoding;
 
 namespace {
 
-constexpr int kPlaces = 5, kMonths = 12;
+using ffi::test::michigan::kMonths;
+using ffi::test::michigan::kPlaces;
 
 struct ImageEncoding {
   std::string name;  // "png" or "jpeg"
@@ -63,29 +65,6 @@ std::vector<std::uint8_t> encode(const cv::Mat& image, const ImageEncoding& e) {
 cv::Mat throughStorage(const cv::Mat& image, const ImageEncoding& e) {
   if (e.name == "png") return image;  // lossless
   return cv::imdecode(encode(image, e), cv::IMREAD_COLOR);
-}
-
-std::filesystem::path datasetDir() { return ffi::test::sharedDir() / "datasets" / "grief_michigan"; }
-
-std::array<std::array<double, kMonths>, kPlaces> readAngles() {
-  std::array<std::array<double, kMonths>, kPlaces> angles{};
-  std::ifstream in(datasetDir() / "ground_truth" / "angles.txt");
-  if (!in) throw std::runtime_error("cannot read " + (datasetDir() / "ground_truth" / "angles.txt").string() + ": set FFI_SHARED_DIR");
-  std::string line;
-  for (int p = 0; p < kPlaces && std::getline(in, line); ++p) {
-    std::istringstream row(line);
-    for (int m = 0; m < kMonths; ++m) row >> angles[p][m];
-  }
-  return angles;
-}
-
-cv::Mat michiganImage(int place, int month) {
-  char name[16];
-  std::snprintf(name, sizeof name, "%02d%02d.png", month + 1, place + 1);
-  const auto file = datasetDir() / "images" / name;
-  cv::Mat image = cv::imread(file.string(), cv::IMREAD_COLOR);
-  if (image.empty()) throw std::runtime_error("cannot read " + file.string());
-  return image;
 }
 
 // Poses spread along a world's teach path, facing along it.
@@ -193,7 +172,7 @@ int main(int argc, char** argv) {
     }
     std::vector<cv::Mat> michigan;
     for (int p = 0; p < kPlaces; ++p) {
-      for (int m = 0; m < kMonths; ++m) michigan.push_back(michiganImage(p, m));
+      for (int m = 0; m < kMonths; ++m) michigan.push_back(ffi::test::michigan::image(p, m));
     }
     report_sizes("Michigan 1024x384, 60 images", michigan, 1.0);
     report_sizes("Michigan scaled to 640x480 pixels", michigan, 640.0 * 480.0 / (1024.0 * 384.0));
@@ -209,7 +188,7 @@ int main(int argc, char** argv) {
       extractor = std::make_unique<OrbExtractor>(config.orb);
     }
     const FlowEstimator estimator(config.estimator);
-    const auto angles = readAngles();
+    const auto angles = ffi::test::michigan::readAngles();
     std::fprintf(stderr, "extracting %d images as they are...\n", kPlaces * kMonths);
     std::array<std::array<ImageFeatures, kMonths>, kPlaces> live;
     for (int p = 0; p < kPlaces; ++p) {

@@ -25,27 +25,17 @@
 #include "ffi/vision/orb_extractor.hpp"
 #include "ffi/vision/vision_config.hpp"
 #include "ffi/vision/xfeat_extractor.hpp"
+#include "michigan_dataset.hpp"
 #include "shared_data.hpp"
 
 using namespace ffi::vision;
 
 namespace {
 
-constexpr int kPlaces = 5, kMonths = 12, kTrackerMinInliers = 30;
-
-std::filesystem::path datasetDir() { return ffi::test::sharedDir() / "datasets" / "grief_michigan"; }
-
-std::array<std::array<double, kMonths>, kPlaces> readAngles() {
-  std::array<std::array<double, kMonths>, kPlaces> angles{};
-  std::ifstream in(datasetDir() / "ground_truth" / "angles.txt");
-  if (!in) throw std::runtime_error("cannot read " + (datasetDir() / "ground_truth" / "angles.txt").string() + ": set FFI_SHARED_DIR");
-  std::string line;
-  for (int p = 0; p < kPlaces && std::getline(in, line); ++p) {
-    std::istringstream row(line);
-    for (int m = 0; m < kMonths; ++m) row >> angles[p][m];
-  }
-  return angles;
-}
+using ffi::test::michigan::kMonths;
+using ffi::test::michigan::kPlaces;
+using ffi::test::michigan::readAngles;
+constexpr int kTrackerMinInliers = 30;
 
 double percentile(std::vector<double> v, double q) {
   if (v.empty()) return 0.0;
@@ -89,11 +79,7 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "extracting %d images...\n", kPlaces * kMonths);
     for (int p = 0; p < kPlaces; ++p) {
       for (int m = 0; m < kMonths; ++m) {
-        char name[16];
-        std::snprintf(name, sizeof name, "%02d%02d.png", m + 1, p + 1);
-        const cv::Mat image = cv::imread((datasetDir() / "images" / name).string(), cv::IMREAD_COLOR);
-        if (image.empty()) throw std::runtime_error("cannot read " + (datasetDir() / "images" / name).string());
-        f[p][m] = extractor->detectAndCompute(image);
+        f[p][m] = extractor->detectAndCompute(ffi::test::michigan::image(p, m));
       }
     }
 
