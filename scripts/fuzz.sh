@@ -19,13 +19,16 @@ fi
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found: apt-get install clang libclang-rt-14-dev" >&2; exit 2; }
 
 flags="-fsanitize=address,undefined -fsanitize=fuzzer-no-link -fno-omit-frame-pointer -fno-sanitize-recover=undefined -g -O1"
+mkdir -p "$build"
 CC=clang CXX=clang++ cmake -S "$root" -B "$build" -DCMAKE_BUILD_TYPE=RelWithDebInfo -DFFI_FUZZ=ON -DFFI_BUILD_BENCHMARKS=OFF \
-  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >"$build.configure.log" 2>&1 ||
-  { cat "$build.configure.log" >&2; exit 2; }
+  -DCMAKE_CXX_FLAGS="$flags" -DCMAKE_EXE_LINKER_FLAGS="-fsanitize=address,undefined" >"$build/configure.log" 2>&1 ||
+  { cat "$build/configure.log" >&2; exit 2; }
 available=()
+known=$(cmake --build "$build" --target help)  # captured first: grep -q closing the pipe early fails under pipefail
 for t in "${targets[@]}"; do
-  if cmake --build "$build" --target help | grep -q "fuzz_$t\$"; then available+=("$t"); else echo "fuzz.sh: no target $t in this build (bag_import needs ROS)"; fi
+  if grep -q "fuzz_$t\$" <<<"$known"; then available+=("$t"); else echo "fuzz.sh: no target $t in this build (bag_import needs ROS)"; fi
 done
+[ ${#available[@]} -gt 0 ] || { echo "fuzz.sh: none of the targets is in this build" >&2; exit 2; }
 cmake --build "$build" -j2 --target $(printf 'fuzz_%s ' "${available[@]}")
 
 seeds_of() {
@@ -42,10 +45,15 @@ printf '%-16s %8s %10s %8s %s\n' target seconds runs corpus result
 for t in "${available[@]}"; do
   work="$build/corpus/$t" artifacts="$build/artifacts/$t/"
   mkdir -p "$work" "$artifacts" "$build/logs"
+  # libFuzzer takes corpus folders only: seed files are copied into the working corpus.
+  seed_dirs=()
+  for seed in $(seeds_of "$t"); do
+    if [ -d "$seed" ]; then seed_dirs+=("$seed"); else cp -n "$seed" "$work/"; fi
+  done
   log="$build/logs/$t.log"
   set +e
   (cd "$build" && "$build/tests/fuzz/fuzz_$t" -max_total_time="$seconds" -timeout=20 -rss_limit_mb=3072 -max_len=262144 \
-    -print_final_stats=1 -artifact_prefix="$artifacts" "$work" "$root/tests/fuzz/corpus/$t" $(seeds_of "$t")) >"$log" 2>&1
+    -print_final_stats=1 -artifact_prefix="$artifacts" "$work" "$root/tests/fuzz/corpus/$t" "${seed_dirs[@]}") >"$log" 2>&1
   rc=$?
   set -e
   runs=$(grep -o 'stat::number_of_executed_units: *[0-9]*' "$log" | grep -o '[0-9]*$' || echo "?")

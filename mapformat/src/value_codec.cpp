@@ -9,6 +9,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include "ffi/mapformat/json_value.hpp"
+
 namespace ffi::mapformat::detail {
 
 static_assert(std::endian::native == std::endian::little, "blob encodings assume a little-endian machine");
@@ -42,8 +44,14 @@ CameraIntrinsics intrinsicsFromJson(const Database& db, const std::string& json)
   try {
     const auto j = nlohmann::json::parse(json);
     CameraIntrinsics c;
-    c.width = j.at("width").get<int>();
-    c.height = j.at("height").get<int>();
+    for (const char* side : {"width", "height"}) {
+      if (!jsonValueAs<int>(j.at(side))) {
+        throw MapFormatError(ErrorKind::BadValue, db.path(), std::string("meta 'camera_intrinsics': ") + side + " " + j.at(side).dump() + " is not a whole number of pixels",
+                             "the file was edited by hand or written by a faulty tool");
+      }
+    }
+    c.width = *jsonValueAs<int>(j.at("width"));
+    c.height = *jsonValueAs<int>(j.at("height"));
     c.fx = j.at("fx").get<double>();
     c.fy = j.at("fy").get<double>();
     c.cx = j.at("cx").get<double>();

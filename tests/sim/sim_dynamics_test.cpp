@@ -118,6 +118,37 @@ TEST(SimAgents, MoveAlongWaypointsWithPausesAndTriggers) {
   EXPECT_NEAR(triggered.position().x, 2.0, 1e-12);  // one second after the trigger
 }
 
+// Soak runs vary encounters by delaying each agent's start by a draw from the seed.
+TEST(SimAgents, AStartDelayHoldsTheAgentAtItsFirstWaypoint) {
+  AgentSpec spec;
+  spec.waypoints = {{0, 0}, {4, 0}};
+  spec.speed = 2.0;
+  spec.start_when_robot_within = 3.0;
+  AgentMotion delayed(spec, 1.5);
+  delayed.update(6.0, {2.5, 0});  // triggered at 6 s: walks from 7.5 s
+  delayed.update(7.0, {2.5, 0});
+  EXPECT_NEAR(delayed.position().x, 0.0, 1e-12);
+  delayed.update(8.0, {2.5, 0});
+  EXPECT_NEAR(delayed.position().x, 1.0, 1e-12);
+  // The draws: within [0, max], the same for the same seed and agent, different across seeds, 0 when off.
+  EXPECT_EQ(agentStartDelay(7, 0, 0.0), 0.0);
+  EXPECT_EQ(agentStartDelay(7, 1, 8.0), agentStartDelay(7, 1, 8.0));
+  double lo = 8.0, hi = 0.0;
+  for (unsigned seed = 1; seed <= 200; ++seed) {
+    const double d = agentStartDelay(seed, 0, 8.0);
+    ASSERT_GE(d, 0.0);
+    ASSERT_LE(d, 8.0);
+    lo = std::min(lo, d);
+    hi = std::max(hi, d);
+  }
+  EXPECT_LT(lo, 1.0);
+  EXPECT_GT(hi, 7.0);
+  EXPECT_NE(agentStartDelay(1, 0, 8.0), agentStartDelay(1, 1, 8.0));
+  SimulationConfig bad;
+  bad.agent_delay_max_s = std::nan("");
+  EXPECT_THROW(Simulation(loadWorld(std::string(FFI_SOURCE_DIR) + "/samples/worlds/office.yaml"), bad), std::invalid_argument);
+}
+
 TEST(SimDeterminism, SameSeedSameImagesAndScans) {
   const auto world = loadWorld(std::string(FFI_SOURCE_DIR) + "/samples/worlds/office.yaml");
   const auto run = [&](unsigned seed) {

@@ -87,6 +87,16 @@ TEST(WorldLoader, ImpossibleSensorsAndMisspelledKeysAreRefusedByName) {
   EXPECT_NO_THROW(loadWorldFromString(world + "camera: {width: 320, height: 240, rate_hz: 30}\nlidar: {beams: 720}\n", "ok.yaml"));
 }
 
+// Found by fuzzing (scripts/fuzz.sh, world_file): a seed beyond 2^32 was cast to unsigned (undefined
+// behaviour, caught by UBSan); a fractional or negative one was truncated silently.
+TEST(WorldLoader, SeedsOutsideTheGeneratorsRangeAreRefusedByName) {
+  expectWorldError("textures: {grey: {kind: plain, seed: 7.7e9}}\n" + kWall + kPath, "textures.grey.seed: must be within [0, 4.29497e+09]");
+  expectWorldError("textures: {grey: {kind: plain, seed: -3}}\n" + kWall + kPath, "textures.grey.seed: must be within");
+  expectWorldError("textures: {grey: {kind: plain, seed: 2.5}}\n" + kWall + kPath, "textures.grey.seed: must be a whole number");
+  expectWorldError(kTextures + kWall + kPath + "seed: 1e300\n", "seed: must be within");
+  EXPECT_EQ(loadWorldFromString("textures: {grey: {kind: plain, seed: 4294967295}}\n" + kWall + kPath, "ok.yaml").textures.front().seed, 4294967295u);
+}
+
 TEST(WorldLoader, TextureFileThatCannotBeReadIsAnError) {
   ffi::test::TempDir dir;
   const auto file = dir / "w.yaml";

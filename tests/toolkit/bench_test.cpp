@@ -3,7 +3,9 @@
 // (mean and sample standard deviation against hand computation).
 #include <gtest/gtest.h>
 
+#include <cmath>
 #include <fstream>
+#include <set>
 
 #include "bench_matrix.hpp"
 #include "bench_result.hpp"
@@ -49,6 +51,8 @@ RunResult run(const std::string& cell, const std::string& method, unsigned seed,
   r.scenario = "static";
   r.status = arrived ? "arrived" : "timed out";
   r.arrived = arrived;
+  if (!arrived) r.why_not = "no time left";
+  r.min_clearance_m = end / 10.0;
   r.end_point_distance_m = end;
   r.lateral_rmse_m = lateral;
   r.duration_ratio = 1.1;
@@ -103,8 +107,42 @@ TEST(BenchMatrix, EveryMistakeIsRefusedNamingTheKey) {
   EXPECT_NE(loadError(dir, mutate("seeds: [2]}", "seeds: [2, 2]}")).find("quick.seeds"), std::string::npos);
   EXPECT_NE(loadError(dir, mutate("{name: other}", "{name: ../other}")).find("not a name"), std::string::npos);
   EXPECT_NE(loadError(dir, mutate("{name: a,", "{name: /tmp/a,")).find("cells[0].name"), std::string::npos);
+  EXPECT_NE(loadError(dir, mutate("start_offset: [0.5, 10]", "start_offset: [0.5, 10], start_offset_range: [0.3, 8]")).find("not both"), std::string::npos);
+  EXPECT_NE(loadError(dir, mutate("start_offset: [0.5, 10]", "start_offset_range: [-0.3, 8]")).find("cells[1].start_offset_range"), std::string::npos);
+  EXPECT_NE(loadError(dir, mutate("start_offset: [0.5, 10]", "start_offset_range: [0.3, .nan]")).find("start_offset_range"), std::string::npos);
+  EXPECT_NE(loadError(dir, mutate("start_offset: [0.5, 10]", "agent_delay_max_s: .inf")).find("cells[1].agent_delay_max_s"), std::string::npos);
+  EXPECT_NE(loadError(dir, mutate("start_offset: [0.5, 10]", "agent_delay_max_s: -1")).find("agent_delay_max_s"), std::string::npos);
   const auto m = loadBenchMatrix(writeMatrix(dir, goodMatrix()));
   EXPECT_THROW(m.only({"a", "a"}, {}), std::invalid_argument);
+}
+
+// Soak cells draw a start offset per seed: within the range, rounded, the same for the same seed, and
+// different across seeds; a fixed start_offset is used as given, and a cell with neither has none.
+TEST(BenchMatrix, ASoakCellDrawsItsStartOffsetFromTheSeed) {
+  ffi::test::TempDir dir;
+  std::string text = goodMatrix();
+  text.replace(text.find("start_offset: [0.5, 10]"), 23, "start_offset_range: [0.3, 8], agent_delay_max_s: 8");
+  const auto m = loadBenchMatrix(writeMatrix(dir, text));
+  const CellSpec& soak = m.cells[1];
+  EXPECT_DOUBLE_EQ(soak.agent_delay_max_s, 8.0);
+  EXPECT_FALSE(startOffsetOf(m.cells[0], 1));
+  std::set<double> laterals;
+  bool both_signs[2] = {false, false};
+  for (unsigned seed = 1; seed <= 50; ++seed) {
+    const auto o = startOffsetOf(soak, seed);
+    ASSERT_TRUE(o);
+    ASSERT_LE(std::abs((*o)[0]), 0.3);
+    ASSERT_LE(std::abs((*o)[1]), 8.0);
+    EXPECT_NEAR((*o)[0] * 1000.0, std::round((*o)[0] * 1000.0), 1e-6);  // whole millimetres
+    laterals.insert((*o)[0]);
+    both_signs[(*o)[1] > 0] = true;
+    EXPECT_EQ(*o, *startOffsetOf(soak, seed));
+  }
+  EXPECT_GT(laterals.size(), 40u);
+  EXPECT_TRUE(both_signs[0] && both_signs[1]);
+  CellSpec fixed;
+  fixed.start_offset = std::array<double, 2>{0.5, 10};
+  EXPECT_EQ(*startOffsetOf(fixed, 3), (std::array<double, 2>{0.5, 10}));
 }
 
 TEST(BenchResults, RoundTripAndADamagedOrForeignLineIsReportedNotFatal) {
@@ -132,6 +170,15 @@ TEST(BenchResults, RoundTripAndADamagedOrForeignLineIsReportedNotFatal) {
   ASSERT_EQ(after.runs.size(), 3u);
   EXPECT_EQ(after.runs[2].key(), "a/ffi_vtr/3");
   EXPECT_EQ(after.problems.size(), 2u);
+  // A soak run's start offset and agent delay are stored; lines without them (earlier runs) still read.
+  RunResult soak = run("s", "m", 4, 0.1, 0.1);
+  soak.start_offset = std::array<double, 2>{-0.123, 4.5};
+  soak.agent_delay_max_s = 8.0;
+  const auto back = runResultFromJson(toJson(soak));
+  ASSERT_TRUE(back.start_offset);
+  EXPECT_EQ(*back.start_offset, (std::array<double, 2>{-0.123, 4.5}));
+  EXPECT_DOUBLE_EQ(back.agent_delay_max_s, 8.0);
+  EXPECT_FALSE(toJson(run("a", "m", 1, 0.1, 0.1)).contains("start_offset"));
   auto j = toJson(run("a", "m", 1, 0.1, 0.1));
   j.erase("lateral_rmse_m");
   try {
@@ -163,6 +210,8 @@ TEST(BenchTable, MeanAndSampleStandardDeviationOverSeedsInTheMatrixOrder) {
   EXPECT_NEAR(s.end_mean, 0.3, 1e-12);
   EXPECT_NEAR(s.end_std, std::sqrt(0.02), 1e-12);
   EXPECT_NEAR(s.lateral_mean, 0.06, 1e-12);
+  EXPECT_NEAR(s.min_clearance_m, 0.02, 1e-12);
+  EXPECT_EQ(s.safety_stops.at("blocked"), 4);
   const auto layout = layoutOf(runs, {{"a", "b"}, {"replay", "ffi_vtr"}});
   EXPECT_EQ(layout.cells, (std::vector<std::string>{"a", "b"}));
   EXPECT_EQ(layout.methods, (std::vector<std::string>{"replay", "ffi_vtr"}));
@@ -170,6 +219,10 @@ TEST(BenchTable, MeanAndSampleStandardDeviationOverSeedsInTheMatrixOrder) {
   EXPECT_NE(md.find("| ffi_vtr | 0.30 +- 0.14 | 0.10 +- 0.00 |"), std::string::npos) << md;
   EXPECT_NE(md.find("| replay | 3.00 +- 0.00 (0/1 arrived) | - |"), std::string::npos) << md;
   EXPECT_NE(md.find("| ffi_vtr | 2/2 (2) | 1/1 (1) |"), std::string::npos) << md;
+  // Safety stops summed by reason, the smallest clearance, and the run that did not arrive with its reason.
+  EXPECT_NE(md.find("| ffi_vtr | blocked 4 | blocked 2 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("**Runs that did not arrive** (1 of 4)"), std::string::npos) << md;
+  EXPECT_NE(md.find("- a / replay / seed 1: no time left; stopped 3.00 m from the end"), std::string::npos) << md;
   // A declared arrival 3 m off is arrived, not reached.
   std::vector<RunResult> far{run("a", "m", 1, 3.0, 0.5, true)};
   EXPECT_EQ(cellStats({&far[0]}).reached, 0);

@@ -46,7 +46,9 @@ TEST(CommandLine, BadUsageIsExit2NamingTheOptionInEveryExecutable) {
                             {"--replay-rate -1", "--replay-rate"},
                             {"--replay-rate nan", "--replay-rate"},
                             {"--extra-latency inf", "--extra-latency"},
-                            {"--compute-slowdown 0", "--compute-slowdown"}},
+                            {"--compute-slowdown 0", "--compute-slowdown"},
+                            {"--agent-delay -1", "--agent-delay"},
+                            {"--agent-delay nan", "--agent-delay"}},
                    dir);
   EXPECT_FALSE(std::filesystem::exists(dir / "out")) << "a refused command line wrote output";
   const std::string teach = std::string(FFI_TEACH_EXE) + " --world " + world() + " -o " + (dir / "t.ffisession").string();

@@ -229,6 +229,10 @@ TEST_F(FfiMapCli, CheckFindsWhatEveryReaderRefuses) {
        "'{\"cx\":320.0,\"cy\":240.0,\"distortion\":[],\"fx\":0.0,\"fy\":500.0,\"height\":480,\"width\":640}')",
        "camera_intrinsics"},
       {"INSERT OR REPLACE INTO meta (key, value) VALUES ('camera_intrinsics', 'not json')", "meta"},
+      // A width no int holds was cast as it was (undefined behaviour; the JSON readers were fuzzed).
+      {"INSERT OR REPLACE INTO meta (key, value) VALUES ('camera_intrinsics', "
+       "'{\"cx\":320.0,\"cy\":240.0,\"distortion\":[],\"fx\":500.0,\"fy\":500.0,\"height\":480,\"width\":1e55}')",
+       "width 1e+55 is not a whole number of pixels"},
       {"UPDATE keyframe_features SET keypoints = X'0000C07F' || substr(keypoints, 5) WHERE keyframe_id = " + first_keyframe, "keyframe"},
       {"INSERT INTO routes (id, name, created_utc) VALUES (50, 'back', '2026-12-17T00:00:00Z'); "
        "INSERT INTO route_spans VALUES (50, 0, " + first_segment + ", 5, 2)",

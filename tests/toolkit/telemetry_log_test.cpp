@@ -108,6 +108,25 @@ TEST(TelemetryLog, BadLineEmptyOrMissingFileIsAnErrorNamingTheFile) {
     EXPECT_NE(std::string(e.what()).find("v1.jsonl:1"), std::string::npos) << e.what();
     EXPECT_NE(std::string(e.what()).find("telemetry_version"), std::string::npos) << e.what();
   }
+  // Found by fuzzing: an integer field holding 1e55 (or 2.5, or -1 for a keyframe index) was cast as it
+  // was (undefined behaviour for 1e55); it is refused naming the field and the line.
+  const std::string good = telemetryText(1);
+  for (const auto& [from, to] : std::vector<std::pair<std::string, std::string>>{
+           {"\"features\":0", "\"features\":1e55"}, {"\"features\":0", "\"features\":2.5"}, {"\"tracked\":0", "\"tracked\":-1"}}) {
+    std::string line = good;
+    const auto at = line.find(from);
+    ASSERT_NE(at, std::string::npos) << from << " in " << line;
+    line.replace(at, from.size(), to);
+    std::ofstream(dir / "range.jsonl") << line;
+    try {
+      readTelemetryLog(dir / "range.jsonl");
+      ADD_FAILURE() << to << " was read";
+    } catch (const TelemetryError& e) {
+      const std::string field = from.substr(0, from.find(':'));
+      EXPECT_NE(std::string(e.what()).find("range.jsonl:1"), std::string::npos) << e.what();
+      EXPECT_NE(std::string(e.what()).find(field), std::string::npos) << e.what();
+    }
+  }
 }
 
 TEST(FfiMapTelemetry, PrintsJsonAndDrawsThePlot) {

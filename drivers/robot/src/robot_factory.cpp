@@ -69,6 +69,7 @@ class SimulatorConnection final : public RobotConnection {
     c.charge_compute_time = spec.charge_compute_time;
     c.extra_latency_s = spec.extra_latency_s;
     c.compute_slowdown = spec.compute_slowdown;
+    c.agent_delay_max_s = spec.agent_delay_max_s;
     return c;
   }
   sim::Simulation sim_;

@@ -1,12 +1,14 @@
 #include "ffi/sim/agent_motion.hpp"
 
+#include <algorithm>
 #include <cmath>
 
 #include "ffi/sim/geometry.hpp"
 
 namespace ffi::sim {
 
-AgentMotion::AgentMotion(AgentSpec spec) : spec_(std::move(spec)), position_(spec_.waypoints.front()) {}
+AgentMotion::AgentMotion(AgentSpec spec, double start_delay_s)
+    : spec_(std::move(spec)), start_delay_s_(std::max(0.0, start_delay_s)), position_(spec_.waypoints.front()) {}
 
 Vec2 AgentMotion::positionAfter(double elapsed, double* heading) const {
   const auto& w = spec_.waypoints;
@@ -33,9 +35,9 @@ Vec2 AgentMotion::positionAfter(double elapsed, double* heading) const {
 void AgentMotion::update(double t, Vec2 robot) {
   if (!start_time_) {
     const bool near = spec_.start_when_robot_within <= 0.0 || norm(robot - spec_.waypoints.front()) <= spec_.start_when_robot_within;
-    if (near) start_time_ = t;
+    if (near) start_time_ = t + start_delay_s_;
   }
-  if (start_time_) position_ = positionAfter(t - *start_time_, &heading_);
+  if (start_time_ && t >= *start_time_) position_ = positionAfter(t - *start_time_, &heading_);
 }
 
 }  // namespace ffi::sim

@@ -2,6 +2,7 @@
 
 #include <chrono>
 #include <cmath>
+#include <cstdint>
 #include <stdexcept>
 #include <string>
 
@@ -20,7 +21,7 @@ struct Simulation::Impl {
       : world(std::move(w)), config(c), textures(world), scene(world, textures), renderer(world, textures),
         lidar_sim(world.lidar), base_sim(world.robot, world.base, c.start.value_or(defaultStart(world)), c.seed),
         rng(c.seed * 2654435761u + 1u), camera(*this), lidar(*this), base(*this), clock(*this) {
-    for (const AgentSpec& a : world.agents) agents.emplace_back(a);
+    for (std::size_t i = 0; i < world.agents.size(); ++i) agents.emplace_back(world.agents[i], agentStartDelay(c.seed, i, c.agent_delay_max_s));
     updateAgents();
   }
 
@@ -247,9 +248,22 @@ SimulationConfig validated(SimulationConfig c) {
   if (!(c.extra_latency_s >= 0.0 && c.extra_latency_s <= 10.0)) {
     throw std::invalid_argument("simulation: extra_latency_s " + std::to_string(c.extra_latency_s) + " is outside [0, 10] s");
   }
+  if (!(c.agent_delay_max_s >= 0.0 && c.agent_delay_max_s <= 3600.0)) {
+    throw std::invalid_argument("simulation: agent_delay_max_s " + std::to_string(c.agent_delay_max_s) + " is outside [0, 3600] s");
+  }
   return c;
 }
 }  // namespace
+
+double agentStartDelay(unsigned seed, std::size_t index, double max_s) {
+  if (!(max_s > 0.0)) return 0.0;
+  // splitmix64 of (seed, index): the same draw with every compiler and standard library.
+  std::uint64_t z = (static_cast<std::uint64_t>(seed) << 32) + index + 0x9E3779B97F4A7C15ull;
+  z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+  z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+  z ^= z >> 31;
+  return max_s * static_cast<double>(z >> 11) / static_cast<double>(1ull << 53);
+}
 
 Simulation::Simulation(World world, SimulationConfig config) : impl_(std::make_unique<Impl>(std::move(world), validated(config))) {}
 Simulation::~Simulation() = default;

@@ -69,6 +69,13 @@ class Reader {
     return static_cast<int>(v);
   }
 
+  // A seed: a whole number in [0, 2^32 - 1] (a larger one does not fit the generators' unsigned seed).
+  unsigned seed(const YAML::Node& map, const std::string& key, const std::string& field) const {
+    const double v = bounded(map, key, 1.0, field, 0.0, 4294967295.0);
+    if (v != std::floor(v)) fail(field + "." + key, "must be a whole number, got " + shortText(v));
+    return static_cast<unsigned>(v);
+  }
+
   // Refuses the keys of mapping `node` that are not in `known`: a misspelled key (`widht`) would
   // otherwise be skipped and its default used without a word.
   void onlyKeys(const YAML::Node& node, std::initializer_list<const char*> known, const std::string& field) const {
@@ -153,7 +160,7 @@ TextureSpec readTexture(const Reader& r, const std::string& name, const YAML::No
     }
     t.file = p.string();
   }
-  t.seed = static_cast<unsigned>(r.number(n, "seed", 1.0, field));
+  t.seed = r.seed(n, "seed", field);
   if (n["colour"]) t.colour = r.colour(n["colour"], field + ".colour");
   t.tile_m = r.positive(n, "tile_m", 2.0, field);
   const double shift = r.number(n, "shift_px", 0.0, field);
@@ -399,7 +406,7 @@ World parse(const YAML::Node& root, const std::string& source, const std::string
   World w;
   w.file = file;
   w.name = r.text(root, "name", std::filesystem::path(source).stem().string());
-  w.seed = static_cast<unsigned>(r.number(root, "seed", 1.0, "(top level)"));
+  w.seed = r.seed(root, "seed", "(top level)");
   readTextures(r, section(root, "textures"), w);
   if (const YAML::Node floor = root["floor"]) r.onlyKeys(floor, {"texture"}, "floor");
   if (const YAML::Node ceiling = root["ceiling"]) r.onlyKeys(ceiling, {"texture", "height"}, "ceiling");

@@ -59,7 +59,7 @@ int main(int argc, char** argv) {
   std::string map_file, route, config_file, world_file, scenario, replay, out_dir = "repeat-output", features;
   unsigned seed = 1;
   std::vector<double> offset;
-  double camera_stops_at = -1.0, lidar_stops_at = -1.0, replay_rate = 0.0, extra_latency = 0.0, compute_slowdown = 1.0;
+  double camera_stops_at = -1.0, lidar_stops_at = -1.0, replay_rate = 0.0, extra_latency = 0.0, compute_slowdown = 1.0, agent_delay = 0.0;
   bool no_lidar = false, frozen_time = false, config_reference = false, use_ros = false;
   std::string ros_config;
   app.add_option("--map", map_file, "map file");
@@ -82,6 +82,10 @@ int main(int argc, char** argv) {
                  "simulator: charge the compute time this many times over, as on a computer that many times slower (>= 1)")
       ->capture_default_str()
       ->check(ffi::cli::finiteIn(1.0, 100.0));
+  app.add_option("--agent-delay", agent_delay,
+                 "simulator: every person or moving obstacle starts up to this many seconds late, drawn from --seed (varies encounters; soak runs)")
+      ->capture_default_str()
+      ->check(ffi::cli::finiteIn(0.0, 3600.0));
   app.add_flag("--ros", use_ros, "repeat on a ROS 1 robot: camera, LiDAR and odometry from topics, cmd_vel out (docs/ros.md)");
   app.add_option("--ros-config", ros_config, "ROS robot file: topics, body and limits (samples/ros/ros.yaml; default: its defaults)")
       ->check(CLI::ExistingFile);
@@ -154,6 +158,7 @@ int main(int argc, char** argv) {
       spec.charge_compute_time = !frozen_time;
       spec.extra_latency_s = extra_latency;
       spec.compute_slowdown = compute_slowdown;
+      spec.agent_delay_max_s = agent_delay;
       // The taught start is the first keyframe's ground truth where the map has it (placing the simulated
       // robot; the loop never sees it).
       if (const auto& g = keyframes->header(0).ground_truth) {

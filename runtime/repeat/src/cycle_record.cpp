@@ -1,5 +1,7 @@
 #include "ffi/repeat/cycle_record.hpp"
 
+#include "ffi/mapformat/json_value.hpp"
+
 #include <algorithm>
 
 namespace ffi::repeat {
@@ -45,11 +47,9 @@ class Reader {
   T get(const char* key) const {
     const auto it = j_.find(key);
     if (it == j_.end()) throw TelemetryFormatError(std::string("missing field \"") + key + "\"");
-    try {
-      return it->get<T>();
-    } catch (const json::exception&) {
-      throw TelemetryFormatError(std::string("field \"") + key + "\" has the wrong type: " + it->dump());
-    }
+    auto value = mapformat::jsonValueAs<T>(*it);  // integers: whole and within range (never a raw cast)
+    if (!value) throw TelemetryFormatError(std::string("field \"") + key + "\" has the wrong type or is out of range: " + it->dump());
+    return std::move(*value);
   }
   template <class T>
   std::optional<T> optional(const char* key) const {

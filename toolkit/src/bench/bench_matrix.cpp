@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cctype>
+#include <cstdint>
 #include <set>
 #include <sstream>
 #include <stdexcept>
@@ -56,6 +57,22 @@ void requireUnique(const std::vector<T>& values, const std::string& where) {
 }
 
 }  // namespace
+
+std::optional<std::array<double, 2>> startOffsetOf(const CellSpec& cell, unsigned seed) {
+  if (cell.start_offset) return cell.start_offset;
+  if (!cell.start_offset_range) return std::nullopt;
+  // Two uniform draws in [-1, 1) from splitmix64 of the seed: the same offsets on every platform.
+  const auto draw = [seed](std::uint64_t stream) {
+    std::uint64_t z = (static_cast<std::uint64_t>(seed) << 32) + stream + 0x9E3779B97F4A7C15ull;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+    return 2.0 * static_cast<double>(z >> 11) / static_cast<double>(1ull << 53) - 1.0;
+  };
+  // Rounded to 1 mm and 0.01 degree, so that the command line and the stored run say the same.
+  const auto round = [](double v, double step) { return std::round(v / step) * step; };
+  return std::array<double, 2>{round(draw(1) * (*cell.start_offset_range)[0], 0.001), round(draw(2) * (*cell.start_offset_range)[1], 0.01)};
+}
 
 const RouteSpec& BenchMatrix::route(const std::string& name) const {
   for (const auto& r : routes) {
@@ -136,9 +153,11 @@ BenchMatrix loadBenchMatrix(const std::filesystem::path& file) {
     const std::string at = where + ": cells[" + std::to_string(i) + "]";
     YamlSection s(cells[i], at);
     s.read("name", c.name).read("route", c.route).read("scenario", c.scenario).read("max_duration_s", c.max_duration_s);
+    s.read("agent_delay_max_s", c.agent_delay_max_s);
     requireName(c.name, at + ".name");
     const auto offset = listOf<double>(cells[i]["start_offset"], at + ".start_offset");
-    s.consumed("start_offset");
+    const auto range = listOf<double>(cells[i]["start_offset_range"], at + ".start_offset_range");
+    s.consumed("start_offset").consumed("start_offset_range");
     s.finish();
     if (std::none_of(m.routes.begin(), m.routes.end(), [&](const RouteSpec& r) { return r.name == c.route; })) {
       throw ConfigError(at + ".route: '" + c.route + "' is not one of the routes");
@@ -149,6 +168,14 @@ BenchMatrix loadBenchMatrix(const std::filesystem::path& file) {
       }
       c.start_offset = std::array<double, 2>{offset[0], offset[1]};
     }
+    if (!range.empty()) {
+      if (!offset.empty()) throw ConfigError(at + ": give start_offset or start_offset_range, not both");
+      if (range.size() != 2 || !(range[0] >= 0.0 && range[0] <= 5.0) || !(range[1] >= 0.0 && range[1] <= 90.0)) {
+        throw ConfigError(at + ".start_offset_range: expected [MAX_LATERAL_M, MAX_HEADING_DEG], 0 to 5 m and 0 to 90 degrees");
+      }
+      c.start_offset_range = std::array<double, 2>{range[0], range[1]};
+    }
+    if (!(c.agent_delay_max_s >= 0.0 && c.agent_delay_max_s <= 3600.0)) throw ConfigError(at + ".agent_delay_max_s: expected 0 to 3600 s");
     if (!(c.max_duration_s >= 1.0 && c.max_duration_s <= 86400.0)) throw ConfigError(at + ".max_duration_s: expected 1 to 86400 s");
     m.cells.push_back(c);
   }

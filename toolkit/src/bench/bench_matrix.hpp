@@ -9,6 +9,7 @@
 //   cells:
 //     - {name: office_static, route: office, scenario: static}
 //     - {name: office_offset, route: office, scenario: static, start_offset: [0.5, 10]}
+//     - {name: office_soak, route: office, scenario: people, start_offset_range: [0.3, 8], agent_delay_max_s: 20}
 //   methods:
 //     - {name: ffi_vtr}                                        # the defaults
 //     - {name: odometry_replay, config: odometry_replay.yaml}  # relative to the matrix file
@@ -39,8 +40,17 @@ struct CellSpec {
   std::string route;  // a key of `routes`
   std::string scenario = "static";
   std::optional<std::array<double, 2>> start_offset;  // lateral m, heading deg (ffi-repeat --start-offset)
+  // Soak runs: a start offset drawn for each seed, lateral uniform in [-R0, R0] m and heading in
+  // [-R1, R1] degrees (instead of a fixed start_offset; the drawn offset is stored with the run).
+  std::optional<std::array<double, 2>> start_offset_range;
+  // s, 0 to 3600: every agent starts up to this late, drawn from the seed (ffi-repeat --agent-delay).
+  double agent_delay_max_s = 0.0;
   double max_duration_s = 600.0;  // s: a repeat is given up after this long
 };
+
+// The start offset of one run of a cell: its start_offset, or the draw from start_offset_range for this
+// seed (the same on every platform), or none.
+std::optional<std::array<double, 2>> startOffsetOf(const CellSpec& cell, unsigned seed);
 
 struct MethodSpec {
   std::string name;                 // a row of the table

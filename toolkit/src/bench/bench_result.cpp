@@ -1,5 +1,7 @@
 #include "bench_result.hpp"
 
+#include "ffi/mapformat/json_value.hpp"
+
 #include <fcntl.h>
 #include <unistd.h>
 
@@ -20,11 +22,9 @@ nlohmann::json points(const std::vector<std::array<double, 2>>& p) {
 template <class T>
 T field(const nlohmann::json& j, const char* name) {
   if (!j.contains(name)) throw std::runtime_error(std::string("no field '") + name + "'");
-  try {
-    return j.at(name).get<T>();
-  } catch (const nlohmann::json::exception&) {
-    throw std::runtime_error(std::string("field '") + name + "' has the wrong type");
-  }
+  auto value = mapformat::jsonValueAs<T>(j.at(name));  // integers: whole and within range
+  if (!value) throw std::runtime_error(std::string("field '") + name + "' has the wrong type or is out of range");
+  return std::move(*value);
 }
 
 }  // namespace
@@ -59,6 +59,8 @@ nlohmann::json toJson(const RunResult& r) {
                    {"taught_path", points(r.taught_path)},
                    {"trajectory", points(r.trajectory)}};
   if (r.tracking_within_2_keyframes) j["tracking_within_2_keyframes"] = *r.tracking_within_2_keyframes;
+  if (r.start_offset) j["start_offset"] = {(*r.start_offset)[0], (*r.start_offset)[1]};
+  if (r.agent_delay_max_s > 0.0) j["agent_delay_max_s"] = r.agent_delay_max_s;
   return j;
 }
 
@@ -87,7 +89,10 @@ RunResult runResultFromJson(const nlohmann::json& j) {
   r.duration_s = field<double>(j, "duration_s");
   r.taught_duration_s = field<double>(j, "taught_duration_s");
   r.duration_ratio = field<double>(j, "duration_ratio");
-  r.safety_stops_by_reason = field<std::map<std::string, int>>(j, "safety_stops_by_reason");
+  if (!j.contains("safety_stops_by_reason")) throw std::runtime_error("no field 'safety_stops_by_reason'");
+  const auto stops = mapformat::jsonIntegerMap<int>(j.at("safety_stops_by_reason"));
+  if (!stops) throw std::runtime_error("field 'safety_stops_by_reason' is not an object of whole numbers");
+  r.safety_stops_by_reason = *stops;
   r.decisions_per_s = field<double>(j, "decisions_per_s");
   r.frames = field<long>(j, "frames");
   r.frames_dropped = field<long>(j, "frames_dropped");
@@ -97,6 +102,9 @@ RunResult runResultFromJson(const nlohmann::json& j) {
   r.taught_path = field<std::vector<std::array<double, 2>>>(j, "taught_path");
   r.trajectory = field<std::vector<std::array<double, 2>>>(j, "trajectory");
   if (j.contains("tracking_within_2_keyframes")) r.tracking_within_2_keyframes = field<double>(j, "tracking_within_2_keyframes");
+  // Optional since soak runs (absent in earlier lines: the taught start, agents on schedule).
+  if (j.contains("start_offset")) r.start_offset = field<std::array<double, 2>>(j, "start_offset");
+  if (j.contains("agent_delay_max_s")) r.agent_delay_max_s = field<double>(j, "agent_delay_max_s");
   return r;
 }
 

@@ -21,6 +21,8 @@ struct RunResult {
   std::string cell, method;
   unsigned seed = 1;
   std::string route, world, scenario;   // what the cell is (for people reading the file)
+  std::optional<std::array<double, 2>> start_offset;  // lateral m, heading deg; absent: the taught start
+  double agent_delay_max_s = 0.0;       // agents started up to this late (s), drawn from the seed
   std::string status;                   // ffi-repeat's: arrived, timed out, fault, ...
   bool arrived = false;
   std::string why_not;                  // not arrived: the status and the last stop reason

@@ -216,7 +216,9 @@ RunnerSummary runMatrix(const BenchMatrix& matrix, const BenchTools& tools, cons
         std::ostringstream cmd;
         cmd << quoted(tools.repeat) << " --map " << quoted(*map) << " --world " << quoted(route.world) << " --scenario " << quoted(cell.scenario) << " --seed "
             << seed << " --config " << quoted(dir / "bench-config.yaml") << " -o " << quoted(dir);
-        if (cell.start_offset) cmd << " --start-offset " << (*cell.start_offset)[0] << " " << (*cell.start_offset)[1];
+        const auto offset = startOffsetOf(cell, seed);
+        if (offset) cmd << " --start-offset " << (*offset)[0] << " " << (*offset)[1];
+        if (cell.agent_delay_max_s > 0.0) cmd << " --agent-delay " << cell.agent_delay_max_s;
         const std::string what = cell.name + " / " + method.name + " / seed " + std::to_string(seed);
         bar.update("ffi-bench", index - 1, summary.planned, what + ", elapsed " + clockText(elapsed()));
         const auto t0 = std::chrono::steady_clock::now();
@@ -236,6 +238,8 @@ RunnerSummary runMatrix(const BenchMatrix& matrix, const BenchTools& tools, cons
         run.route = route.name;
         run.world = route.world.filename().string();
         run.scenario = cell.scenario;
+        run.start_offset = offset;
+        run.agent_delay_max_s = cell.agent_delay_max_s;
         run.wall_s = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
         run.finished_at = utcNow();
         run.host_note = options.host_note;

@@ -48,6 +48,8 @@ CellStats cellStats(const std::vector<const RunResult*>& runs) {
   CellStats s;
   std::vector<double> end, lateral, ratio, dps;
   for (const auto* r : runs) {
+    s.min_clearance_m = s.runs == 0 ? r->min_clearance_m : std::min(s.min_clearance_m, r->min_clearance_m);
+    for (const auto& [reason, count] : r->safety_stops_by_reason) s.safety_stops[reason] += count;
     ++s.runs;
     if (r->arrived) ++s.arrived;
     if (r->arrived && r->end_point_distance_m <= kReachedEndM) ++s.reached;
@@ -111,7 +113,28 @@ std::string markdownTables(const std::vector<RunResult>& runs, const TableLayout
     return std::to_string(s.arrived) + "/" + std::to_string(s.runs) + " (" + std::to_string(s.reached) + ")";
   });
   table("Collisions (sum over runs)", [](const CellStats& s) { return std::to_string(s.collisions); });
+  table("Minimum clearance to any obstacle over the runs, m", [](const CellStats& s) { return fixed(s.min_clearance_m, 2); });
   table("Duration / taught duration (mean)", [](const CellStats& s) { return fixed(s.duration_ratio_mean, 2); });
+  table("Safety stops by reason (stop episodes, summed over runs)", [](const CellStats& s) {
+    if (s.safety_stops.empty()) return std::string("0");
+    std::string text;
+    for (const auto& [reason, count] : s.safety_stops) text += (text.empty() ? "" : ", ") + reason + " " + std::to_string(count);
+    return text;
+  });
+  std::vector<const RunResult*> failed;
+  for (const auto& m : layout.methods) {
+    for (const auto& c : layout.cells) {
+      for (const auto* r : select(runs, c, m)) {
+        if (!r->arrived) failed.push_back(r);
+      }
+    }
+  }
+  md << "**Runs that did not arrive** (" << failed.size() << " of " << runs.size() << ")\n\n";
+  for (const auto* r : failed) {
+    md << "- " << r->cell << " / " << r->method << " / seed " << r->seed << ": " << r->why_not << "; stopped " << fixed(r->end_point_distance_m, 2)
+       << " m from the end, " << r->collisions << " collisions\n";
+  }
+  if (!failed.empty()) md << "\n";
   return md.str();
 }
 

@@ -6,6 +6,7 @@
 // repeat of every method (the lowest seed).
 
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -24,6 +25,8 @@ struct CellStats {
   double lateral_mean = 0.0, lateral_std = 0.0;  // m
   double duration_ratio_mean = 0.0;
   double decisions_per_s_mean = 0.0;
+  double min_clearance_m = 0.0;                // the smallest over the runs (m)
+  std::map<std::string, int> safety_stops;     // by reason, summed over the runs
 };
 
 // Mean and sample standard deviation (0 for one value).
@@ -35,7 +38,8 @@ struct TableLayout {
 };
 TableLayout layoutOf(const std::vector<RunResult>& runs, const TableLayout& preferred = {});
 
-// Markdown: one table per metric (end-point distance, lateral RMSE, arrived, collisions, duration ratio).
+// Markdown: one table per metric (end-point distance, lateral RMSE, arrived, collisions, minimum
+// clearance, duration ratio, safety stops by reason), then every run that did not arrive with its reason.
 std::string markdownTables(const std::vector<RunResult>& runs, const TableLayout& layout);
 
 // PNG figures into `dir`: end_point_distance.png and one trajectories_<cell>.png per cell; returns the files.

@@ -37,6 +37,7 @@ struct SimulatorRobot {
   bool charge_compute_time = false;             // honest time (ffi/sim/simulation.hpp)
   double extra_latency_s = 0.0;
   double compute_slowdown = 1.0;                // honest time: a computer this many times slower
+  double agent_delay_max_s = 0.0;               // agents start up to this late, drawn from the seed
 };
 
 struct ReplayRobot {

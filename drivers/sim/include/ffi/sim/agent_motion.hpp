@@ -1,6 +1,7 @@
 #pragma once
 // Where a dynamic agent is at a given time: walking its waypoints at its speed, pausing at each
-// waypoint, looping or stopping at the last one, optionally starting only when the robot comes near.
+// waypoint, looping or stopping at the last one, optionally starting only when the robot comes near,
+// and then (the simulator's agent-timing variation) only after a delay.
 
 #include <optional>
 
@@ -10,7 +11,8 @@ namespace ffi::sim {
 
 class AgentMotion {
  public:
-  explicit AgentMotion(AgentSpec spec);
+  // `start_delay_s` (>= 0): the agent stands at its first waypoint this long after its start trigger.
+  explicit AgentMotion(AgentSpec spec, double start_delay_s = 0.0);
   // Advances the agent to time t (s); `robot` is the robot's true position (for the start trigger).
   void update(double t, Vec2 robot);
   Vec2 position() const { return position_; }
@@ -23,7 +25,8 @@ class AgentMotion {
 
  private:
   AgentSpec spec_;
-  std::optional<double> start_time_;
+  double start_delay_s_ = 0.0;
+  std::optional<double> start_time_;  // when it starts walking (trigger + delay)
   Vec2 position_;
   double heading_ = 0.0;
 };

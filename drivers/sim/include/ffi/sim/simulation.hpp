@@ -35,7 +35,12 @@ struct SimulationConfig {
   bool charge_compute_time = false;  // honest time (see above)
   double extra_latency_s = 0.0;      // honest time: added to every command's delay (s)
   double compute_slowdown = 1.0;     // honest time: compute time charged this many times over (>= 1)
+  // Agents' timing: each agent starts walking up to this many seconds after its start trigger, the delay
+  // drawn from the seed (0: every agent on the world file's schedule). Soak runs vary encounters with it.
+  double agent_delay_max_s = 0.0;
 };
+// The start delay of agent `index` for a seed: uniform in [0, max_s], the same on every platform.
+double agentStartDelay(unsigned seed, std::size_t index, double max_s);
 
 class Simulation {
  public:
