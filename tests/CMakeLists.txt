@@ -40,7 +40,7 @@ add_dependencies(closed_loop_tests ffi-map ffi-teach ffi-repeat)
 if(FFI_HAVE_ROS)
   ffi_add_gtest(ros_tests
     SOURCES ros/bag_import_test.cpp ros/cloud_to_scan_test.cpp
-    LIBS ffi::mapformat ffi::ros_messages ffi::ros_drivers nlohmann_json::nlohmann_json opencv_imgcodecs
+    LIBS ffi_bag_import ffi::mapformat ffi::ros_messages ffi::ros_drivers nlohmann_json::nlohmann_json opencv_imgcodecs
     TIMEOUT 900)
   ffi_ros_cxx17(ros_tests)
   target_include_directories(ros_tests PRIVATE ${CMAKE_CURRENT_SOURCE_DIR}/ros)

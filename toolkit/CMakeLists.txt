@@ -34,7 +34,7 @@ target_link_libraries(ffi-map PRIVATE ffi::toolkit ffi::vision ffi::mapformat ff
                       nlohmann_json::nlohmann_json ffi_warnings)
 if(FFI_HAVE_ROS)
   # ROS 1 bag import (not part of the installed library: its headers need ROS's).
-  add_library(ffi_bag_import STATIC src/import/bag_import.cpp)
+  add_library(ffi_bag_import STATIC src/import/bag_import.cpp src/import/bag_structure.cpp)
   target_include_directories(ffi_bag_import PUBLIC ${CMAKE_CURRENT_SOURCE_DIR}/src)
   target_link_libraries(ffi_bag_import PUBLIC ffi::mapformat ffi::ros_messages PRIVATE ffi_warnings)
   ffi_ros_cxx17(ffi_bag_import)

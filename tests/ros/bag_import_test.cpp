@@ -10,6 +10,7 @@
 
 #include "bag_writer.hpp"
 #include "ffi/mapformat/session_store.hpp"
+#include "import/bag_structure.hpp"
 #include "run_command.hpp"
 #include "temp_dir.hpp"
 
@@ -204,3 +205,33 @@ TEST(BagImport, ADamagedTruncatedOrForeignFileIsRefusedAndAnExistingSessionIsKep
 
 // The round trip of a simulator teach through a bag is in ros_closed_loop_test.cpp: Debian's rosbag
 // records a live teach, and the imported bag builds the keyframes of the session ffi-teach recorded.
+
+// Found by fuzzing (scripts/fuzz.sh, bag_import): rosbag allocates whatever a record's length field
+// claims, so a 35-byte file made import-bag allocate 4 GB. The record structure is checked first.
+TEST(BagImport, LengthFieldsBeyondTheFileAreRefusedBeforeRosbagAllocates) {
+  ffi::test::TempDir dir;
+  const auto good = bagWith(dir, {});
+  EXPECT_GT(ffi::toolkit::checkBagStructure(good).chunks, 0u);
+  std::ifstream in(good, std::ios::binary);
+  const std::string bytes((std::istreambuf_iterator<char>(in)), std::istreambuf_iterator<char>());
+  const std::size_t first = std::string("#ROSBAG V2.0\n").size();
+  // The file header record's header length set to 0xFF000000 (4 GB).
+  std::string huge = bytes;
+  huge[first] = huge[first + 1] = huge[first + 2] = '\0';
+  huge[first + 3] = static_cast<char>(0xFF);
+  std::ofstream(dir / "huge.bag", std::ios::binary) << huge;
+  expectRefused(importBag(dir, dir / "huge.bag"), "byte 13: a record's header of 4278190080 bytes runs past the end of the file");
+  // The bag fuzzing found, and a file that is not a bag of format 2.0.
+  std::ofstream(dir / "found.bag", std::ios::binary) << std::string("#ROSBAG#ROSBAG V2.0\n\0\0\0\xff\x36\0\0\0\0#\0\0\0\0\0", 35);
+  expectRefused(importBag(dir, dir / "found.bag"), "not a readable ROS 1 bag");
+  // Cut anywhere, the walk stops with the byte offset instead of reading past the end.
+  for (const std::size_t cut : {first + 2, first + 10, bytes.size() - 3}) {
+    std::ofstream(dir / "cut.bag", std::ios::binary) << bytes.substr(0, cut);
+    try {
+      ffi::toolkit::checkBagStructure(dir / "cut.bag");
+      ADD_FAILURE() << "a bag cut at byte " << cut << " passed";
+    } catch (const ffi::toolkit::BagStructureError& e) {
+      EXPECT_NE(std::string(e.what()).find("byte "), std::string::npos) << e.what();
+    }
+  }
+}

@@ -17,6 +17,7 @@
 #include "ffi/mapformat/output_path.hpp"
 #include "ffi/mapformat/session_store.hpp"
 #include "ffi/ros/message_conversions.hpp"
+#include "import/bag_structure.hpp"
 
 namespace ffi::toolkit {
 
@@ -97,6 +98,12 @@ class Importer {
 };
 
 BagImportResult Importer::run(const std::filesystem::path& partial, const std::function<void(std::int64_t, std::int64_t)>& progress) {
+  try {
+    checkBagStructure(path_);  // before rosbag, which allocates whatever a length field claims
+  } catch (const BagStructureError& e) {
+    throw BagImportError(path_.string() + ": not a readable ROS 1 bag (" + e.what() +
+                         "): damaged or truncated? An unindexed bag (a recording that was killed) may be repaired with `rosbag reindex`");
+  }
   bag_.open(path_.string(), rosbag::bagmode::Read);
   {
     rosbag::View all(bag_);
