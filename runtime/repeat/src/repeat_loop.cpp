@@ -101,6 +101,16 @@ void RepeatLoop::act(CycleRecord& r, const SafetyDecision& decision, Velocity dr
   last_stop_ = decision.reason;
 }
 
+// What the localisation stage found in one cycle, for the stages after it.
+struct RepeatLoop::Localised {
+  vision::ImageFeatures features;     // of this frame (none in odometry replay, or between published decisions)
+  TrackingResult tracking;
+  std::optional<ReplayGuidance> along;  // the baselines by odometry: where the odometry puts the robot on the route
+  bool decide = true;                 // this frame is decided on (the published behaviour decides on one in N)
+  bool replay = false;                // odometry replay: no image is looked at
+  bool fresh_odometry = false;        // the newest odometry pose is recent enough to drive by
+};
+
 CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseconds now) {
   CycleRecord r;
   r.t = seconds(now);
@@ -119,272 +129,19 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
   const auto t0 = Stopwatch::now();
   try {
     if (frame.image.empty()) throw std::runtime_error("the camera delivered an empty image");
-    // Localisation (none in odometry replay: no image is looked at).
-    // The published behaviour looks at one frame in decision_every_frames (published_behaviour.hpp).
-    const bool replay = config_.method == RepeatMethod::OdometryReplay;
-    const bool decide = !published_ || published_->decisionDue();
-    const vision::ImageFeatures features = replay || !decide ? vision::ImageFeatures{} : localisation_.extract(frame.image);
-    r.timings_ms.extract = msSince(t0);
-    const auto t1 = Stopwatch::now();
-    auto odometry = devices_.base.odometry();
-    if (odometry && !(std::isfinite(odometry->x) && std::isfinite(odometry->y) && std::isfinite(odometry->theta))) {
-      odometry.reset();  // a broken sample is no sample: the tracker predicts no travel
-    }
-    if (odometry) {
-      odometry_ = msg::Pose2D{odometry->x, odometry->y, odometry->theta};
-      odometry_t_ = now;
-    }
-    const auto& bc = config_.bridge;
-    const bool fresh_odometry = odometry_t_ && seconds(now - *odometry_t_) <= bc.max_odometry_age_s;
-    // The baselines (odometry_replay.hpp): where the odometry says the robot is on the route.
-    std::optional<ReplayGuidance> along;
-    if (by_odometry_ && fresh_odometry) along = by_odometry_->guide(route_, odometry_);
-    TrackingResult tracking;
-    if (by_odometry_ && (replay || !along)) {
-      tracking.state = TrackingState::Lost;  // no visual match (odometry replay looks at none; without odometry there is no keyframe)
-      tracking.tracked = along ? along->keyframe : tracked_;
-      tracking.position = along ? along->path.position : static_cast<double>(tracked_);
-    } else if (by_odometry_) {
-      tracking = localisation_.flowsAt(features, along->keyframe, along->path.position, config_.tracking.min_inliers);  // Bearnav-style
-    } else if (!decide && held_tracking_) {
-      tracking = *held_tracking_;  // published, between decisions: what the last decision saw
-    } else {
-      tracking = localisation_.track(features, odometry);
-      if (published_) {
-        held_tracking_ = tracking;
-        held_tracking_->matched.clear();
-        held_tracking_->inliers.clear();
-        held_tracking_->match_ms = held_tracking_->verify_ms = 0.0;
-      }
-    }
-    r.timings_ms.track = msSince(t1);
-    r.timings_ms.match = tracking.match_ms;
-    r.timings_ms.verify = tracking.verify_ms;
-    tracked_ = tracking.tracked;
-    r.features = static_cast<int>(features.size());
-    r.state = tracking.state;
-    r.tracked = tracking.tracked;
-    r.position = tracking.position;
-    r.relocalised = tracking.relocalised;
-    for (std::size_t k = 0; k < tracking.matched.size(); ++k) r.matched.push_back({tracking.matched[k], tracking.inliers[k]});
-    r.flows = tracking.flows;
-    if (tracking.tracked_flow) r.scale_ratio = tracking.tracked_flow->flow.scale_ratio;
-    in.tracking = tracking.state;
-
-    // The odometry bridge: a confident match anchors it; without one it may steer on by odometry. The
-    // baselines drive by odometry throughout: odometry replay steers by it, Bearnav by the flow.
-    std::optional<BridgeGuidance> bridge;
-    if (along) {
-      if (replay) bridge = along->path;
-      r.bridge_m = along->path.travelled_m;
-    } else if (by_odometry_) {
-      // no odometry: nothing to drive by
-    } else if (decide && tracking.state == TrackingState::Tracking && tracking.tracked_flow && tracking.tracked_flow->flow.inliers >= bc.min_inliers &&
-               fresh_odometry) {  // (published, between decisions: the held match is not a new anchor)
-      bridge_.anchor(route_, tracking.position, *odometry_);
-    } else if (tracking.state != TrackingState::Tracking && static_cast<int>(features.size()) >= bc.min_features && fresh_odometry) {
-      bridge = bridge_.guide(route_, odometry_);
-      if (bridge && !bridging_ && hooks_.log) {
-        char what[160];
-        std::snprintf(what, sizeof what, "bridging by odometry at t = %s s: the images stopped matching after keyframe %zu (at most %.1f m)",
-                      timeText(now).c_str(), bridge->anchor_keyframe, bc.max_distance_m);
-        hooks_.log(what);
-      }
-    }
-    if (!bridge && bridging_ && hooks_.log && !by_odometry_) {
-      hooks_.log(tracking.state == TrackingState::Tracking ? "bridge ended at t = " + timeText(now) + " s: the images match again"
-                                                           : "bridge ended at t = " + timeText(now) + " s: its distance is used up (or a junction, or no odometry)");
-    }
-    bridging_ = bridge.has_value();
-    in.bridging = bridging_ || along.has_value();
-    if (bridge) r.bridge_m = bridge->travelled_m;
-
-    // Guidance, capped by the safety rules' speed limit.
-    const GuidanceResult guidance = guide(tracking, frame.image.cols, route_, config_.probability, config_.candidates);
+    const Localised here = localise(frame, now, r);
+    in.tracking = here.tracking.state;
+    const std::optional<BridgeGuidance> bridge = bridgeFor(here, now, r);
+    in.bridging = bridging_ || here.along.has_value();
+    const GuidanceResult guidance = guide(here.tracking, frame.image.cols, route_, config_.probability, config_.candidates);
     if (!std::isfinite(guidance.goal_deg) || !std::isfinite(guidance.wanted_speed)) {
       throw std::runtime_error("guidance gave a non-finite goal direction or speed (a NaN flow?)");
     }
     r.probability = guidance.decision.probability;
     r.event = static_cast<int>(guidance.decision.event);
-    const double latency_s = seconds(devices_.clock.now() - frame.stamp_ns);
-    double goal_deg = guidance.goal_deg;
-    if (config_.steering.proportional) {
-      // heading_controller.hpp: the flow's heading error at a gain the loop's delay allows.
-      SteeringInputs steer_in{tracking.flows, frame.image.cols, std::nullopt, current_.omega, latency_s, decision_period_s,
-                              config_.candidates.horizon_s};
-      if (config_.candidates.turn_feedforward) {  // as the teach's curvature at the robot's speed, not as a goal offset
-        steer_in.taught_turn_rad = guidance.feedforward_deg * M_PI / 180.0;
-        steer_in.taught_turn_over_m = config_.candidates.turn_feedforward_lookahead_m;
-        steer_in.speed = current_.v;
-      }
-      if (const auto intrinsics = devices_.camera.intrinsics(); intrinsics && intrinsics->width > 0) {
-        steer_in.fx_px = intrinsics->fx * frame.image.cols / intrinsics->width;  // the camera's own, at this image's width
-      }
-      const SteeringResult steer = steerTowardsRoute(steer_in, config_.steering);
-      if (!std::isfinite(steer.goal_deg)) throw std::runtime_error("the steering gave a non-finite goal direction (a NaN turn rate or speed?)");
-      goal_deg = steer.goal_deg;
-      if (steer.valid) {
-        r.heading_error_deg = steer.heading_error_deg;
-        r.steering_gain_per_s = steer.gain_per_s;
-      }
-    } else if (config_.candidates.compensate_latency) {
-      goal_deg = latencyCompensatedGoalDeg(guidance.goal_deg, current_.omega, latency_s);
-    }
-    goal_deg = damper_.update(r.t, goal_deg);  // heading_damper.hpp (off by default)
-    r.goal_gain = damper_.gain();
-    r.wanted_speed = std::min(guidance.wanted_speed, safetySpeedLimit(in.lidar_configured, tracking.state, config_.safety));
-    if (published_) {  // a goal from the dead band, decided once per decision_every_frames and kept in between
-      if (decide) {
-        std::optional<double> ahead;
-        const std::size_t a = tracking.tracked + static_cast<std::size_t>(published_->config().ahead_keyframes);
-        if (a < route_.size() && tracking.state != TrackingState::Lost) {
-          const vision::PairFlow m = localisation_.flowAgainst(features, a);
-          if (m.flow.valid) ahead = m.value;
-          r.matched.push_back({a, m.flow.inliers});
-        }
-        const auto& g = tracking.tracked_flow;  // K_g: the tracked keyframe's match
-        held_goal_deg_ = published_->goalDeg(g && g->flow.valid ? std::optional<double>(g->value) : std::nullopt, ahead, frame.image.cols);
-        held_speed_ = guidance.wanted_speed;
-      }
-      goal_deg = held_goal_deg_;
-      r.wanted_speed = std::min(held_speed_, safetySpeedLimit(in.lidar_configured, tracking.state, config_.safety));
-    }
-    if (bridge) {  // pure pursuit on the taught odometry path, braking towards the route's end as before a corner
-      goal_deg = std::clamp(bridge->goal_deg, -90.0, 90.0);
-      const auto& c = config_.candidates;
-      double v = bc.max_speed;
-      if (along) {
-        v = along->wanted_speed;  // the replay's own speed, braked for corners and the end already
-      } else if (c.corner_decel > 0.0) {
-        v = std::min(v, std::sqrt(c.slow_speed * c.slow_speed + 2.0 * c.corner_decel * bridge->to_end_m));
-      } else if (bridge->to_end_m < c.corner_lookahead_m) {
-        v = std::min(v, c.slow_speed);
-      }
-      r.wanted_speed = std::min(v, safetySpeedLimit(in.lidar_configured, TrackingState::Tracking, config_.safety));
-    } else if (along) {  // Bearnav-style: the flow steers, the odometry follower sets the speed
-      r.wanted_speed = std::min(along->wanted_speed, safetySpeedLimit(in.lidar_configured, TrackingState::Tracking, config_.safety));
-    }
-    r.goal_deg = goal_deg;
-    recovery_.updateCaution(odometry_);
-    if (recovery_.cautious()) r.wanted_speed = std::min(r.wanted_speed, config_.candidates.slow_speed);  // after a back-off
-
-    // Local planning: the newest scan -> grid -> candidates reachable from the current velocity.
-    const auto t2 = Stopwatch::now();
-    pollLidar(now);
-    const ObstacleGrid grid = buildObstacleGrid(scan_ && in.lidar_configured ? *scan_ : msg::LaserScan{}, config_.grid);
-    r.timings_ms.grid = msSince(t2);
-    r.points_in = grid.points_in;
-    r.points_kept = grid.points_kept;
-    r.scan_valid_fraction = grid.validFraction();
-    if (scan_arrival_t_) r.scan_age_s = scanAge(now);
-    in.scan_age_s = r.scan_age_s;
-    in.scan_valid_fraction = r.scan_valid_fraction;
-    const auto t3 = Stopwatch::now();
-    const auto candidates = sampleCandidates(config_.candidates, current_,
-                                             config_.candidates.follow_taught_speed ? std::optional(r.wanted_speed) : std::nullopt);
-    CandidateChoice choice = chooseCandidate(candidates, grid, goal_deg, r.wanted_speed, config_.candidates.max_goal_deviation_deg, {},
-                                             {config_.candidates.clearance_weight, config_.candidates.clearance_ref_m});
-    // A bounded detour when the way towards the route stays blocked and tracking is confident.
-    DetourInputs detour_in;
-    detour_in.t_s = r.t;
-    detour_in.odometry = odometry_;
-    detour_in.confident = tracking.state == TrackingState::Tracking && tracking.tracked_flow &&
-                          tracking.tracked_flow->flow.inliers >= config_.detour.min_inliers;
-    // Nothing usable towards the route, whether or not anything is free; a back-off under way (stuck_recovery.hpp) holds the detour's clock.
-    detour_in.blocked_towards_route = !choice.best && !recovery_.backingOff();
-    detour_in.free_towards_route = choice.best.has_value();
-    detour_in.route_clear = detour_route_clear_;
-    detour_in.lost = tracking.state == TrackingState::Lost && !along;  // the baselines by odometry are never "lost"
-    const DetourPlan detour = detour_.update(detour_in);
-    if (detour.started && hooks_.log) hooks_.log("detour started at t = " + timeText(now) + " s: the way towards the route stayed blocked");
-    if (detour.ended && hooks_.log) hooks_.log("detour ended at t = " + timeText(now) + " s: back on the route");
-    if (detour.active) {
-      r.wanted_speed = std::min(r.wanted_speed, config_.detour.max_speed);
-      const DetourChoice motion = chooseDetourMotion(candidates, grid, detour_, detour, r.wanted_speed, config_.candidates, config_.detour, current_);
-      if (motion.side != 0) detour_.chooseSide(motion.side);
-      detour_route_clear_ = motion.lane_m && *motion.lane_m == 0.0;
-      if (motion.motion == DetourMotion::BackOff) {
-        detour_.startBackOff(detour.forward_m);
-      } else {
-        detour_.stopBackOff();
-      }
-      r.goal_deg = motion.goal_deg;
-      choice = motion.choice;
-    }
-    // Stuck (stuck_recovery.hpp): back off to where the robot came from.
-    RecoveryInputs recovery_in;
-    recovery_in.t_s = r.t;
-    recovery_in.odometry = odometry_;  // the newest valid sample (a ROS base hands each message out once)
-    recovery_in.moving_candidate = choice.best.has_value();
-    recovery_in.cornered = grid.blocked(0.0, 0.0) || choice.free == 0;
-    recovery_in.suspended = paused_ || detour.active || (tracking.state == TrackingState::Lost && !along);
-    const auto back_off = config_.recovery.enabled && scan_ && in.lidar_configured
-                              ? backOffCandidate(grid, *scan_, config_.recovery, config_.candidates, current_)
-                              : std::nullopt;
-    recovery_in.way_back_free = back_off.has_value();
-    const RecoveryPlan recovery = recovery_.update(recovery_in);
-    if (recovery.started && hooks_.log) {
-      char why[160];
-      std::snprintf(why, sizeof why, "backing off at t = %s s: stuck for %.1f s with no candidate towards the goal (%d deg) free", timeText(now).c_str(),
-                    recovery.stuck_s, static_cast<int>(std::lround(goal_deg)));
-      hooks_.log(why);
-    }
-    if (recovery.ended && hooks_.log) {
-      char what[96];
-      std::snprintf(what, sizeof what, "back-off ended at t = %s s after %.2f m", timeText(now).c_str(), recovery.backed_off_m);
-      hooks_.log(what);
-    }
-    if (recovery.backing_off) {
-      choice.best = *back_off;
-      r.goal_deg = 180.0;
-    }
-    r.backing_off = recovery.backing_off;
-    bool turning = false;
-    if (guidance.turn_on_spot && !bridge && !published_ && !detour.active && !recovery.backing_off) {
-      // A taught turn on the spot (guidance.hpp): brake, then turn on the spot towards the taught heading.
-      const double spot_goal_deg = std::clamp(guidance.feedforward_deg + r.heading_error_deg.value_or(0.0), -90.0, 90.0);
-      if (auto turn = turnTowardsGoal(grid, spot_goal_deg, config_.candidates, current_)) {
-        choice.best = *turn;
-        turning = true;
-      } else if (std::abs(spot_goal_deg) >= config_.candidates.turn_in_place_min_goal_deg && choice.best) {
-        const auto& c = config_.candidates;
-        choice.best->command = accelerationLimited(current_, {0.0, 0.0}, c.max_accel, c.max_turn_accel, c.control_period_s);  // still rolling: brake
-      }
-    }
-    if (!detour.active && !choice.best) {
-      if (auto turn = turnTowardsGoal(grid, goal_deg, config_.candidates, current_)) {
-        choice.best = *turn;
-        turning = true;
-      }
-    }
-    if (turning && !turning_in_place_ && hooks_.log) {
-      hooks_.log("turning on the spot at t = " + timeText(now) + " s: " +
-                 (guidance.turn_on_spot ? std::string("as taught (") + std::to_string(static_cast<int>(std::lround(guidance.feedforward_deg))) + " deg ahead)"
-                                        : "no candidate towards the goal (" + std::to_string(static_cast<int>(std::lround(goal_deg))) + " deg) is free"));
-    }
-    turning_in_place_ = turning;
-    r.detouring = detour.active;
-    r.detour_lateral_m = detour.lateral_m;
-    in.detouring = detour.active;
-    r.timings_ms.candidates = msSince(t3);
-    r.free_candidates = choice.free;
-    r.usable_candidates = choice.usable;
-    r.candidates = choice.total;
-    in.free_candidates = choice.free;
-    in.usable_candidates = choice.usable;
-    in.have_candidate = choice.best.has_value();
-    if (choice.best) drive = choice.best->command;
-    if (!std::isfinite(drive.v) || !std::isfinite(drive.omega)) throw std::runtime_error("the planner produced a non-finite command");
-
-    if (published_) {
-      arrived = decide && published_->atEnd(tracking.tracked, route_.size());  // stop_keyframes_before_end before the last
-    } else if (!by_odometry_) {
-      arrived = arrival_.update(tracking, route_.size());  // the other baselines arrive by odometry only
-    }
-    if ((bridge && bridge->at_end) || (along && along->path.at_end)) {
-      arrived = true;
-      arrived_by_odometry_ = true;
-    }
+    const double goal_deg = goalAndSpeed(here, guidance, bridge, frame, decision_period_s, r);
+    drive = plan(here, guidance, bridge.has_value(), goal_deg, now, r, in);
+    arrived = arrivedNow(here, bridge);
   } catch (const std::exception& e) {
     in.fault = std::string(e.what());
   }
@@ -407,6 +164,294 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
   }
   act(r, superviseCycle(in, config_.safety), drive);
   return r;
+}
+
+// Localisation: the frame's features, the odometry, and where on the route the robot is (by keyframe
+// tracking; by odometry for the baselines; held between the published behaviour's decisions).
+RepeatLoop::Localised RepeatLoop::localise(const drivers::TimedImage& frame, drivers::Nanoseconds now, CycleRecord& r) {
+  Localised l;
+  const auto t0 = Stopwatch::now();
+  // Odometry replay looks at no image; the published behaviour at one frame in decision_every_frames.
+  l.replay = config_.method == RepeatMethod::OdometryReplay;
+  l.decide = !published_ || published_->decisionDue();
+  if (!l.replay && l.decide) l.features = localisation_.extract(frame.image);
+  r.timings_ms.extract = msSince(t0);
+  const auto t1 = Stopwatch::now();
+  auto odometry = devices_.base.odometry();
+  if (odometry && !(std::isfinite(odometry->x) && std::isfinite(odometry->y) && std::isfinite(odometry->theta))) {
+    odometry.reset();  // a broken sample is no sample: the tracker predicts no travel
+  }
+  if (odometry) {
+    odometry_ = msg::Pose2D{odometry->x, odometry->y, odometry->theta};
+    odometry_t_ = now;
+  }
+  l.fresh_odometry = odometry_t_ && seconds(now - *odometry_t_) <= config_.bridge.max_odometry_age_s;
+  if (by_odometry_ && l.fresh_odometry) l.along = by_odometry_->guide(route_, odometry_);
+  TrackingResult& tracking = l.tracking;
+  if (by_odometry_ && (l.replay || !l.along)) {
+    tracking.state = TrackingState::Lost;  // no visual match (odometry replay looks at none; without odometry there is no keyframe)
+    tracking.tracked = l.along ? l.along->keyframe : tracked_;
+    tracking.position = l.along ? l.along->path.position : static_cast<double>(tracked_);
+  } else if (by_odometry_) {
+    tracking = localisation_.flowsAt(l.features, l.along->keyframe, l.along->path.position, config_.tracking.min_inliers);  // Bearnav-style
+  } else if (!l.decide && held_tracking_) {
+    tracking = *held_tracking_;  // published, between decisions: what the last decision saw
+  } else {
+    tracking = localisation_.track(l.features, odometry);
+    if (published_) {
+      held_tracking_ = tracking;
+      held_tracking_->matched.clear();
+      held_tracking_->inliers.clear();
+      held_tracking_->match_ms = held_tracking_->verify_ms = 0.0;
+    }
+  }
+  r.timings_ms.track = msSince(t1);
+  r.timings_ms.match = tracking.match_ms;
+  r.timings_ms.verify = tracking.verify_ms;
+  tracked_ = tracking.tracked;
+  r.features = static_cast<int>(l.features.size());
+  r.state = tracking.state;
+  r.tracked = tracking.tracked;
+  r.position = tracking.position;
+  r.relocalised = tracking.relocalised;
+  for (std::size_t k = 0; k < tracking.matched.size(); ++k) r.matched.push_back({tracking.matched[k], tracking.inliers[k]});
+  r.flows = tracking.flows;
+  if (tracking.tracked_flow) r.scale_ratio = tracking.tracked_flow->flow.scale_ratio;
+  return l;
+}
+
+// The odometry bridge: a confident match anchors it; without one it may steer on by odometry. The
+// baselines drive by odometry throughout: odometry replay steers by it, Bearnav by the flow.
+std::optional<BridgeGuidance> RepeatLoop::bridgeFor(const Localised& l, drivers::Nanoseconds now, CycleRecord& r) {
+  const auto& bc = config_.bridge;
+  const TrackingResult& tracking = l.tracking;
+  std::optional<BridgeGuidance> bridge;
+  if (l.along) {
+    if (l.replay) bridge = l.along->path;
+    r.bridge_m = l.along->path.travelled_m;
+  } else if (by_odometry_) {
+    // no odometry: nothing to drive by
+  } else if (l.decide && tracking.state == TrackingState::Tracking && tracking.tracked_flow && tracking.tracked_flow->flow.inliers >= bc.min_inliers &&
+             l.fresh_odometry) {  // (published, between decisions: the held match is not a new anchor)
+    bridge_.anchor(route_, tracking.position, *odometry_);
+  } else if (tracking.state != TrackingState::Tracking && static_cast<int>(l.features.size()) >= bc.min_features && l.fresh_odometry) {
+    bridge = bridge_.guide(route_, odometry_);
+    if (bridge && !bridging_ && hooks_.log) {
+      char what[160];
+      std::snprintf(what, sizeof what, "bridging by odometry at t = %s s: the images stopped matching after keyframe %zu (at most %.1f m)",
+                    timeText(now).c_str(), bridge->anchor_keyframe, bc.max_distance_m);
+      hooks_.log(what);
+    }
+  }
+  if (!bridge && bridging_ && hooks_.log && !by_odometry_) {
+    hooks_.log(tracking.state == TrackingState::Tracking ? "bridge ended at t = " + timeText(now) + " s: the images match again"
+                                                         : "bridge ended at t = " + timeText(now) + " s: its distance is used up (or a junction, or no odometry)");
+  }
+  bridging_ = bridge.has_value();
+  if (bridge) r.bridge_m = bridge->travelled_m;
+  return bridge;
+}
+
+// The goal direction (deg) and the wanted speed (into r.wanted_speed): the guidance's, steered by the
+// heading controller or latency-compensated, damped; the published behaviour's dead band once per
+// decision; pure pursuit when bridging or replaying; all capped by the safety rules' speed limit.
+double RepeatLoop::goalAndSpeed(const Localised& l, const GuidanceResult& guidance, const std::optional<BridgeGuidance>& bridge,
+                                const drivers::TimedImage& frame, double decision_period_s, CycleRecord& r) {
+  const TrackingResult& tracking = l.tracking;
+  const bool lidar = devices_.lidar != nullptr;
+  const double latency_s = seconds(devices_.clock.now() - frame.stamp_ns);
+  double goal_deg = guidance.goal_deg;
+  if (config_.steering.proportional) {
+    // heading_controller.hpp: the flow's heading error at a gain the loop's delay allows.
+    SteeringInputs steer_in{tracking.flows, frame.image.cols, std::nullopt, current_.omega, latency_s, decision_period_s,
+                            config_.candidates.horizon_s};
+    if (config_.candidates.turn_feedforward) {  // as the teach's curvature at the robot's speed, not as a goal offset
+      steer_in.taught_turn_rad = guidance.feedforward_deg * M_PI / 180.0;
+      steer_in.taught_turn_over_m = config_.candidates.turn_feedforward_lookahead_m;
+      steer_in.speed = current_.v;
+    }
+    if (const auto intrinsics = devices_.camera.intrinsics(); intrinsics && intrinsics->width > 0) {
+      steer_in.fx_px = intrinsics->fx * frame.image.cols / intrinsics->width;  // the camera's own, at this image's width
+    }
+    const SteeringResult steer = steerTowardsRoute(steer_in, config_.steering);
+    if (!std::isfinite(steer.goal_deg)) throw std::runtime_error("the steering gave a non-finite goal direction (a NaN turn rate or speed?)");
+    goal_deg = steer.goal_deg;
+    if (steer.valid) {
+      r.heading_error_deg = steer.heading_error_deg;
+      r.steering_gain_per_s = steer.gain_per_s;
+    }
+  } else if (config_.candidates.compensate_latency) {
+    goal_deg = latencyCompensatedGoalDeg(guidance.goal_deg, current_.omega, latency_s);
+  }
+  goal_deg = damper_.update(r.t, goal_deg);  // heading_damper.hpp (off by default)
+  r.goal_gain = damper_.gain();
+  r.wanted_speed = std::min(guidance.wanted_speed, safetySpeedLimit(lidar, tracking.state, config_.safety));
+  if (published_) {  // a goal from the dead band, decided once per decision_every_frames and kept in between
+    if (l.decide) {
+      std::optional<double> ahead;
+      const std::size_t a = tracking.tracked + static_cast<std::size_t>(published_->config().ahead_keyframes);
+      if (a < route_.size() && tracking.state != TrackingState::Lost) {
+        const vision::PairFlow m = localisation_.flowAgainst(l.features, a);
+        if (m.flow.valid) ahead = m.value;
+        r.matched.push_back({a, m.flow.inliers});
+      }
+      const auto& g = tracking.tracked_flow;  // K_g: the tracked keyframe's match
+      held_goal_deg_ = published_->goalDeg(g && g->flow.valid ? std::optional<double>(g->value) : std::nullopt, ahead, frame.image.cols);
+      held_speed_ = guidance.wanted_speed;
+    }
+    goal_deg = held_goal_deg_;
+    r.wanted_speed = std::min(held_speed_, safetySpeedLimit(lidar, tracking.state, config_.safety));
+  }
+  if (bridge) {  // pure pursuit on the taught odometry path, braking towards the route's end as before a corner
+    goal_deg = std::clamp(bridge->goal_deg, -90.0, 90.0);
+    const auto& c = config_.candidates;
+    double v = config_.bridge.max_speed;
+    if (l.along) {
+      v = l.along->wanted_speed;  // the replay's own speed, braked for corners and the end already
+    } else if (c.corner_decel > 0.0) {
+      v = std::min(v, std::sqrt(c.slow_speed * c.slow_speed + 2.0 * c.corner_decel * bridge->to_end_m));
+    } else if (bridge->to_end_m < c.corner_lookahead_m) {
+      v = std::min(v, c.slow_speed);
+    }
+    r.wanted_speed = std::min(v, safetySpeedLimit(lidar, TrackingState::Tracking, config_.safety));
+  } else if (l.along) {  // Bearnav-style: the flow steers, the odometry follower sets the speed
+    r.wanted_speed = std::min(l.along->wanted_speed, safetySpeedLimit(lidar, TrackingState::Tracking, config_.safety));
+  }
+  r.goal_deg = goal_deg;
+  recovery_.updateCaution(odometry_);
+  if (recovery_.cautious()) r.wanted_speed = std::min(r.wanted_speed, config_.candidates.slow_speed);  // after a back-off
+  return goal_deg;
+}
+
+// Local planning: the newest scan -> grid -> candidates reachable from the current velocity, towards
+// `goal_deg` at r.wanted_speed; a bounded detour when the way stays blocked, a back-off when stuck, a
+// turn on the spot where taught or when nothing ahead is free. Returns the command to drive.
+Velocity RepeatLoop::plan(const Localised& l, const GuidanceResult& guidance, bool bridging, double goal_deg, drivers::Nanoseconds now,
+                          CycleRecord& r, SafetyInputs& in) {
+  const TrackingResult& tracking = l.tracking;
+  const auto t2 = Stopwatch::now();
+  pollLidar(now);
+  const ObstacleGrid grid = buildObstacleGrid(scan_ && in.lidar_configured ? *scan_ : msg::LaserScan{}, config_.grid);
+  r.timings_ms.grid = msSince(t2);
+  r.points_in = grid.points_in;
+  r.points_kept = grid.points_kept;
+  r.scan_valid_fraction = grid.validFraction();
+  if (scan_arrival_t_) r.scan_age_s = scanAge(now);
+  in.scan_age_s = r.scan_age_s;
+  in.scan_valid_fraction = r.scan_valid_fraction;
+  const auto t3 = Stopwatch::now();
+  const auto candidates = sampleCandidates(config_.candidates, current_,
+                                           config_.candidates.follow_taught_speed ? std::optional(r.wanted_speed) : std::nullopt);
+  CandidateChoice choice = chooseCandidate(candidates, grid, goal_deg, r.wanted_speed, config_.candidates.max_goal_deviation_deg, {},
+                                           {config_.candidates.clearance_weight, config_.candidates.clearance_ref_m});
+  // A bounded detour when the way towards the route stays blocked and tracking is confident.
+  DetourInputs detour_in;
+  detour_in.t_s = r.t;
+  detour_in.odometry = odometry_;
+  detour_in.confident = tracking.state == TrackingState::Tracking && tracking.tracked_flow &&
+                        tracking.tracked_flow->flow.inliers >= config_.detour.min_inliers;
+  // Nothing usable towards the route, whether or not anything is free; a back-off under way (stuck_recovery.hpp) holds the detour's clock.
+  detour_in.blocked_towards_route = !choice.best && !recovery_.backingOff();
+  detour_in.free_towards_route = choice.best.has_value();
+  detour_in.route_clear = detour_route_clear_;
+  detour_in.lost = tracking.state == TrackingState::Lost && !l.along;  // the baselines by odometry are never "lost"
+  const DetourPlan detour = detour_.update(detour_in);
+  if (detour.started && hooks_.log) hooks_.log("detour started at t = " + timeText(now) + " s: the way towards the route stayed blocked");
+  if (detour.ended && hooks_.log) hooks_.log("detour ended at t = " + timeText(now) + " s: back on the route");
+  if (detour.active) {
+    r.wanted_speed = std::min(r.wanted_speed, config_.detour.max_speed);
+    const DetourChoice motion = chooseDetourMotion(candidates, grid, detour_, detour, r.wanted_speed, config_.candidates, config_.detour, current_);
+    if (motion.side != 0) detour_.chooseSide(motion.side);
+    detour_route_clear_ = motion.lane_m && *motion.lane_m == 0.0;
+    if (motion.motion == DetourMotion::BackOff) {
+      detour_.startBackOff(detour.forward_m);
+    } else {
+      detour_.stopBackOff();
+    }
+    r.goal_deg = motion.goal_deg;
+    choice = motion.choice;
+  }
+  // Stuck (stuck_recovery.hpp): back off to where the robot came from.
+  RecoveryInputs recovery_in;
+  recovery_in.t_s = r.t;
+  recovery_in.odometry = odometry_;  // the newest valid sample (a ROS base hands each message out once)
+  recovery_in.moving_candidate = choice.best.has_value();
+  recovery_in.cornered = grid.blocked(0.0, 0.0) || choice.free == 0;
+  recovery_in.suspended = paused_ || detour.active || (tracking.state == TrackingState::Lost && !l.along);
+  const auto back_off = config_.recovery.enabled && scan_ && in.lidar_configured
+                            ? backOffCandidate(grid, *scan_, config_.recovery, config_.candidates, current_)
+                            : std::nullopt;
+  recovery_in.way_back_free = back_off.has_value();
+  const RecoveryPlan recovery = recovery_.update(recovery_in);
+  if (recovery.started && hooks_.log) {
+    char why[160];
+    std::snprintf(why, sizeof why, "backing off at t = %s s: stuck for %.1f s with no candidate towards the goal (%d deg) free", timeText(now).c_str(),
+                  recovery.stuck_s, static_cast<int>(std::lround(goal_deg)));
+    hooks_.log(why);
+  }
+  if (recovery.ended && hooks_.log) {
+    char what[96];
+    std::snprintf(what, sizeof what, "back-off ended at t = %s s after %.2f m", timeText(now).c_str(), recovery.backed_off_m);
+    hooks_.log(what);
+  }
+  if (recovery.backing_off) {
+    choice.best = *back_off;
+    r.goal_deg = 180.0;
+  }
+  r.backing_off = recovery.backing_off;
+  bool turning = false;
+  if (guidance.turn_on_spot && !bridging && !published_ && !detour.active && !recovery.backing_off) {
+    // A taught turn on the spot (guidance.hpp): brake, then turn on the spot towards the taught heading.
+    const double spot_goal_deg = std::clamp(guidance.feedforward_deg + r.heading_error_deg.value_or(0.0), -90.0, 90.0);
+    if (auto turn = turnTowardsGoal(grid, spot_goal_deg, config_.candidates, current_)) {
+      choice.best = *turn;
+      turning = true;
+    } else if (std::abs(spot_goal_deg) >= config_.candidates.turn_in_place_min_goal_deg && choice.best) {
+      const auto& c = config_.candidates;
+      choice.best->command = accelerationLimited(current_, {0.0, 0.0}, c.max_accel, c.max_turn_accel, c.control_period_s);  // still rolling: brake
+    }
+  }
+  if (!detour.active && !choice.best) {
+    if (auto turn = turnTowardsGoal(grid, goal_deg, config_.candidates, current_)) {
+      choice.best = *turn;
+      turning = true;
+    }
+  }
+  if (turning && !turning_in_place_ && hooks_.log) {
+    hooks_.log("turning on the spot at t = " + timeText(now) + " s: " +
+               (guidance.turn_on_spot ? std::string("as taught (") + std::to_string(static_cast<int>(std::lround(guidance.feedforward_deg))) + " deg ahead)"
+                                      : "no candidate towards the goal (" + std::to_string(static_cast<int>(std::lround(goal_deg))) + " deg) is free"));
+  }
+  turning_in_place_ = turning;
+  r.detouring = detour.active;
+  r.detour_lateral_m = detour.lateral_m;
+  in.detouring = detour.active;
+  r.timings_ms.candidates = msSince(t3);
+  r.free_candidates = choice.free;
+  r.usable_candidates = choice.usable;
+  r.candidates = choice.total;
+  in.free_candidates = choice.free;
+  in.usable_candidates = choice.usable;
+  in.have_candidate = choice.best.has_value();
+  const Velocity drive = choice.best ? choice.best->command : Velocity{};
+  if (!std::isfinite(drive.v) || !std::isfinite(drive.omega)) throw std::runtime_error("the planner produced a non-finite command");
+  return drive;
+}
+
+// Arrival: the published behaviour's stop before the end; ffi-vtr's end-of-route test on the last
+// keyframe (the baselines by odometry arrive by odometry only); the bridge's or replay's odometry end.
+bool RepeatLoop::arrivedNow(const Localised& l, const std::optional<BridgeGuidance>& bridge) {
+  bool arrived = false;
+  if (published_) {
+    arrived = l.decide && published_->atEnd(l.tracking.tracked, route_.size());  // stop_keyframes_before_end before the last
+  } else if (!by_odometry_) {
+    arrived = arrival_.update(l.tracking, route_.size());
+  }
+  if ((bridge && bridge->at_end) || (l.along && l.along->path.at_end)) {
+    arrived = true;
+    arrived_by_odometry_ = true;
+  }
+  return arrived;
 }
 
 CycleRecord RepeatLoop::stepWithoutFrame(drivers::Nanoseconds now) {

@@ -42,6 +42,8 @@
 
 namespace ffi::repeat {
 
+struct GuidanceResult;  // guidance.hpp
+
 enum class RepeatStatus {
   Arrived,      // stopped at the last keyframe of the route
   TimedOut,     // max_duration_s passed without arriving
@@ -97,6 +99,15 @@ class RepeatLoop {
   std::size_t trackedKeyframe() const { return tracked_; }
 
  private:
+  // step()'s stages, in the order it runs them (each writes its part of the cycle's record).
+  struct Localised;
+  Localised localise(const drivers::TimedImage& frame, drivers::Nanoseconds now, CycleRecord& r);
+  std::optional<BridgeGuidance> bridgeFor(const Localised& here, drivers::Nanoseconds now, CycleRecord& r);
+  double goalAndSpeed(const Localised& here, const GuidanceResult& guidance, const std::optional<BridgeGuidance>& bridge,
+                      const drivers::TimedImage& frame, double decision_period_s, CycleRecord& r);
+  Velocity plan(const Localised& here, const GuidanceResult& guidance, bool bridging, double goal_deg, drivers::Nanoseconds now,
+                CycleRecord& r, SafetyInputs& in);
+  bool arrivedNow(const Localised& here, const std::optional<BridgeGuidance>& bridge);
   void pollLidar(drivers::Nanoseconds now);
   double scanAge(drivers::Nanoseconds now) const;
   void act(CycleRecord& record, const SafetyDecision& decision, Velocity drive);
