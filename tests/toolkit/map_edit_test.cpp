@@ -7,6 +7,8 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdio>
+#include <fstream>
 #include <thread>
 
 #include "ffi/mapformat/integrity.hpp"
@@ -132,6 +134,38 @@ TEST_F(MapEditing, StitchRefusesSegmentsThatDoNotConnect) {
   EXPECT_NE(unknown.err.find("no segment named 'nowhere'"), std::string::npos) << unknown.err;
   EXPECT_TRUE(MapStore::open(file).routes().empty());
   EXPECT_EQ(MapStore::open(file).history().size(), 1u);  // only the build
+}
+
+// Issue 14: stitch accepted segments in the wrong order when one segment's end looked like the other's
+// start (the repeat then drove 9 m past the route). Here the look-alike is made perfect: the last
+// keyframe of "b" gets the features of the first keyframe of "a", so "b" then "a" passes the junction
+// test itself (the views are identical); the junction's neighbours do not match, and it is refused.
+TEST_F(MapEditing, StitchRefusesAJunctionWhoseViewsOnlyLookAlike) {
+  const auto file = copy("alike.ffimap");
+  {
+    const auto map = MapStore::open(file);
+    const auto a0 = headersOf(map, "a").front().id, b_last = headersOf(map, "b").back().id;
+    const std::string sql = "UPDATE keyframe_features SET (keypoints, scores, descriptor_encoding, descriptor_dim, descriptors) = "
+                            "(SELECT keypoints, scores, descriptor_encoding, descriptor_dim, descriptors FROM keyframe_features WHERE keyframe_id = " +
+                            std::to_string(a0) + ") WHERE keyframe_id = " + std::to_string(b_last) +
+                            "; UPDATE keyframes SET feature_count = (SELECT feature_count FROM keyframes WHERE id = " + std::to_string(a0) +
+                            ") WHERE id = " + std::to_string(b_last) + ";";
+    std::ofstream(scratch_ / "alike.sql") << sql << "\n";
+  }
+  const auto w = ffi::test::runCommand("sqlite3 " + file.string() + " < " + (scratch_ / "alike.sql").string(), scratch_.path());
+  ASSERT_EQ(w.exit_code, 0) << w.err;
+  const auto r = ffiMap("stitch " + file.string() + " --route wrong b a");
+  EXPECT_EQ(r.exit_code, 2) << r.out << r.err;
+  EXPECT_NE(r.err.find("only look alike. Check the order of the segments"), std::string::npos) << r.err;
+  EXPECT_TRUE(MapStore::open(file).routes().empty());
+  // The right order still stitches, and the history records how well the neighbours agreed.
+  const auto good = ffiMap("stitch " + file.string() + " --route right a b");
+  ASSERT_EQ(good.exit_code, 0) << good.err;
+  const auto history = MapStore::open(file).history().back();
+  const auto junction = nlohmann::json::parse(history.parameters_json)["junctions"][0];
+  EXPECT_GE(junction["approach_inliers"].get<int>(), 20) << history.parameters_json;
+  EXPECT_GE(junction["onward_inliers"].get<int>(), 20) << history.parameters_json;
+  std::printf("junction a -> b: %s\n", junction.dump().c_str());
 }
 
 TEST_F(MapEditing, SplitThenMergeGivesBackTheSameMap) {

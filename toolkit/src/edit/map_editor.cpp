@@ -229,13 +229,29 @@ EditSummary MapEditor::stitch(const std::string& route, const std::vector<std::s
                           " keyframes of '" + segments[i + 1] + "' with at most " + std::to_string(std::max(best_inliers, 0)) +
                           " verified matches (" + std::to_string(config_.min_junction_inliers) + " needed)");
         }
+        // The junction's neighbours must agree, as consecutive keyframes of one drive do: the keyframe
+        // before this segment's end matches the junction keyframe, and this segment's end matches the
+        // keyframe after it, each with at least half the junction's needed inliers. One view that only
+        // looks like the other segment's start (a look-alike place: stitching in the wrong order) is
+        // refused; it rarely has look-alike neighbours as well.
+        const int need = std::max(8, config_.min_junction_inliers / 2);
+        const auto inliersOf = [](const vision::PairFlow& p) { return p.flow.valid ? p.flow.inliers : 0; };
+        const int approach = ha.size() >= 2 ? inliersOf(flowBetween(ha[ha.size() - 2].id, hb[best].id)) : need;
+        const int onward = best + 1 < hb.size() ? inliersOf(flowBetween(ha.back().id, hb[best + 1].id)) : need;
+        if (approach < need || onward < need) {
+          throw EditError("stitch: the end of '" + segments[i] + "' looks like keyframe " + std::to_string(hb[best].seq) + " of '" + segments[i + 1] + "' (" +
+                          std::to_string(best_inliers) + " verified matches), but their neighbours do not match (" + std::to_string(approach) +
+                          " from the keyframe before the end, " + std::to_string(onward) + " to the keyframe after; " + std::to_string(need) +
+                          " needed): the two places only look alike. Check the order of the segments");
+        }
         // A junction another route already verified is shared, not added twice.
         const auto existing = map_.edgesFrom(ha.back().id);
         const bool known = std::any_of(existing.begin(), existing.end(), [&](const mapformat::Edge& e) {
           return e.kind == EdgeKind::Junction && e.to_keyframe == hb[best].id;
         });
         if (!known) map_.addEdge(vision::edgeFromFlow(best_flow, estimator_.config().statistic, EdgeKind::Junction, ha.back().id, hb[best].id));
-        junctions.push_back({{"from_segment", segments[i]}, {"to_segment", segments[i + 1]}, {"to_seq", hb[best].seq}, {"inliers", best_inliers}});
+        junctions.push_back({{"from_segment", segments[i]}, {"to_segment", segments[i + 1]}, {"to_seq", hb[best].seq}, {"inliers", best_inliers},
+                             {"approach_inliers", approach}, {"onward_inliers", onward}});
         r.spans.push_back({seg.id, first_seq, std::nullopt});
         first_seq = hb[best].seq;
       } else {
