@@ -16,5 +16,6 @@ ffi_library(mapformat SOURCES
 # ffi/version.hpp is generated into the build tree.
 target_include_directories(ffi_mapformat PUBLIC $<BUILD_INTERFACE:${CMAKE_BINARY_DIR}/generated/include> PRIVATE src)
 find_package(Threads REQUIRED)
-target_link_libraries(ffi_mapformat PUBLIC ffi::messages Threads::Threads PRIVATE SQLite::SQLite3 nlohmann_json::nlohmann_json)
+# nlohmann-json is public: ffi/mapformat/json_value.hpp (reading stored JSON numbers) is part of the interface.
+target_link_libraries(ffi_mapformat PUBLIC ffi::messages Threads::Threads nlohmann_json::nlohmann_json PRIVATE SQLite::SQLite3)
 

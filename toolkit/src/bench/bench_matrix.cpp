@@ -61,9 +61,11 @@ void requireUnique(const std::vector<T>& values, const std::string& where) {
 std::optional<std::array<double, 2>> startOffsetOf(const CellSpec& cell, unsigned seed) {
   if (cell.start_offset) return cell.start_offset;
   if (!cell.start_offset_range) return std::nullopt;
-  // Two uniform draws in [-1, 1) from splitmix64 of the seed: the same offsets on every platform.
+  // Two uniform draws in [-1, 1) from splitmix64 of the seed: the same offsets on every platform. The
+  // streams are salted apart from the simulator's own draws of the same seed (agentStartDelay), so that
+  // the offset and the agents' delays are independent.
   const auto draw = [seed](std::uint64_t stream) {
-    std::uint64_t z = (static_cast<std::uint64_t>(seed) << 32) + stream + 0x9E3779B97F4A7C15ull;
+    std::uint64_t z = (static_cast<std::uint64_t>(seed) << 32) + (stream << 24) + 0xD1B54A32D192ED03ull;
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
     z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
     z ^= z >> 31;

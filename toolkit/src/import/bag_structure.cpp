@@ -4,6 +4,7 @@
 #include <optional>
 #include <string>
 #include <string_view>
+#include <system_error>
 #include <vector>
 
 namespace ffi::toolkit {
@@ -20,16 +21,18 @@ std::uint32_t littleEndian32(const unsigned char* p) {
 BagStructure checkBagStructure(const std::filesystem::path& bag) {
   std::ifstream in(bag, std::ios::binary);
   if (!in) throw BagStructureError("cannot be opened");
-  const std::uint64_t size = std::filesystem::file_size(bag);
+  std::error_code ec;
+  const std::uint64_t size = std::filesystem::file_size(bag, ec);
+  if (ec) throw BagStructureError("cannot tell its size (" + ec.message() + ")");
   const auto fail = [&](std::uint64_t at, const std::string& what) -> BagStructureError {
     return BagStructureError("byte " + std::to_string(at) + ": " + what);
   };
   const std::string_view magic = "#ROSBAG V2.0\n";
   std::string head(magic.size(), '\0');
-  if (!in.read(head.data(), static_cast<std::streamsize>(head.size())) || head != magic) {
-    throw BagStructureError("it does not start with \"#ROSBAG V2.0\", as a bag of format 2.0 does");
-  }
+  in.read(head.data(), static_cast<std::streamsize>(head.size()));
   BagStructure out;
+  if (head.rfind("#ROSBAG V", 0) == 0 && head != magic) return out;  // another version (1.2): rosbag's own reader decides
+  if (!in || head != magic) throw BagStructureError("it does not start with \"#ROSBAG V\", as a ROS 1 bag does");
   std::uint64_t at = magic.size();
   std::vector<unsigned char> header;
   while (at < size) {
