@@ -235,3 +235,9 @@ TEST(BagImport, LengthFieldsBeyondTheFileAreRefusedBeforeRosbagAllocates) {
     }
   }
 }
+
+TEST(BagImport, OnlyBagFormat20IsImported) {
+  ffi::test::TempDir dir;
+  std::ofstream(dir / "old.bag", std::ios::binary) << "#ROSBAG V1.2\n" << std::string(64, '\x01');
+  expectRefused(importBag(dir, dir / "old.bag"), "bag format 1.2: only format 2.0");
+}

@@ -31,8 +31,12 @@ BagStructure checkBagStructure(const std::filesystem::path& bag) {
   std::string head(magic.size(), '\0');
   in.read(head.data(), static_cast<std::streamsize>(head.size()));
   BagStructure out;
-  if (head.rfind("#ROSBAG V", 0) == 0 && head != magic) return out;  // another version (1.2): rosbag's own reader decides
-  if (!in || head != magic) throw BagStructureError("it does not start with \"#ROSBAG V\", as a ROS 1 bag does");
+  if (head.rfind("#ROSBAG V", 0) == 0 && head != magic) {
+    // Format 1.2 (before 2010) goes through rosbag's older reader, which nothing here has checked or fuzzed.
+    throw BagStructureError("bag format " + head.substr(9, head.find('\n') == std::string::npos ? 3 : head.find('\n') - 9) +
+                            ": only format 2.0 (every ROS 1 release since 2010) is imported");
+  }
+  if (!in || head != magic) throw BagStructureError("it does not start with \"#ROSBAG V2.0\", as a ROS 1 bag does");
   std::uint64_t at = magic.size();
   std::vector<unsigned char> header;
   while (at < size) {

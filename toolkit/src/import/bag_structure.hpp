@@ -5,8 +5,8 @@
 // top-level records of a version 2.0 bag (ROS wiki, "Bags/Format/2.0": each record is a 4-byte header
 // length, the header's name=value fields, a 4-byte data length and the data) and refuses one whose
 // lengths run past the end of the file, or a chunk claiming more than kMaxChunkBytes uncompressed
-// (rosbag writes chunks of about 768 kB plus one message), naming the byte offset. Bags of another
-// version (1.2) are left to rosbag, and so are the records inside a chunk (not checked here).
+// (rosbag writes chunks of about 768 kB plus one message), naming the byte offset. Bags of format 1.2
+// (before 2010) are refused; the records inside a chunk are left to rosbag (not checked here).
 // No ROS dependency: plain file reading.
 
 #include <cstdint>
