@@ -21,9 +21,16 @@ cmake --build "$build" -j2
 export ASAN_OPTIONS=${ASAN_OPTIONS:-detect_leaks=1:abort_on_error=0:allocator_may_return_null=1}
 export LSAN_OPTIONS=${LSAN_OPTIONS:-suppressions=$root/tests/sanitizer/lsan.supp:print_suppressions=0}
 export UBSAN_OPTIONS=${UBSAN_OPTIONS:-print_stacktrace=1:halt_on_error=1}
+# The install-consumer test builds a separate project against the installed (instrumented) libraries:
+# it needs the same flags (CMake reads these when it configures that project).
+export CXXFLAGS="-fsanitize=address,undefined" LDFLAGS="-fsanitize=address,undefined"
 status=0
-ctest --test-dir "$build" -j2 --output-on-failure -E 'ClosedLoop|RosClosedLoop|BenchSmoke' "$@" || status=1
+ctest --test-dir "$build" -j2 --output-on-failure -E 'ClosedLoop|RosClosedLoop|BenchSmoke|OpenCvCamera' "$@" || status=1
 if [ $# -eq 0 ]; then
+  # OpenCV's videoio probes USB cameras through libdc1394 and libusb, which keep their device lists; the
+  # fast unwinder stops inside libusb (no frame pointers) before the OpenCV frame that lsan.supp names,
+  # so these tests unwind fully.
+  ASAN_OPTIONS="$ASAN_OPTIONS:fast_unwind_on_malloc=0" ctest --test-dir "$build" --output-on-failure -R 'OpenCvCamera' || status=1
   ctest --test-dir "$build" --output-on-failure -R 'ClosedLoop.CameraThatStopsStopsTheRobotWithinAControlCycle' || status=1
 fi
 exit $status

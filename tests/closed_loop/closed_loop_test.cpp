@@ -221,10 +221,11 @@ TEST(ClosedLoop, CameraThatStopsStopsTheRobotWithinAControlCycle) {
   repeatRun(map, world(), "--scenario static --camera-stops-at " + std::to_string(stops_at) + " --config " + (out / "short.yaml").string(),
             out, /*expected_exit=*/1);  // not arrived
   const auto records = readTelemetry(out / "telemetry.jsonl");
-  double last_frame_t = 0.0, stop_t = -1.0;
+  double last_frame_t = 0.0, stop_t = -1.0, slowest_cycle_s = 0.0;
   CycleRecord at_stop;
   for (const auto& rec : records) {
     if (rec.frame) last_frame_t = rec.t;
+    if (rec.frame && rec.t > stops_at - 1.0) slowest_cycle_s = std::max(slowest_cycle_s, rec.timings_ms.total / 1000.0);
     if (stop_t < 0 && rec.stop_reason == StopReason::CameraStale) {
       stop_t = rec.t;
       at_stop = rec;
@@ -232,8 +233,9 @@ TEST(ClosedLoop, CameraThatStopsStopsTheRobotWithinAControlCycle) {
   }
   ASSERT_GT(stop_t, 0.0) << "no camera_stale stop in the telemetry";
   // The last frame was captured before the camera stopped; with compute time charged, the loop sees it
-  // up to one cycle later.
-  EXPECT_LT(last_frame_t, stops_at + 0.15);
+  // when it has finished the cycle before, up to one (slowest) cycle later: at least 0.15 s allowed (a
+  // slower computer, or the sanitizer build at a third of the speed, takes longer cycles).
+  EXPECT_LT(last_frame_t, stops_at + std::max(0.15, slowest_cycle_s + 0.05)) << "slowest cycle " << slowest_cycle_s << " s";
   EXPECT_LE(stop_t - last_frame_t, 0.25);  // stopped within 0.25 s of simulated time after the last frame it saw
   // Stopped, the loop polls the camera every camera_timeout_s (0.15 s), not in a spin: a wait cut to the
   // frame's staleness once made 9710 cycles (and telemetry records) of the last 10 s.
