@@ -9,7 +9,9 @@
 
 #include "bench_matrix.hpp"
 #include "bench_result.hpp"
+#include "bench_runner.hpp"
 #include "bench_table.hpp"
+#include "ffi/repeat/cycle_record.hpp"
 #include "ffi/config/yaml_section.hpp"
 #include "temp_dir.hpp"
 
@@ -230,4 +232,69 @@ TEST(BenchTable, MeanAndSampleStandardDeviationOverSeedsInTheMatrixOrder) {
   const auto figures = drawFigures(runs, layout, dir.path());
   ASSERT_EQ(figures.size(), 3u);  // the end-point figure and one trajectory figure per cell
   for (const auto& f : figures) EXPECT_GT(std::filesystem::file_size(f), 1000u) << f;
+}
+
+// What ffi-bench reads of one ffi-repeat run: summary.json with typed fields, the trajectory and the last
+// stop from telemetry.jsonl; a damaged or edited summary names the file and the field.
+TEST(BenchResults, ARepeatRunIsReadTypedAndADamagedSummaryIsNamed) {
+  ffi::test::TempDir dir;
+  const auto write = [&](const nlohmann::json& summary) { std::ofstream(dir.path() / "summary.json") << summary.dump(); };
+  nlohmann::json summary{{"status", "stopped"}, {"end_point_distance_m", 1.25}, {"min_clearance_m", 0.4}, {"lateral_rmse_m", 0.1},
+                         {"collisions", 0}, {"frames", 120}, {"frames_dropped", 3}, {"safety_stops_by_reason", {{"blocked", 2}}},
+                         {"tracking_within_2_keyframes", 0.97}};
+  write(summary);
+  {
+    std::ofstream telemetry(dir.path() / "telemetry.jsonl");
+    for (int i = 0; i < 3; ++i) {
+      ffi::repeat::CycleRecord record;
+      record.t = i * 0.1;
+      record.frame = i;
+      record.decision = i == 2 ? ffi::repeat::Decision::Stop : ffi::repeat::Decision::Drive;
+      if (i == 2) {
+        record.stop_reason = ffi::repeat::StopReason::Blocked;
+        record.stop_detail = "a person ahead";
+      }
+      record.ground_truth = ffi::repeat::GroundTruthSample{};
+      record.ground_truth->x = i * 0.5;
+      telemetry << ffi::repeat::toJson(record).dump() << "\n";
+    }
+  }
+  const auto r = readRepeatRun(dir.path());
+  EXPECT_FALSE(r.arrived);
+  EXPECT_DOUBLE_EQ(r.end_point_distance_m, 1.25);
+  EXPECT_EQ(r.frames, 120);
+  EXPECT_EQ(r.frames_dropped, 3);
+  EXPECT_EQ(r.safety_stops_by_reason.at("blocked"), 2);
+  ASSERT_TRUE(r.tracking_within_2_keyframes);
+  EXPECT_DOUBLE_EQ(*r.tracking_within_2_keyframes, 0.97);
+  EXPECT_EQ(r.trajectory.size(), 3u);
+  EXPECT_NE(r.why_not.find("last stop blocked: a person ahead"), std::string::npos) << r.why_not;
+
+  const auto errorOf = [&](const nlohmann::json& bad) -> std::string {
+    write(bad);
+    try {
+      readRepeatRun(dir.path());
+    } catch (const std::runtime_error& e) {
+      return e.what();
+    }
+    return "";
+  };
+  for (const auto& [field, value] : std::vector<std::pair<std::string, nlohmann::json>>{
+           {"collisions", 2.5}, {"frames", 1e55}, {"frames_dropped", -1.5}, {"end_point_distance_m", "far"}, {"safety_stops_by_reason", {{"blocked", 0.5}}}}) {
+    auto bad = summary;
+    bad[field] = value;
+    const auto error = errorOf(bad);
+    EXPECT_NE(error.find(field), std::string::npos) << field << ": " << error;
+    EXPECT_NE(error.find("summary.json"), std::string::npos) << error;
+  }
+  auto unmeasured = summary;
+  unmeasured.erase("min_clearance_m");
+  EXPECT_NE(errorOf(unmeasured).find("min_clearance_m"), std::string::npos);
+  std::ofstream(dir.path() / "summary.json") << "{\"status\": \"arr";  // cut short
+  try {
+    readRepeatRun(dir.path());
+    FAIL() << "a cut-short summary was read";
+  } catch (const std::runtime_error& e) {
+    EXPECT_NE(std::string(e.what()).find("summary.json"), std::string::npos) << e.what();
+  }
 }

@@ -16,9 +16,11 @@
 
 #include "../progress_bar.hpp"
 #include "ffi/config/yaml_section.hpp"
+#include "ffi/mapformat/json_value.hpp"
 #include "ffi/mapformat/map_store.hpp"
 #include "ffi/repeat/cycle_record.hpp"
 #include "ffi/repeat/route_keyframes.hpp"
+#include "ffi/toolkit/telemetry_log.hpp"
 
 namespace fs = std::filesystem;
 
@@ -118,46 +120,67 @@ std::vector<std::array<double, 2>> taughtPath(const fs::path& map_file) {
   return out;
 }
 
-RunResult readRun(const fs::path& dir) {
-  std::ifstream in(dir / "summary.json");
+// One field of ffi-repeat's summary.json, read as carefully as a results line (integers whole and in
+// range): an absent field takes `fallback`, a present one of the wrong type is named with the file.
+template <class T>
+T summaryField(const nlohmann::json& s, const char* name, T fallback, const fs::path& file) {
+  if (!s.contains(name)) return fallback;
+  auto value = mapformat::jsonValueAs<T>(s.at(name));
+  if (!value) throw std::runtime_error(file.string() + ": field '" + name + "' has the wrong type or is out of range (was ffi-repeat's output edited?)");
+  return std::move(*value);
+}
+
+}  // namespace
+
+RunResult readRepeatRun(const fs::path& dir) {
+  const fs::path file = dir / "summary.json";
+  std::ifstream in(file);
   if (!in) throw std::runtime_error("ffi-repeat wrote no summary.json in " + dir.string());
-  const auto s = nlohmann::json::parse(in);
+  const auto s = nlohmann::json::parse(in, nullptr, /*allow_exceptions=*/false);
+  if (!s.is_object()) throw std::runtime_error(file.string() + " is not a JSON object: ffi-repeat's summary is damaged; run this cell again");
   RunResult r;
-  r.status = s.value("status", "");
+  r.status = summaryField<std::string>(s, "status", "", file);
   r.arrived = r.status == "arrived";
-  r.arrival = s.value("arrival", "");
+  r.arrival = summaryField<std::string>(s, "arrival", "", file);
   // A run that could not be measured is not scored as a perfect one.
   for (const char* needed : {"end_point_distance_m", "min_clearance_m"}) {
-    if (!s.contains(needed)) throw std::runtime_error((dir / "summary.json").string() + " has no " + needed + ": the run was not measured and cannot be scored");
+    if (!s.contains(needed)) throw std::runtime_error(file.string() + " has no " + needed + ": the run was not measured and cannot be scored");
   }
-  r.end_point_distance_m = s.value("end_point_distance_m", 0.0);
-  r.lateral_rmse_m = s.value("lateral_rmse_m", 0.0);
-  r.lateral_max_m = s.value("lateral_max_m", 0.0);
-  r.collisions = s.value("collisions", 0);
-  r.min_clearance_m = s.value("min_clearance_m", 0.0);
-  r.duration_s = s.value("duration_s", 0.0);
-  r.taught_duration_s = s.value("taught_duration_s", 0.0);
-  r.duration_ratio = s.value("duration_ratio", 0.0);
-  if (s.contains("safety_stops_by_reason")) r.safety_stops_by_reason = s["safety_stops_by_reason"].get<std::map<std::string, int>>();
-  r.decisions_per_s = s.value("decisions_per_s", 0.0);
-  r.frames = s.value("frames", 0L);
-  r.frames_dropped = s.value("frames_dropped", 0L);
-  if (s.contains("tracking_within_2_keyframes")) r.tracking_within_2_keyframes = s["tracking_within_2_keyframes"].get<double>();
-  // The true trajectory and the last stop from the telemetry.
-  std::ifstream telemetry(dir / "telemetry.jsonl");
+  r.end_point_distance_m = summaryField(s, "end_point_distance_m", 0.0, file);
+  r.lateral_rmse_m = summaryField(s, "lateral_rmse_m", 0.0, file);
+  r.lateral_max_m = summaryField(s, "lateral_max_m", 0.0, file);
+  r.collisions = summaryField(s, "collisions", 0, file);
+  r.min_clearance_m = summaryField(s, "min_clearance_m", 0.0, file);
+  r.duration_s = summaryField(s, "duration_s", 0.0, file);
+  r.taught_duration_s = summaryField(s, "taught_duration_s", 0.0, file);
+  r.duration_ratio = summaryField(s, "duration_ratio", 0.0, file);
+  if (s.contains("safety_stops_by_reason")) {
+    auto stops = mapformat::jsonIntegerMap<int>(s.at("safety_stops_by_reason"));
+    if (!stops) throw std::runtime_error(file.string() + ": field 'safety_stops_by_reason' is not an object of counts");
+    r.safety_stops_by_reason = std::move(*stops);
+  }
+  r.decisions_per_s = summaryField(s, "decisions_per_s", 0.0, file);
+  r.frames = summaryField(s, "frames", 0L, file);
+  r.frames_dropped = summaryField(s, "frames_dropped", 0L, file);
+  if (s.contains("tracking_within_2_keyframes")) r.tracking_within_2_keyframes = summaryField(s, "tracking_within_2_keyframes", 0.0, file);
+  // The true trajectory and the last stop from the telemetry (its reader names a bad file and line).
   std::vector<std::array<double, 2>> path;
   std::string last_stop;
-  for (std::string line; std::getline(telemetry, line);) {
-    const auto record = repeat::cycleRecordFromJson(nlohmann::json::parse(line));
+  // A run that faulted before its first cycle has an empty telemetry file: no trajectory then.
+  const fs::path telemetry = dir / "telemetry.jsonl";
+  std::error_code ec;
+  const bool has_records = fs::exists(telemetry) && fs::file_size(telemetry, ec) > 0 && !ec;
+  for (const auto& record : has_records ? readTelemetryLog(telemetry).records : std::vector<repeat::CycleRecord>{}) {
     if (record.ground_truth) path.push_back({record.ground_truth->x, record.ground_truth->y});
     if (record.decision == repeat::Decision::Stop) last_stop = std::string(repeat::toString(record.stop_reason)) + ": " + record.stop_detail;
   }
   r.trajectory = decimate(path, 0.25);
-  if (!r.arrived) r.why_not = r.status + (s.contains("fault") ? " (" + s["fault"].get<std::string>() + ")" : last_stop.empty() ? "" : "; last stop " + last_stop);
+  if (!r.arrived) {
+    const auto fault = summaryField<std::string>(s, "fault", "", file);
+    r.why_not = r.status + (!fault.empty() ? " (" + fault + ")" : last_stop.empty() ? "" : "; last stop " + last_stop);
+  }
   return r;
 }
-
-}  // namespace
 
 BenchTools BenchTools::find(const fs::path& tools_dir) {
   const auto pick = [&](const std::string& name, const char* built) {
@@ -228,7 +251,7 @@ RunnerSummary runMatrix(const BenchMatrix& matrix, const BenchTools& tools, cons
           throw std::runtime_error("ffi-repeat exit " + std::to_string(code) + " on " + what + " (" + (dir / "ffi-repeat.log").string() + "):\n" +
                                    lastLines(dir / "ffi-repeat.log", 8));
         }
-        RunResult run = readRun(dir);
+        RunResult run = readRepeatRun(dir);
         if (run.status == "interrupted") {  // Ctrl-C or SIGTERM reached ffi-repeat: not a result; stop here
           throw std::runtime_error("interrupted during " + what + " (not recorded; run again to resume)");
         }

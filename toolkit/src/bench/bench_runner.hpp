@@ -31,6 +31,11 @@ struct RunnerSummary {
   int planned = 0, skipped = 0, ran = 0;
 };
 
+// One ffi-repeat output folder (summary.json, telemetry.jsonl) as a result, without the cell, method and
+// seed (the caller knows them). Throws std::runtime_error naming the file and field when the summary is
+// missing, damaged, of the wrong types, or lacks what scoring needs (end-point distance, clearance).
+RunResult readRepeatRun(const std::filesystem::path& dir);
+
 // `progress` gets one line per event for people (teaching, building, each run's result).
 RunnerSummary runMatrix(const BenchMatrix& matrix, const BenchTools& tools, const RunnerOptions& options,
                         const std::function<void(const std::string&)>& progress);
