@@ -164,10 +164,12 @@ TEST(ObstacleGrid, FiltersNaNSelfHitsAndIsolatedReturns) {
   ObstacleGridConfig config;
   EXPECT_EQ(buildObstacleGrid(scan, config).points_in, 0);
   EXPECT_EQ(buildObstacleGrid(scan, config).validFraction(), 0.0);
-  for (int i = 0; i < 360; ++i) scan.ranges[static_cast<std::size_t>(i)] = 0.2f;  // hits on the robot itself
+  for (int i = 0; i < 360; ++i) scan.ranges[static_cast<std::size_t>(i)] = 0.2f;  // hits on the robot's own parts
   scan.ranges[90] = std::numeric_limits<float>::infinity();
   scan.ranges[91] = -1.f;
-  const ObstacleGrid self = buildObstacleGrid(scan, config);
+  ObstacleGridConfig with_mast = config;
+  with_mast.self_filter_radius_m = 0.22;
+  const ObstacleGrid self = buildObstacleGrid(scan, with_mast);
   EXPECT_EQ(self.points_in, 358);
   EXPECT_EQ(cv::countNonZero(self.occupied), 0) << "hits on the robot itself were kept";
   // A wall segment 2 m ahead (beams -10..10 degrees) and one stray return 3 m to the left.

@@ -212,7 +212,7 @@ TEST(SafetySupervisor, EveryStopReasonHasARuleAndTheTableGivesTheirPriority) {
 
 // ------------------------------------------------------------------------------- fault 1: footprint
 TEST(ObstacleGridFootprint, AReturnJustOutsideTheFootprintAtFortyFiveDegreesIsKeptAndBlocks) {
-  ObstacleGridConfig gc;  // robot radius 0.3 m, self margin 0.02 m, inflation 0.4 m
+  ObstacleGridConfig gc;  // robot radius 0.3 m, no self filter, inflation 0.4 m
   // A post 0.05 m outside the footprint at 45 degrees (front left): beams 40..50 degrees at 0.35 m.
   const auto scan = makeScan([](double a) {
     return std::abs(a - M_PI / 4) <= 5.0 * M_PI / 180.0 ? 0.35 : std::numeric_limits<double>::infinity();
@@ -224,10 +224,42 @@ TEST(ObstacleGridFootprint, AReturnJustOutsideTheFootprintAtFortyFiveDegreesIsKe
   const auto choice = chooseCandidate(sampleCandidates({}), grid, 0.0, 0.4);
   EXPECT_FALSE(choice.best.has_value());
   EXPECT_EQ(choice.free, 0);
-  // Hits inside the footprint (a mast, a bumper) are still the robot itself.
-  const ObstacleGrid self = buildObstacleGrid(makeScan([](double) { return 0.25; }), gc);
+  // The robot's own parts (a mast at 0.2 m) are dropped where the self filter is set to them...
+  ObstacleGridConfig with_mast = gc;
+  with_mast.self_filter_radius_m = 0.22;
+  const ObstacleGrid self = buildObstacleGrid(makeScan([](double) { return 0.2; }), with_mast);
   EXPECT_EQ(self.points_kept, 0);
   EXPECT_TRUE(chooseCandidate(sampleCandidates({}), self, 0.0, 0.4).best.has_value());
+}
+
+// Found by the soak (office, a colleague crossing the corridor): the person walked into the robot that
+// had stopped for them, and while they overlapped its footprint by up to 0.3 m every hit inside the
+// footprint was dropped as the robot itself: the grid showed free, all 84 candidates were free and the
+// robot drove on at 0.48 m/s into them (the simulator counted the collision).
+TEST(ObstacleGridFootprint, SomeoneInsideTheFootprintBlocksEveryCandidate) {
+  ObstacleGridConfig gc;
+  // A person of 0.25 m radius whose centre is 0.3 m ahead and 0.1 m to the left: their near surface is
+  // 0.07 to 0.2 m from the LiDAR, deep inside the 0.3 m footprint.
+  const double px = 0.3, py = 0.1, pr = 0.25;
+  const auto person = makeScan([&](double a) {
+    // Ray from the centre along a against the circle: the nearest root of |t u - p| = r.
+    const double b = px * std::cos(a) + py * std::sin(a), c = px * px + py * py - pr * pr, disc = b * b - c;
+    return disc >= 0.0 && b - std::sqrt(disc) > 0.0 ? b - std::sqrt(disc) : std::numeric_limits<double>::infinity();
+  });
+  const ObstacleGrid grid = buildObstacleGrid(person, gc);
+  EXPECT_GT(grid.points_kept, 0) << "the person inside the footprint was dropped as the robot itself";
+  const auto choice = chooseCandidate(sampleCandidates({}), grid, 0.0, 0.4);
+  EXPECT_FALSE(choice.best.has_value()) << "a candidate drives while someone is inside the footprint";
+  EXPECT_EQ(choice.free, 0);
+  // A self filter that reached the footprint's edge would hide them again: refused.
+  RepeatConfig c;
+  c.grid.self_filter_radius_m = c.grid.robot_radius_m;
+  try {
+    validate(c);
+    FAIL() << "a self filter as large as the footprint was accepted";
+  } catch (const ffi::config::ConfigError& e) {
+    EXPECT_NE(std::string(e.what()).find("repeat.grid.self_filter_radius_m"), std::string::npos) << e.what();
+  }
 }
 
 // ---------------------------------------------------------------------------- fault 2: scan validity
@@ -309,7 +341,7 @@ TEST(RepeatConfigValidation, EveryParameterIsRangeCheckedNamingKeyValueAndRange)
 TEST(RepeatConfigValidation, WrittenConfigurationReadsBackIdentical) {
   RepeatConfig c;
   c.tracking.min_inliers = 77;
-  c.grid.self_margin_m = 0.03;
+  c.grid.self_filter_radius_m = 0.12;
   c.safety.use_lidar = false;
   c.candidates.control_period_s = 0.1;
   const auto back = repeatConfigFromYaml(YAML::Load(YAML::Dump(toYaml(c))), "t");

@@ -149,16 +149,14 @@ TEST(StuckRecoveryMotion, BacksStraightOutWhenTheWayBehindIsFreeAndSeen) {
   EXPECT_FALSE(backOffCandidate(buildObstacleGrid(walled, {}), walled, config, candidates, {}).has_value());
   // Touching the desk (0.31 m, the robot's radius): backing away gets it clear, and is allowed...
   const auto touching = makeScan([](double a) { return std::abs(a - 0.5) < 0.5 ? 0.31 / std::cos(a - 0.5) : kInf; });
-  ObstacleGridConfig no_self;
-  no_self.self_margin_m = 0.0;
-  EXPECT_TRUE(backOffCandidate(buildObstacleGrid(touching, no_self), touching, config, candidates, {}).has_value());
+  EXPECT_TRUE(backOffCandidate(buildObstacleGrid(touching, {}), touching, config, candidates, {}).has_value());
   // ...but not along a wall behind and beside it that it would scrape (0.35 m to its right, all along).
   const auto alongside = makeScan([](double a) {
     const double desk = std::abs(a - 0.5) < 0.5 ? 0.31 / std::cos(a - 0.5) : kInf;
     const double wall = std::sin(a) < -0.05 && std::cos(a) < 0.0 ? -0.35 / std::sin(a) : kInf;
     return std::min(desk, wall);
   });
-  EXPECT_FALSE(backOffCandidate(buildObstacleGrid(alongside, no_self), alongside, config, candidates, {}).has_value());
+  EXPECT_FALSE(backOffCandidate(buildObstacleGrid(alongside, {}), alongside, config, candidates, {}).has_value());
 }
 
 TEST(StuckRecoveryMotion, ALidarThatDoesNotSeeBehindNeverBacksOff) {

@@ -105,12 +105,10 @@ TEST(TurnInPlace, InsideTheMarginOnlyPathsThatGetNoCloserAreFree) {
   }
   EXPECT_LE(choice.best->omega, 0.0);
   // Turning on the spot there touches nothing: allowed; touching the wall (0.31 m, within a cell of the
-  // 0.3 m radius; no self-hit margin so that the LiDAR sees it): nothing moves.
+  // 0.3 m radius; the default self filter drops nothing): nothing moves.
   EXPECT_TRUE(turnTowardsGoal(grid, 30.0, config, {}).has_value());
   for (auto& r : wall.ranges) r *= 0.31f / 0.42f;
-  ObstacleGridConfig no_self_margin;
-  no_self_margin.self_margin_m = 0.0;
-  const ObstacleGrid touching = buildObstacleGrid(wall, no_self_margin);
+  const ObstacleGrid touching = buildObstacleGrid(wall, ObstacleGridConfig{});
   ASSERT_GT(touching.points_kept, 0);
   EXPECT_FALSE(turnTowardsGoal(touching, 30.0, config, {}).has_value());
 }

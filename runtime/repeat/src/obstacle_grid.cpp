@@ -43,7 +43,6 @@ ObstacleGrid buildObstacleGrid(const msg::LaserScan& scan, const ObstacleGridCon
   grid.occupied = cv::Mat::zeros(cells, cells, CV_8U);
 
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  const double self_radius = config.robot_radius_m + config.self_margin_m;
   grid.beams = static_cast<int>(scan.ranges.size());
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
     const float r = scan.ranges[i];
@@ -53,7 +52,7 @@ ObstacleGrid buildObstacleGrid(const msg::LaserScan& scan, const ObstacleGridCon
     ++grid.points_in;
     const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
     const double x = config.lidar_x_m + r * std::cos(a), y = config.lidar_y_m + r * std::sin(a);
-    if (std::hypot(x, y) <= self_radius) continue;  // within the footprint: a hit on the robot itself
+    if (std::hypot(x, y) <= config.self_filter_radius_m) continue;  // the robot's own parts (a mast, a bumper)
     cloud->push_back(pcl::PointXYZ(static_cast<float>(x), static_cast<float>(y), 0.f));
   }
   if (cloud->empty()) {

@@ -58,8 +58,8 @@ const FieldTable<ObstacleGridConfig> kGrid{
     {"size_m", &ObstacleGridConfig::size_m, "m", 1, 100, "local grid side, centred on the robot"},
     {"cell_m", &ObstacleGridConfig::cell_m, "m", 0.01, 0.5, "grid cell"},
     {"max_range_m", &ObstacleGridConfig::max_range_m, "m", 0.5, 100, "LiDAR points further away are cropped"},
-    {"self_margin_m", &ObstacleGridConfig::self_margin_m, "m", 0, 0.2,
-     "hits within the footprint (a circle of robot_radius_m) grown by this are the robot itself"},
+    {"self_filter_radius_m", &ObstacleGridConfig::self_filter_radius_m, "m", 0, 5,
+     "hits this close to the robot's centre are its own parts the LiDAR sees (0: none); must stay inside the footprint: other hits within the footprint stop the robot"},
     {"voxel_m", &ObstacleGridConfig::voxel_m, "m", 0.005, 0.5, "PCL voxel-grid leaf"},
     {"outlier_neighbours", &ObstacleGridConfig::outlier_neighbours, "points", 1, 100, "PCL statistical outlier removal: neighbours"},
     {"outlier_stddev", &ObstacleGridConfig::outlier_stddev, "", 0.1, 100, "... and allowed spread in standard deviations"},
@@ -315,6 +315,10 @@ void validate(const RepeatConfig& c) {
   if (c.recovery.backoff_speed > c.candidates.slow_speed) {
     refuse("repeat.recovery.backoff_speed = " + config::shortDecimal(c.recovery.backoff_speed) + " is faster than repeat.candidates.slow_speed = " +
            config::shortDecimal(c.candidates.slow_speed) + ": backing off blind to the goal must not be faster than the slowest set");
+  }
+  if (c.grid.self_filter_radius_m >= c.grid.robot_radius_m) {
+    refuse("repeat.grid.self_filter_radius_m = " + config::shortDecimal(c.grid.self_filter_radius_m) + " reaches the footprint's edge (repeat.grid.robot_radius_m = " +
+           config::shortDecimal(c.grid.robot_radius_m) + "): a person touching the robot would be dropped as the robot itself; keep it to the parts the LiDAR sees");
   }
   if (c.detour.done_lateral_m >= c.detour.max_lateral_m) {
     refuse("repeat.detour.done_lateral_m = " + config::shortDecimal(c.detour.done_lateral_m) + " is not below repeat.detour.max_lateral_m = " +

@@ -1,9 +1,15 @@
 #pragma once
 // The LiDAR scan as a local occupancy grid in the robot frame (DESIGN.md section 8, step 5): the scan
 // becomes a PCL point cloud, PCL filters it (crop box, voxel grid, statistical outlier removal) after
-// hits on the robot itself are removed by the footprint (a circle of robot_radius_m + self_margin_m around
-// the robot's centre: nothing outside the body is ever dropped as a self-hit); the points are rasterised
-// and inflated by the robot radius plus a margin.
+// hits on the robot's own parts are removed (those within self_filter_radius_m of the robot's centre, by
+// default none: a LiDAR on top sees nothing of its robot); the points are rasterised and inflated by the
+// robot radius plus a margin.
+//
+// Anything else inside the footprint is an obstacle touching the robot (a person who walked into it)
+// and blocks every candidate: the soak found the robot driving on at 0.48 m/s while a person overlapped
+// its footprint by 0.3 m, when every hit within the footprint was dropped as the robot itself and the
+// grid showed free. So the self filter is only as large as the parts the sensor really sees (a mast, a
+// bumper), and never reaches the footprint's edge (validated).
 //
 // Beam semantics follow REP-117: a finite range within [range_min, range_max] is a hit; +inf, or a range
 // beyond range_max, is "no return within range" (free); NaN, -inf or a range below range_min is not a
@@ -24,7 +30,7 @@ struct ObstacleGridConfig {
   double size_m = 8.0;            // grid side, centred on the robot
   double cell_m = 0.05;           // cell size
   double max_range_m = 6.0;       // crop: points further away are ignored
-  double self_margin_m = 0.02;    // hits within the footprint grown by this are the robot itself
+  double self_filter_radius_m = 0.0;  // hits this close to the robot's centre are its own parts (0: none)
   double voxel_m = 0.05;          // voxel-grid leaf size
   int outlier_neighbours = 6;     // statistical outlier removal: neighbours considered
   double outlier_stddev = 2.0;    // ... and the allowed spread (standard deviations)
