@@ -96,6 +96,19 @@ TEST(SimLidar, RangesMatchAnalyticDistances) {
   EXPECT_NEAR(scan.ranges[beam], along - std::sqrt(0.25 - perp * perp), 1e-6);
 }
 
+// Found by the soak: the simulator's people walk through the robot, and with the LiDAR inside a person
+// every ray left the circle without meeting a surface: +inf on every beam, "free all round", and the
+// robot drove on. A LiDAR inside a solid is covered: every beam too close to measure (REP-117: -inf).
+TEST(SimLidar, ALidarInsideAPersonOrPillarIsCoveredNotFree) {
+  Simulation sim(loadWorldFromString(room(5, "{centre: [2, 2], radius: 0.5, height: 2, texture: red}"), "room"));
+  const auto inside = sim.scanAt({2.2, 2.1, 0.0});
+  ASSERT_EQ(inside.ranges.size(), 360u);
+  for (const float r : inside.ranges) EXPECT_TRUE(std::isinf(r) && r < 0) << r;
+  // Just outside it the pillar is seen at its true distance again.
+  const auto outside = sim.scanAt({2.8, 2.0, 0.0});
+  EXPECT_NEAR(outside.ranges[0], 0.3, 1e-6);  // beam 0 points backwards (angle -pi), towards the pillar's edge at x = 2.5
+}
+
 TEST(SimLidar, LowObstaclesAreBelowTheBeamAndDropoutsAreNaN) {
   auto world = loadWorldFromString(room(5, "{centre: [3, 0], radius: 0.3, height: 0.2, texture: red}"), "room");
   Simulation low(world);

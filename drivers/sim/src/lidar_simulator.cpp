@@ -15,7 +15,15 @@ msg::LaserScan LidarSimulator::scan(const Scene& scene, const LidarPose& pose, s
   out.ranges.resize(static_cast<std::size_t>(spec_.beams));
   std::normal_distribution<double> noise(0.0, spec_.noise_sigma);
   std::uniform_real_distribution<double> uniform(0.0, 1.0);
+  // The sensor inside a person or a pillar (the simulator's people walk through the robot): every beam
+  // is covered at zero range, "too close to measure", never the open space a ray from inside a circle
+  // would report (found by the soak: the robot saw free all round while a person stood over its LiDAR).
+  const bool covered = scene.insideSolid({pose.x, pose.y}, pose.z);
   for (int i = 0; i < spec_.beams; ++i) {
+    if (covered) {
+      out.ranges[static_cast<std::size_t>(i)] = -std::numeric_limits<float>::infinity();
+      continue;
+    }
     const double a = pose.yaw + out.angle_min + i * out.angle_increment;
     const auto hit = scene.castNearest({pose.x, pose.y}, {std::cos(a), std::sin(a)}, pose.z);
     // REP-117: +inf is "no return within range" (free along the beam), NaN a failed measurement.

@@ -38,6 +38,13 @@ void Scene::castAll(Vec2 origin, Vec2 direction, std::vector<SurfaceHit>& hits, 
   std::sort(hits.begin(), hits.end(), [](const SurfaceHit& x, const SurfaceHit& y) { return x.t < y.t; });
 }
 
+bool Scene::insideSolid(Vec2 p, double min_height) const {
+  for (const Surface& s : all_) {
+    if (s.circle && s.height > min_height && norm(p - s.a) < s.radius) return true;
+  }
+  return false;
+}
+
 std::optional<SurfaceHit> Scene::castNearest(Vec2 origin, Vec2 direction, double min_height) const {
   std::optional<SurfaceHit> best;
   for (const Surface& s : all_) {

@@ -44,6 +44,11 @@ class Scene {
   void castAll(Vec2 origin, Vec2 direction, std::vector<SurfaceHit>& hits, double min_height = 0.0) const;
   // The nearest hit taller than `min_height`.
   std::optional<SurfaceHit> castNearest(Vec2 origin, Vec2 direction, double min_height) const;
+  // Whether `p` lies inside a solid circle (a pillar, a person) taller than `min_height`: a ray from
+  // there hits nothing (rays leave a circle without a surface facing them), so a sensor there must be
+  // treated as covered, not as seeing open space. Walls and boxes are segments: a ray from inside a
+  // box still meets its inner face.
+  bool insideSolid(Vec2 p, double min_height) const;
 
  private:
   std::vector<Surface> static_, all_;
