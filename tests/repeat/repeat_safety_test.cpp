@@ -279,6 +279,36 @@ TEST(ObstacleGridValidity, BeamsFollowRep117AndAScanWithoutMeasurementsIsNotFree
   EXPECT_EQ(superviseCycle(in, {}).reason, StopReason::ScanInvalid);
 }
 
+// Found by the soak: a person pressed against the LiDAR (0.02 m from it) is nearer than range_min on
+// every beam that meets them. Those beams read -inf, "too close to measure" (REP-117); the grid skipped
+// them as not a measurement, the rest of the scan (56 % valid) passed the validity check, the person was
+// nowhere in the grid and all 84 candidates were free. Too close is a detection: it blocks.
+TEST(ObstacleGridValidity, BeamsTooCloseToMeasureAreAnObstacleNotNothing) {
+  ObstacleGridConfig gc;
+  auto pressed = openScan();
+  const auto n = pressed.ranges.size();
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = pressed.angle_min + static_cast<double>(i) * pressed.angle_increment;
+    if (std::abs(a - 0.4) < 1.0) pressed.ranges[i] = -std::numeric_limits<float>::infinity();  // a person at the front left
+  }
+  const ObstacleGrid grid = buildObstacleGrid(pressed, gc);
+  EXPECT_GT(grid.validFraction(), 0.6);  // still a valid scan: the supervisor's validity check passes it
+  EXPECT_LT(grid.validFraction(), 0.7);
+  EXPECT_GT(grid.points_kept, 0) << "the beams too close to measure left nothing in the grid";
+  const auto choice = chooseCandidate(sampleCandidates({}), grid, 0.0, 0.4);
+  EXPECT_FALSE(choice.best.has_value()) << "a candidate drives with a person pressed against the sensor";
+  EXPECT_EQ(choice.free, 0);
+  // One stray -inf beam in a room (walls 2 m away all round) is an isolated return: the outlier filter
+  // drops it and the robot may drive.
+  auto stray = makeScan([](double) { return 2.0; });
+  stray.ranges[100] = -std::numeric_limits<float>::infinity();
+  EXPECT_TRUE(chooseCandidate(sampleCandidates({}), buildObstacleGrid(stray, gc), 0.0, 0.4).best.has_value());
+  // A mast nearer than range_min, covered by the self filter, does not block.
+  ObstacleGridConfig with_mast = gc;
+  with_mast.self_filter_radius_m = 0.1;
+  EXPECT_EQ(buildObstacleGrid(pressed, with_mast).points_kept, 0);
+}
+
 // ----------------------------------------------------------------------------- fault 5: parameters
 TEST(RepeatConfigValidation, EveryParameterIsRangeCheckedNamingKeyValueAndRange) {
   EXPECT_NO_THROW(validate(RepeatConfig{}));

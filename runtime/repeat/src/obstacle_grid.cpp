@@ -45,10 +45,14 @@ ObstacleGrid buildObstacleGrid(const msg::LaserScan& scan, const ObstacleGridCon
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   grid.beams = static_cast<int>(scan.ranges.size());
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
-    const float r = scan.ranges[i];
-    if (std::isnan(r) || r < scan.range_min) continue;  // not a measurement (NaN, -inf, too close to measure)
-    ++grid.valid_beams;
-    if (!std::isfinite(r) || r > scan.range_max) continue;  // no return within range: free along the beam
+    const float measured = scan.ranges[i];
+    const bool too_close = std::isinf(measured) && measured < 0.f;  // REP-117: something nearer than range_min
+    if (!too_close) {
+      if (std::isnan(measured) || measured < scan.range_min) continue;  // not a measurement
+      ++grid.valid_beams;
+      if (!std::isfinite(measured) || measured > scan.range_max) continue;  // no return within range: free along the beam
+    }
+    const double r = too_close ? static_cast<double>(scan.range_min) : static_cast<double>(measured);
     ++grid.points_in;
     const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
     const double x = config.lidar_x_m + r * std::cos(a), y = config.lidar_y_m + r * std::sin(a);

@@ -12,9 +12,13 @@
 // bumper), and never reaches the footprint's edge (validated).
 //
 // Beam semantics follow REP-117: a finite range within [range_min, range_max] is a hit; +inf, or a range
-// beyond range_max, is "no return within range" (free); NaN, -inf or a range below range_min is not a
-// measurement. The grid counts the valid beams (hits and no-returns) so that a scan that says nothing
-// (a covered or failing sensor) is "unknown", never "free".
+// beyond range_max, is "no return within range" (free); NaN or a finite range below range_min is not a
+// measurement; -inf is "a detection too close to measure": not a valid reading either, but something is
+// there, so it is put in the grid as a hit at range_min along its beam (unless the self filter covers
+// that point). The grid counts the valid beams (hits and no-returns) so that a scan that says nothing (a
+// covered or failing sensor) is "unknown", never "free"; and a person pressed against the sensor, whose
+// beams are all too close while the rest of the scan is valid, blocks the robot (found by the soak: with
+// 44 % of the beams -inf and the person otherwise unseen, every candidate was free).
 //
 // `distance` holds each cell's distance to the nearest filtered point: a robot that has come inside
 // its margin (its own place inflated) may still take a path that never gets closer to anything than it
