@@ -4,6 +4,8 @@ find_package(PCL 1.10 REQUIRED COMPONENTS common filters)
 ffi_library(repeat SOURCES
   src/motion_probability.cpp
   src/obstacle_grid.cpp
+  src/moving_obstacles.cpp
+  src/moving_evasion.cpp
   src/trajectory_candidates.cpp
   src/stuck_recovery.cpp
   src/odometry_bridge.cpp

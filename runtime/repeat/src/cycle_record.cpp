@@ -108,7 +108,9 @@ json toJson(const CycleRecord& r) {
                     {"scan_age_s", optionalJson(r.scan_age_s)},
                     {"free_candidates", r.free_candidates},
                     {"usable_candidates", r.usable_candidates},
-                    {"candidates", r.candidates}};
+                    {"candidates", r.candidates},
+                    {"moving", r.moving_obstacles},
+                    {"evading", r.evading}};
   j["detour"] = {{"active", r.detouring}, {"lateral_m", r.detour_lateral_m}};
   j["backing_off"] = r.backing_off;
   j["goal_gain"] = r.goal_gain;
@@ -165,6 +167,8 @@ CycleRecord cycleRecordFromJson(const json& j) {
   r.free_candidates = o.get<int>("free_candidates");
   r.usable_candidates = o.get<int>("usable_candidates");
   r.candidates = o.get<int>("candidates");
+  r.moving_obstacles = o.optional<int>("moving").value_or(0);  // added within version 2
+  r.evading = o.optional<bool>("evading").value_or(false);
   const Reader d(in.at("detour"));
   r.detouring = d.get<bool>("active");
   r.detour_lateral_m = d.get<double>("lateral_m");

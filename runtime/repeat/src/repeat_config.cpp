@@ -70,6 +70,25 @@ const FieldTable<ObstacleGridConfig> kGrid{
     {"lidar_y_m", &ObstacleGridConfig::lidar_y_m, "m", -10, 10, "LiDAR position in the robot frame, left"},
 };
 
+const FieldTable<MovingObstacleConfig> kMoving{
+    {"enabled", &MovingObstacleConfig::enabled, "", 0, 0,
+     "true (default): small objects standing in front of their surroundings in the LiDAR scan are tracked from scan to scan in the odometry frame and, when moving, predicted at constant "
+     "velocity; candidates that meet one where the robot would be at that time are not taken, and with nothing usable a robot that braking "
+     "would leave in its way moves out of it (runtime/repeat/moving_obstacles.hpp; the soak's collisions were people crossing while the robot braked); false: the grid alone"},
+    {"segment_gap_m", &MovingObstacleConfig::segment_gap_m, "m", 0.02, 2, "neighbouring beams whose ranges differ by at most this belong to one object; an object must stand at least this much in front of the beams beside it"},
+    {"max_object_radius_m", &MovingObstacleConfig::max_object_radius_m, "m", 0.05, 10,
+     "objects wider than this (centre to farthest point) are background (walls, hedges) and are not tracked"},
+    {"gate_m", &MovingObstacleConfig::gate_m, "m", 0.01, 5, "an object within this (plus max_speed x the time since) of a track's prediction continues the track"},
+    {"max_speed", &MovingObstacleConfig::max_speed, "m/s", 0.1, 20, "faster apparent motion is not an object's (a wrong association): not predicted"},
+    {"min_speed", &MovingObstacleConfig::min_speed, "m/s", 0.01, 5, "slower tracks count as standing (the grid holds them where they are)"},
+    {"velocity_window_s", &MovingObstacleConfig::velocity_window_s, "s", 0.05, 10, "a track's velocity is the least-squares slope of its positions over this long"},
+    {"min_observations", &MovingObstacleConfig::min_observations, "scans", 2, 100, "a track is predicted once seen on this many scans"},
+    {"forget_after_s", &MovingObstacleConfig::forget_after_s, "s", 0.05, 10, "a track not seen for this long is dropped"},
+    {"predict_s", &MovingObstacleConfig::predict_s, "s", 0.1, 20, "predicted at most this far ahead (and at most repeat.candidates.horizon_s)"},
+    {"prediction_margin_m", &MovingObstacleConfig::prediction_margin_m, "m", 0, 2,
+     "added to robot radius + safety margin + the object's radius (the centre of the arc a LiDAR sees lies short of the object's)"},
+};
+
 const FieldTable<CandidateConfig> kCandidates{
     {"speed", &CandidateConfig::speed, "m/s", 0.01, 5, "fastest of the fixed candidate sets (and the fast speed when not following the teach)"},
     {"follow_taught_speed", &CandidateConfig::follow_taught_speed, "", 0, 0,
@@ -235,6 +254,7 @@ void forEachSection(Config& c, Visitor&& visit) {
   visit("tracking", c.tracking, kTracking);
   visit("probability", c.probability, kProbability);
   visit("grid", c.grid, kGrid);
+  visit("moving", c.moving, kMoving);
   visit("candidates", c.candidates, kCandidates);
   visit("steering", c.steering, kSteering);
   visit("damping", c.damping, kDamping);

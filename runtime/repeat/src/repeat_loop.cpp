@@ -8,6 +8,7 @@
 
 #include "ffi/repeat/detour_motion.hpp"
 #include "ffi/repeat/heading_controller.hpp"
+#include "ffi/repeat/moving_evasion.hpp"
 #include "ffi/repeat/guidance.hpp"
 #include "ffi/repeat/obstacle_grid.hpp"
 #include "ffi/repeat/stuck_recovery.hpp"
@@ -46,7 +47,7 @@ RepeatLoop::RepeatLoop(KeyframeSource& route, vision::FeatureExtractor& extracto
       localisation_(route, extractor, config.vision.estimator, config.tracking),
       arrival_(config.end.scale_ratio_reached, config.end.confirm_frames),
       detour_(config.detour, config.candidates.max_goal_deviation_deg), recovery_(config.recovery), damper_(config.damping),
-      bridge_(config.bridge) {
+      bridge_(config.bridge), moving_(config.moving) {
   validate(config_);
   if (config_.safety.use_lidar && !devices_.lidar) {
     throw std::invalid_argument("no LiDAR: repeating without obstacle avoidance must be chosen explicitly (--no-lidar or repeat.safety.use_lidar: false)");
@@ -184,6 +185,7 @@ RepeatLoop::Localised RepeatLoop::localise(const drivers::TimedImage& frame, dri
   if (odometry) {
     odometry_ = msg::Pose2D{odometry->x, odometry->y, odometry->theta};
     odometry_t_ = now;
+    moving_.observeOdometry(seconds(now), *odometry_);
   }
   l.fresh_odometry = odometry_t_ && seconds(now - *odometry_t_) <= config_.bridge.max_odometry_age_s;
   if (by_odometry_ && l.fresh_odometry) l.along = by_odometry_->guide(route_, odometry_);
@@ -331,11 +333,13 @@ Velocity RepeatLoop::plan(const Localised& l, const GuidanceResult& guidance, bo
   const TrackingResult& tracking = l.tracking;
   const auto t2 = Stopwatch::now();
   pollLidar(now);
-  const ObstacleGrid grid = buildObstacleGrid(scan_ && in.lidar_configured ? *scan_ : msg::LaserScan{}, config_.grid);
+  ObstacleGrid grid = buildObstacleGrid(scan_ && in.lidar_configured ? *scan_ : msg::LaserScan{}, config_.grid);
   r.timings_ms.grid = msSince(t2);
   r.points_in = grid.points_in;
   r.points_kept = grid.points_kept;
   r.scan_valid_fraction = grid.validFraction();
+  if (scan_ && in.lidar_configured) trackMoving(grid, now);
+  r.moving_obstacles = static_cast<int>(grid.predicted.moving.size());
   if (scan_arrival_t_) r.scan_age_s = scanAge(now);
   in.scan_age_s = r.scan_age_s;
   in.scan_valid_fraction = r.scan_valid_fraction;
@@ -398,6 +402,23 @@ Velocity RepeatLoop::plan(const Localised& l, const GuidanceResult& guidance, bo
     choice.best = *back_off;
     r.goal_deg = 180.0;
   }
+  // Nothing usable, and braking here would leave the robot in a moving obstacle's way: move out of it.
+  bool evading = false;
+  if (!choice.best && !grid.predicted.moving.empty()) {
+    const EvasionChoice evasion = evadeMoving(candidates, grid, current_, config_.candidates, r.wanted_speed);
+    if (evasion.best) {
+      choice.best = evasion.best;
+      evading = true;
+      if (!evading_ && hooks_.log) {
+        char why[160];
+        std::snprintf(why, sizeof why, "evading at t = %s s: braking here would be met by a moving obstacle in %.1f s", timeText(now).c_str(),
+                      *evasion.braking_conflict_s);
+        hooks_.log(why);
+      }
+    }
+  }
+  evading_ = evading;
+  r.evading = evading;
   r.backing_off = recovery.backing_off;
   bool turning = false;
   if (guidance.turn_on_spot && !bridging && !published_ && !detour.active && !recovery.backing_off) {
@@ -436,6 +457,23 @@ Velocity RepeatLoop::plan(const Localised& l, const GuidanceResult& guidance, bo
   const Velocity drive = choice.best ? choice.best->command : Velocity{};
   if (!std::isfinite(drive.v) || !std::isfinite(drive.omega)) throw std::runtime_error("the planner produced a non-finite command");
   return drive;
+}
+
+// The moving-obstacle tracker sees each new scan once (placed by the odometry around its capture time);
+// the grid then carries the moving ones predicted from now, in the robot frame of the newest odometry.
+void RepeatLoop::trackMoving(ObstacleGrid& grid, drivers::Nanoseconds now) {
+  if (!config_.moving.enabled) return;
+  const drivers::Nanoseconds taken = scan_->stamp_ns > 0 ? scan_->stamp_ns : *scan_arrival_t_;
+  if (!moving_scan_t_ || taken != *moving_scan_t_) {
+    const ScanMount mount{config_.grid.lidar_x_m, config_.grid.lidar_y_m, config_.grid.self_filter_radius_m, config_.grid.max_range_m};
+    moving_.observeScan(seconds(taken), foregroundObjects(*scan_, mount, config_.moving.segment_gap_m, config_.moving.max_object_radius_m));
+    moving_scan_t_ = taken;
+  }
+  if (!odometry_) return;
+  grid.predicted.moving = moving_.moving(seconds(now), *odometry_);
+  grid.predicted.clearance_m = config_.grid.robot_radius_m + config_.grid.safety_margin_m;
+  grid.predicted.prediction_margin_m = config_.moving.prediction_margin_m;
+  grid.predicted.predict_s = std::min(config_.moving.predict_s, config_.candidates.horizon_s);
 }
 
 // Arrival: the published behaviour's stop before the end; ffi-vtr's end-of-route test on the last

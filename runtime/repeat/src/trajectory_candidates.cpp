@@ -27,6 +27,7 @@ std::vector<Candidate> sampleCandidates(const CandidateConfig& c, Velocity curre
       Candidate cand;
       cand.v = v;
       cand.omega = omega;
+      cand.step_s = c.step_s;
       cand.command = accelerationLimited(current, {v, omega}, c.max_accel, c.max_turn_accel, c.control_period_s);
       double x = 0.0, y = 0.0, th = 0.0;
       Velocity at = current;
@@ -82,11 +83,10 @@ CandidateChoice chooseCandidate(const std::vector<Candidate>& candidates, const 
   for (const Candidate& c : candidates) {
     bool free = true;
     const bool may_escape = inside_margin && !speeds.empty() && c.v <= speeds.back() + 1e-9;
-    for (const auto& p : c.points) {
-      if (grid.blocked(p[0], p[1]) && !(may_escape && grid.escapes(p[0], p[1], here_m))) {
-        free = false;
-        break;
-      }
+    for (std::size_t k = 0; k < c.points.size() && free; ++k) {
+      const auto& p = c.points[k];
+      free = !(grid.blocked(p[0], p[1]) && !(may_escape && grid.escapes(p[0], p[1], here_m))) &&
+             !grid.predicted.conflicts(p[0], p[1], static_cast<double>(k + 1) * c.step_s);
     }
     if (!free) continue;
     ++choice.free;

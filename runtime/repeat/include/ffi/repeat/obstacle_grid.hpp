@@ -27,6 +27,7 @@
 #include <opencv2/core.hpp>
 
 #include "ffi/messages/laser_scan.hpp"
+#include "ffi/repeat/moving_obstacles.hpp"
 
 namespace ffi::repeat {
 
@@ -51,6 +52,9 @@ struct ObstacleGrid {
   double cell_m = 0.05;
   int points_in = 0, points_kept = 0;  // before and after filtering
   int beams = 0, valid_beams = 0;      // beams of the scan; hits plus no-returns (REP-117)
+  // Moving obstacles predicted over the candidates' horizon (moving_obstacles.hpp); the loop fills it in
+  // from its tracker after the grid is built; empty: the grid alone decides.
+  PredictedObstacles predicted;
   double validFraction() const { return beams > 0 ? static_cast<double>(valid_beams) / beams : 0.0; }
   // Robot-frame metres -> cell (x forward is up in the image, y left is left).
   cv::Point toCell(double x, double y) const;

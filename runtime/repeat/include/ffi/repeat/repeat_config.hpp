@@ -13,6 +13,7 @@
 #include "ffi/repeat/heading_damper.hpp"
 #include "ffi/repeat/keyframe_tracker.hpp"
 #include "ffi/repeat/motion_probability.hpp"
+#include "ffi/repeat/moving_obstacles.hpp"
 #include "ffi/repeat/obstacle_grid.hpp"
 #include "ffi/repeat/odometry_bridge.hpp"
 #include "ffi/repeat/published_behaviour.hpp"
@@ -43,6 +44,7 @@ struct RepeatConfig {
   TrackingConfig tracking;
   MotionProbabilityConfig probability;
   ObstacleGridConfig grid;
+  MovingObstacleConfig moving;
   CandidateConfig candidates;
   SteeringConfig steering;
   HeadingDamperConfig damping;

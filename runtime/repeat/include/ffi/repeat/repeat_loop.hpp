@@ -3,8 +3,9 @@
 // step(). step() composes the stages, each its own tested piece:
 //   localisation (features + keyframe tracking with the odometry motion model)
 //   guidance     (flow window -> movement probability -> goal direction, wanted speed, corners)
-//   planning     (LiDAR -> obstacle grid -> trajectory candidates under the acceleration limits; a
-//                 bounded detour round an obstacle that stays in the way, detour_planner.hpp; turning
+//   planning     (LiDAR -> obstacle grid, plus the moving objects tracked across scans and predicted
+//                 over the horizon, moving_obstacles.hpp -> trajectory candidates under the acceleration
+//                 limits; moving out of a moving object's way, moving_evasion.hpp; a bounded detour round an obstacle that stays in the way, detour_planner.hpp; turning
 //                 on the spot, turn_in_place.hpp; backing off when stuck, stuck_recovery.hpp)
 //   bridge       (images stop matching shortly after a confident match: drive on along the taught
 //                 odometry for a bounded distance, odometry_bridge.hpp)
@@ -33,6 +34,7 @@
 #include "ffi/repeat/heading_damper.hpp"
 #include "ffi/repeat/keyframe_source.hpp"
 #include "ffi/repeat/localisation.hpp"
+#include "ffi/repeat/moving_obstacles.hpp"
 #include "ffi/repeat/odometry_bridge.hpp"
 #include "ffi/repeat/odometry_replay.hpp"
 #include "ffi/repeat/published_behaviour.hpp"
@@ -109,6 +111,7 @@ class RepeatLoop {
                 CycleRecord& r, SafetyInputs& in);
   bool arrivedNow(const Localised& here, const std::optional<BridgeGuidance>& bridge);
   void pollLidar(drivers::Nanoseconds now);
+  void trackMoving(ObstacleGrid& grid, drivers::Nanoseconds now);
   double scanAge(drivers::Nanoseconds now) const;
   void act(CycleRecord& record, const SafetyDecision& decision, Velocity drive);
 
@@ -123,6 +126,8 @@ class RepeatLoop {
   StuckRecovery recovery_;
   HeadingDamper damper_;
   OdometryBridge bridge_;
+  MovingObstacleTracker moving_;  // people and carts from scan to scan (moving_obstacles.hpp)
+  std::optional<drivers::Nanoseconds> moving_scan_t_;  // the scan it last saw (capture time)
   std::optional<PublishedBehaviour> published_;  // repeat.method: published
   std::optional<TrackingResult> held_tracking_;  // published: what the last decision saw
   double held_goal_deg_ = 0.0, held_speed_ = 0.0;  // published: the last decision
@@ -142,6 +147,7 @@ class RepeatLoop {
   Velocity current_;  // what the base was last told
   int frames_ = 0;
   bool arrived_ = false;
+  bool evading_ = false;           // the last cycle moved out of a moving obstacle's way (moving_evasion.hpp)
   bool turning_in_place_ = false;  // the last cycle turned on the spot (turn_in_place.hpp)
   std::size_t tracked_ = 0;
   StopReason last_stop_ = StopReason::None;

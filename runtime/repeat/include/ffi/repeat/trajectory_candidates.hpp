@@ -5,7 +5,8 @@
 // candidate commands this cycle is one control period's step towards its target, so every command is
 // reachable from the current velocity within one cycle, and the collision check covers the path the
 // robot really drives (a robot turning left keeps turning left for a moment). Candidates
-// whose points fall on inflated obstacle cells are removed (a robot already inside its margin keeps the
+// whose points fall on inflated obstacle cells, or meet a moving obstacle's predicted position at the
+// time the robot would be there (ObstacleGrid::predicted, moving_obstacles.hpp), are removed (a robot already inside its margin keeps the
 // slowest set's candidates that never get closer to anything than it is: ObstacleGrid::escapes); the rest are scored against the goal
 // direction with the paper's S = 1 - sqrt(sqrt(0.005 * theta_a)), theta_a = |theta_g - theta_p| in
 // degrees (theta_p: direction of the candidate's end point). No free candidate: stop.
@@ -80,7 +81,8 @@ using msg::Velocity;  // m/s, rad/s
 struct Candidate {
   double v = 0.0, omega = 0.0;                 // target
   Velocity command;                            // this cycle's command: one period towards the target
-  std::vector<std::array<double, 2>> points;  // swept positions (robot frame)
+  std::vector<std::array<double, 2>> points;  // swept positions (robot frame), one per step_s from step_s on
+  double step_s = 0.1;                         // time between swept positions
   double end_direction_deg = 0.0;              // theta_p
 };
 
