@@ -165,6 +165,7 @@ ffi_add_gtest(repeat_tests
           repeat/heading_damper_test.cpp
           repeat/heading_controller_test.cpp
           repeat/moving_obstacles_test.cpp
+          repeat/passive_safety_test.cpp
   LIBS ffi::repeat ffi::vision)
 
 if(FFI_BUILD_BENCHMARKS)

@@ -5,6 +5,7 @@ ffi_library(repeat SOURCES
   src/motion_probability.cpp
   src/obstacle_grid.cpp
   src/moving_obstacles.cpp
+  src/passive_safety.cpp
   src/moving_evasion.cpp
   src/trajectory_candidates.cpp
   src/stuck_recovery.cpp

@@ -174,6 +174,7 @@ TEST(SafetySupervisor, EveryStopReasonHasARuleAndTheTableGivesTheirPriority) {
       {StopReason::TrackingLost, [](SafetyInputs& in) { in.tracking = TrackingState::Lost; }},
       {StopReason::NoPassage, [](SafetyInputs& in) { in.detouring = true, in.have_candidate = false; }},
       {StopReason::Blocked, [](SafetyInputs& in) { in.have_candidate = false, in.free_candidates = in.usable_candidates = 0; }},
+      {StopReason::PersonNear, [](SafetyInputs& in) { in.have_candidate = false, in.person_speed_limit = 0.0; }},
       {StopReason::NoCandidateTowardsRoute, [](SafetyInputs& in) { in.have_candidate = false, in.usable_candidates = 0; }},
   };
   std::set<StopReason> covered{StopReason::None};
@@ -298,10 +299,23 @@ TEST(ObstacleGridValidity, BeamsTooCloseToMeasureAreAnObstacleNotNothing) {
   const auto choice = chooseCandidate(sampleCandidates({}), grid, 0.0, 0.4);
   EXPECT_FALSE(choice.best.has_value()) << "a candidate drives with a person pressed against the sensor";
   EXPECT_EQ(choice.free, 0);
+  // The same person in a room (walls 2 m away all round; found by the soak, seed 115: the beams too
+  // close to measure made a handful of voxels at range_min, whose sixth-nearest neighbours were the
+  // walls, so the statistical outlier filter dropped them all and every candidate was free).
+  auto in_room = makeScan([](double) { return 2.0; });
+  for (std::size_t i = 0; i < n; ++i) {
+    const double a = in_room.angle_min + static_cast<double>(i) * in_room.angle_increment;
+    if (std::abs(a - 0.4) < 0.6) in_room.ranges[i] = -std::numeric_limits<float>::infinity();
+  }
+  const ObstacleGrid room_grid = buildObstacleGrid(in_room, gc);
+  EXPECT_TRUE(room_grid.blocked(0.0, 0.0)) << "a person pressed against the sensor in a room left the footprint free";
+  EXPECT_EQ(chooseCandidate(sampleCandidates({}), room_grid, 0.0, 0.4).free, 0) << "a candidate drives with a person pressed against the sensor";
   // One stray -inf beam in a room (walls 2 m away all round) is an isolated return: the outlier filter
-  // drops it and the robot may drive.
+  // drops it and the robot may drive; so are two in a row.
   auto stray = makeScan([](double) { return 2.0; });
   stray.ranges[100] = -std::numeric_limits<float>::infinity();
+  EXPECT_TRUE(chooseCandidate(sampleCandidates({}), buildObstacleGrid(stray, gc), 0.0, 0.4).best.has_value());
+  stray.ranges[101] = -std::numeric_limits<float>::infinity();
   EXPECT_TRUE(chooseCandidate(sampleCandidates({}), buildObstacleGrid(stray, gc), 0.0, 0.4).best.has_value());
   // A mast nearer than range_min, covered by the self filter, does not block.
   ObstacleGridConfig with_mast = gc;

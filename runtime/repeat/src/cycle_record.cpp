@@ -110,7 +110,8 @@ json toJson(const CycleRecord& r) {
                     {"usable_candidates", r.usable_candidates},
                     {"candidates", r.candidates},
                     {"moving", r.moving_obstacles},
-                    {"evading", r.evading}};
+                    {"evading", r.evading},
+                    {"person_speed_limit", optionalJson(r.person_speed_limit)}};
   j["detour"] = {{"active", r.detouring}, {"lateral_m", r.detour_lateral_m}};
   j["backing_off"] = r.backing_off;
   j["goal_gain"] = r.goal_gain;
@@ -169,6 +170,7 @@ CycleRecord cycleRecordFromJson(const json& j) {
   r.candidates = o.get<int>("candidates");
   r.moving_obstacles = o.optional<int>("moving").value_or(0);  // added within version 2
   r.evading = o.optional<bool>("evading").value_or(false);
+  r.person_speed_limit = o.optional<double>("person_speed_limit");
   const Reader d(in.at("detour"));
   r.detouring = d.get<bool>("active");
   r.detour_lateral_m = d.get<double>("lateral_m");

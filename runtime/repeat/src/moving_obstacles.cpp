@@ -195,34 +195,61 @@ void MovingObstacleTracker::observeScan(double t_s, const std::vector<ScanObject
     k.radius_m = objects[p.object].radius_m;
     while (k.seen.size() > 2 && k.seen.front().t < t_s - config_.velocity_window_s) k.seen.pop_front();
     fitVelocity(k);
+    if (predicted(k)) {
+      k.peak_speed = std::max(k.peak_speed, std::hypot(k.vx, k.vy));
+      k.last_moving_t = t_s;
+    }
+    if (!k.moved && std::hypot(objects[p.object].x - k.first_x, objects[p.object].y - k.first_y) >= config_.dynamic_after_m) {
+      k.moved = true;
+      k.last_moving_t = std::max(k.last_moving_t, t_s);
+    }
   }
   for (std::size_t j = 0; j < objects.size(); ++j) {
     if (object_used[j]) continue;
-    Track k{next_id_++, {}, objects[j].radius_m};
+    Track k{next_id_++, {}, objects[j].radius_m, objects[j].x, objects[j].y};
     k.seen.push_back({t_s, objects[j].x, objects[j].y});
     tracks_.push_back(std::move(k));
   }
 }
 
+bool MovingObstacleTracker::predicted(const Track& k) const {
+  if (static_cast<int>(k.seen.size()) < config_.min_observations) return false;
+  const double speed = std::hypot(k.vx, k.vy);
+  return speed >= config_.min_speed && speed <= config_.max_speed;
+}
+
+MovingObstacle MovingObstacleTracker::inRobotFrame(const Track& k, double t_s, const msg::Pose2D& pose) const {
+  const bool moving = predicted(k);
+  const double vx = moving ? k.vx : 0.0, vy = moving ? k.vy : 0.0;
+  const double dt = std::clamp(t_s - k.seen.back().t, 0.0, config_.forget_after_s);
+  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
+  const double dx = k.seen.back().x + vx * dt - pose.x, dy = k.seen.back().y + vy * dt - pose.y;
+  MovingObstacle m;
+  m.id = k.id;
+  m.x = c * dx + s * dy;  // into the robot frame
+  m.y = -s * dx + c * dy;
+  m.vx = c * vx + s * vy;
+  m.vy = -s * vx + c * vy;
+  m.radius_m = k.radius_m;
+  m.observations = static_cast<int>(k.seen.size());
+  m.peak_speed = k.peak_speed;
+  return m;
+}
+
 std::vector<MovingObstacle> MovingObstacleTracker::moving(double t_s, const msg::Pose2D& pose) const {
   std::vector<MovingObstacle> out;
   if (!config_.enabled) return out;
-  const double c = std::cos(pose.theta), s = std::sin(pose.theta);
   for (const Track& k : tracks_) {
-    if (static_cast<int>(k.seen.size()) < config_.min_observations) continue;
-    const double speed = std::hypot(k.vx, k.vy);
-    if (speed < config_.min_speed || speed > config_.max_speed) continue;
-    const double dt = std::clamp(t_s - k.seen.back().t, 0.0, config_.forget_after_s);
-    const double dx = k.seen.back().x + k.vx * dt - pose.x, dy = k.seen.back().y + k.vy * dt - pose.y;
-    MovingObstacle m;
-    m.id = k.id;
-    m.x = c * dx + s * dy;  // into the robot frame
-    m.y = -s * dx + c * dy;
-    m.vx = c * k.vx + s * k.vy;
-    m.vy = -s * k.vx + c * k.vy;
-    m.radius_m = k.radius_m;
-    m.observations = static_cast<int>(k.seen.size());
-    out.push_back(m);
+    if (predicted(k)) out.push_back(inRobotFrame(k, t_s, pose));
+  }
+  return out;
+}
+
+std::vector<MovingObstacle> MovingObstacleTracker::dynamic(double t_s, const msg::Pose2D& pose) const {
+  std::vector<MovingObstacle> out;
+  if (!config_.enabled) return out;
+  for (const Track& k : tracks_) {
+    if (k.moved && t_s - k.last_moving_t <= config_.dynamic_memory_s) out.push_back(inRobotFrame(k, t_s, pose));
   }
   return out;
 }

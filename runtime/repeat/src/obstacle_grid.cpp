@@ -7,8 +7,10 @@
 #include <pcl/point_cloud.h>
 #include <pcl/point_types.h>
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <vector>
 
 namespace ffi::repeat {
 
@@ -35,6 +37,36 @@ bool ObstacleGrid::escapes(double x, double y, double from_m) const {
   return d > robot_radius_m + std::sqrt(2.0) * cell_m && d >= from_m;
 }
 
+namespace {
+
+bool tooClose(float measured) { return std::isinf(measured) && measured < 0.f; }
+
+// Beams in a run of at least min_beams neighbouring too-close beams (a full ring wraps round).
+std::vector<bool> contactBeams(const msg::LaserScan& scan, int min_beams) {
+  const std::size_t n = scan.ranges.size();
+  std::vector<bool> contact(n, false);
+  const bool ring = static_cast<double>(n) * std::abs(static_cast<double>(scan.angle_increment)) >= 2.0 * M_PI - 1e-3;
+  // A ring is walked from a beam that is not too close, so that no run crosses the walk's ends.
+  std::size_t start = 0;
+  if (ring) {
+    while (start < n && tooClose(scan.ranges[start])) ++start;
+    if (start == n) return std::vector<bool>(n, true);  // covered all round
+  }
+  const auto at = [&](std::size_t k) { return (start + k) % n; };
+  std::size_t k = 0;
+  while (k < n) {
+    std::size_t run = 0;
+    while (k + run < n && tooClose(scan.ranges[at(k + run)])) ++run;
+    if (run > 0 && static_cast<int>(run) >= min_beams) {
+      for (std::size_t j = 0; j < run; ++j) contact[at(k + j)] = true;
+    }
+    k += std::max<std::size_t>(run, 1);
+  }
+  return contact;
+}
+
+}  // namespace
+
 ObstacleGrid buildObstacleGrid(const msg::LaserScan& scan, const ObstacleGridConfig& config) {
   ObstacleGrid grid;
   grid.cell_m = config.cell_m;
@@ -44,9 +76,11 @@ ObstacleGrid buildObstacleGrid(const msg::LaserScan& scan, const ObstacleGridCon
 
   auto cloud = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   grid.beams = static_cast<int>(scan.ranges.size());
+  const std::vector<bool> contact = contactBeams(scan, config.contact_min_beams);
+  std::vector<cv::Point2d> contact_points;
   for (std::size_t i = 0; i < scan.ranges.size(); ++i) {
     const float measured = scan.ranges[i];
-    const bool too_close = std::isinf(measured) && measured < 0.f;  // REP-117: something nearer than range_min
+    const bool too_close = tooClose(measured);  // REP-117: something nearer than range_min
     if (!too_close) {
       if (std::isnan(measured) || measured < scan.range_min) continue;  // not a measurement
       ++grid.valid_beams;
@@ -57,9 +91,13 @@ ObstacleGrid buildObstacleGrid(const msg::LaserScan& scan, const ObstacleGridCon
     const double a = scan.angle_min + static_cast<double>(i) * scan.angle_increment;
     const double x = config.lidar_x_m + r * std::cos(a), y = config.lidar_y_m + r * std::sin(a);
     if (std::hypot(x, y) <= config.self_filter_radius_m) continue;  // the robot's own parts (a mast, a bumper)
+    if (contact[i]) {
+      contact_points.emplace_back(x, y);
+      continue;
+    }
     cloud->push_back(pcl::PointXYZ(static_cast<float>(x), static_cast<float>(y), 0.f));
   }
-  if (cloud->empty()) {
+  if (cloud->empty() && contact_points.empty()) {
     grid.inflated = grid.occupied.clone();
     return grid;
   }
@@ -70,7 +108,7 @@ ObstacleGrid buildObstacleGrid(const msg::LaserScan& scan, const ObstacleGridCon
   crop.setMax(Eigen::Vector4f(range, range, 1.f, 1.f));
   crop.setInputCloud(cloud);
   auto outside = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
-  crop.filter(*outside);
+  if (!cloud->empty()) crop.filter(*outside);
   // Thin out, then drop isolated returns (dust, rain, a stray beam).
   auto thinned = std::make_shared<pcl::PointCloud<pcl::PointXYZ>>();
   if (!outside->empty()) {
@@ -89,6 +127,7 @@ ObstacleGrid buildObstacleGrid(const msg::LaserScan& scan, const ObstacleGridCon
   } else {
     kept = *thinned;
   }
+  for (const cv::Point2d& p : contact_points) kept.push_back(pcl::PointXYZ(static_cast<float>(p.x), static_cast<float>(p.y), 0.f));
   grid.points_kept = static_cast<int>(kept.size());
   for (const auto& p : kept) {
     const cv::Point c = grid.toCell(p.x, p.y);

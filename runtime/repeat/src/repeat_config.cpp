@@ -63,6 +63,8 @@ const FieldTable<ObstacleGridConfig> kGrid{
     {"voxel_m", &ObstacleGridConfig::voxel_m, "m", 0.005, 0.5, "PCL voxel-grid leaf"},
     {"outlier_neighbours", &ObstacleGridConfig::outlier_neighbours, "points", 1, 100, "PCL statistical outlier removal: neighbours"},
     {"outlier_stddev", &ObstacleGridConfig::outlier_stddev, "", 0.1, 100, "... and allowed spread in standard deviations"},
+    {"contact_min_beams", &ObstacleGridConfig::contact_min_beams, "beams", 1, 1000,
+     "this many neighbouring beams too close to measure (-inf) are something touching the sensor and go into the grid unfiltered; fewer are filtered like any return (a stray beam)"},
     {"robot_radius_m", &ObstacleGridConfig::robot_radius_m, "m", 0.05, 5,
      "footprint radius; inflation = robot radius + safety margin (the driver's robot geometry overrides it)"},
     {"safety_margin_m", &ObstacleGridConfig::safety_margin_m, "m", 0, 2, "clearance kept beyond the footprint"},
@@ -87,6 +89,19 @@ const FieldTable<MovingObstacleConfig> kMoving{
     {"predict_s", &MovingObstacleConfig::predict_s, "s", 0.1, 20, "predicted at most this far ahead (and at most repeat.candidates.horizon_s)"},
     {"prediction_margin_m", &MovingObstacleConfig::prediction_margin_m, "m", 0, 2,
      "added to robot radius + safety margin + the object's radius (the centre of the arc a LiDAR sees lies short of the object's)"},
+    {"dynamic_after_m", &MovingObstacleConfig::dynamic_after_m, "m", 0.05, 20,
+     "a track that has moved this far from where it was first seen is dynamic (someone who has walked), also while standing: repeat.passive limits the speed near it"},
+    {"dynamic_memory_s", &MovingObstacleConfig::dynamic_memory_s, "s", 0, 600, "a dynamic track that has stood still this long is no longer dynamic (someone who stays put)"},
+};
+
+const FieldTable<PassiveSafetyConfig> kPassive{
+    {"enabled", &PassiveSafetyConfig::enabled, "", 0, 0,
+     "true (default): near someone who has walked (repeat.moving's dynamic tracks) the speed is at most one from which the robot is at rest before they "
+     "could reach it, were they to walk straight at it now (runtime/repeat/passive_safety.hpp; ISO/TS 15066's speed and separation monitoring); "
+     "below the slowest candidate: stop (`person_near`); false: off"},
+    {"reaction_s", &PassiveSafetyConfig::reaction_s, "s", 0, 5, "from someone's first step to the robot braking: the tracker's latency (min_observations scans) plus a cycle"},
+    {"min_person_speed", &PassiveSafetyConfig::min_person_speed, "m/s", 0.01, 10,
+     "someone who has walked may walk at least this fast (faster where they were tracked faster)"},
 };
 
 const FieldTable<CandidateConfig> kCandidates{
@@ -255,6 +270,7 @@ void forEachSection(Config& c, Visitor&& visit) {
   visit("probability", c.probability, kProbability);
   visit("grid", c.grid, kGrid);
   visit("moving", c.moving, kMoving);
+  visit("passive", c.passive, kPassive);
   visit("candidates", c.candidates, kCandidates);
   visit("steering", c.steering, kSteering);
   visit("damping", c.damping, kDamping);

@@ -11,6 +11,7 @@
 #include "ffi/repeat/moving_evasion.hpp"
 #include "ffi/repeat/guidance.hpp"
 #include "ffi/repeat/obstacle_grid.hpp"
+#include "ffi/repeat/passive_safety.hpp"
 #include "ffi/repeat/stuck_recovery.hpp"
 #include "ffi/repeat/trajectory_candidates.hpp"
 #include "ffi/repeat/turn_in_place.hpp"
@@ -338,8 +339,14 @@ Velocity RepeatLoop::plan(const Localised& l, const GuidanceResult& guidance, bo
   r.points_in = grid.points_in;
   r.points_kept = grid.points_kept;
   r.scan_valid_fraction = grid.validFraction();
-  if (scan_ && in.lidar_configured) trackMoving(grid, now);
+  const std::vector<MovingObstacle> people = scan_ && in.lidar_configured ? trackMoving(grid, now) : std::vector<MovingObstacle>{};
   r.moving_obstacles = static_cast<int>(grid.predicted.moving.size());
+  // Near someone who has walked: no faster than the robot can be at rest before they could reach it.
+  const double unlimited_speed = r.wanted_speed;
+  r.person_speed_limit = passiveSafetySpeed(people, {config_.grid.robot_radius_m, config_.grid.safety_margin_m, config_.candidates.max_accel}, config_.passive);
+  if (r.person_speed_limit) r.wanted_speed = std::min(r.wanted_speed, *r.person_speed_limit);
+  in.person_speed_limit = r.person_speed_limit;
+  in.slowest_speed = config_.candidates.slow_speed;
   if (scan_arrival_t_) r.scan_age_s = scanAge(now);
   in.scan_age_s = r.scan_age_s;
   in.scan_valid_fraction = r.scan_valid_fraction;
@@ -405,7 +412,8 @@ Velocity RepeatLoop::plan(const Localised& l, const GuidanceResult& guidance, bo
   // Nothing usable, and braking here would leave the robot in a moving obstacle's way: move out of it.
   bool evading = false;
   if (!choice.best && !grid.predicted.moving.empty()) {
-    const EvasionChoice evasion = evadeMoving(candidates, grid, current_, config_.candidates, r.wanted_speed);
+    // Out of the way at the speed wanted before the passive-safety limit: standing still is what that limit wanted, and it would be met.
+    const EvasionChoice evasion = evadeMoving(candidates, grid, current_, config_.candidates, unlimited_speed);
     if (evasion.best) {
       choice.best = evasion.best;
       evading = true;
@@ -461,19 +469,20 @@ Velocity RepeatLoop::plan(const Localised& l, const GuidanceResult& guidance, bo
 
 // The moving-obstacle tracker sees each new scan once (placed by the odometry around its capture time);
 // the grid then carries the moving ones predicted from now, in the robot frame of the newest odometry.
-void RepeatLoop::trackMoving(ObstacleGrid& grid, drivers::Nanoseconds now) {
-  if (!config_.moving.enabled) return;
+std::vector<MovingObstacle> RepeatLoop::trackMoving(ObstacleGrid& grid, drivers::Nanoseconds now) {
+  if (!config_.moving.enabled) return {};
   const drivers::Nanoseconds taken = scan_->stamp_ns > 0 ? scan_->stamp_ns : *scan_arrival_t_;
   if (!moving_scan_t_ || taken != *moving_scan_t_) {
     const ScanMount mount{config_.grid.lidar_x_m, config_.grid.lidar_y_m, config_.grid.self_filter_radius_m, config_.grid.max_range_m};
     moving_.observeScan(seconds(taken), foregroundObjects(*scan_, mount, config_.moving.segment_gap_m, config_.moving.max_object_radius_m));
     moving_scan_t_ = taken;
   }
-  if (!odometry_) return;
+  if (!odometry_) return {};
   grid.predicted.moving = moving_.moving(seconds(now), *odometry_);
   grid.predicted.clearance_m = config_.grid.robot_radius_m + config_.grid.safety_margin_m;
   grid.predicted.prediction_margin_m = config_.moving.prediction_margin_m;
   grid.predicted.predict_s = std::min(config_.moving.predict_s, config_.candidates.horizon_s);
+  return moving_.dynamic(seconds(now), *odometry_);
 }
 
 // Arrival: the published behaviour's stop before the end; ffi-vtr's end-of-route test on the last

@@ -30,6 +30,7 @@ const char* toString(StopReason reason) {
     case StopReason::NoPassage: return "no_passage";
     case StopReason::Blocked: return "blocked";
     case StopReason::NoCandidateTowardsRoute: return "no_candidate_towards_route";
+    case StopReason::PersonNear: return "person_near";
   }
   return "?";
 }
@@ -65,6 +66,11 @@ SafetyDecision superviseCycle(const SafetyInputs& in, const SafetyConfig& c) {
                                            " free candidates, none inside it): the passage is too narrow; waiting");
   }
   if (!in.have_candidate && in.free_candidates == 0) return stop(StopReason::Blocked, "no trajectory candidate is free of obstacles");
+  if (!in.have_candidate && in.person_speed_limit && *in.person_speed_limit < in.slowest_speed) {
+    return stop(StopReason::PersonNear, "someone who has walked is within reach: the speed from which the robot stops before they could reach it is " +
+                                            fixed(*in.person_speed_limit, "%.2f") + " m/s, below the slowest candidate (" + fixed(in.slowest_speed, "%.2f") +
+                                            " m/s); at rest until they move on");
+  }
   if (!in.have_candidate) {
     return stop(StopReason::NoCandidateTowardsRoute, std::to_string(in.free_candidates) +
                                                          " free candidates, none towards the route (they would turn the camera away); waiting");

@@ -46,6 +46,8 @@ struct MovingObstacleConfig {
   double forget_after_s = 0.5;       // a track not seen this long is dropped
   double predict_s = 2.0;            // predicted at most this far ahead
   double prediction_margin_m = 0.1;  // added to the clearance (the centre of a seen arc lies short of the object's)
+  double dynamic_after_m = 0.5;      // a track that has moved this far from where it was first seen is dynamic, also when it stands (passive_safety.hpp)
+  double dynamic_memory_s = 5.0;     // ...until it has stood still this long (someone who stays put)
 };
 
 // A moving object as the planner sees it: in the robot frame of the pose given to moving(), at that time.
@@ -55,6 +57,7 @@ struct MovingObstacle {
   double vx = 0.0, vy = 0.0;  // m/s, over the ground, in the same frame
   double radius_m = 0.0;      // centre to its farthest point
   int observations = 0;
+  double peak_speed = 0.0;    // m/s, the fastest it has been tracked at (once seen min_observations times)
 };
 
 // An object found in one scan (robot frame): the centre of its points and the farthest from it.
@@ -81,6 +84,10 @@ class MovingObstacleTracker {
   void observeScan(double t_s, const std::vector<ScanObject>& objects);
   // The moving tracks, predicted to t_s, in the robot frame of `pose` (the odometry pose at t_s).
   std::vector<MovingObstacle> moving(double t_s, const msg::Pose2D& pose) const;
+  // The dynamic tracks (moved dynamic_after_m since first seen and moving within dynamic_memory_s: a
+  // person who stopped may walk on), moving or standing, at t_s in the robot frame of `pose`; the moving
+  // ones predicted as by moving().
+  std::vector<MovingObstacle> dynamic(double t_s, const msg::Pose2D& pose) const;
   std::size_t tracks() const { return tracks_.size(); }
 
  private:
@@ -91,9 +98,15 @@ class MovingObstacleTracker {
     int id;
     std::deque<Observation> seen;
     double radius_m;
-    double vx = 0.0, vy = 0.0;  // least squares over the window
+    double first_x = 0.0, first_y = 0.0;  // where it was first seen (odometry frame)
+    double vx = 0.0, vy = 0.0;             // least squares over the window
+    double peak_speed = 0.0;               // m/s, the fastest over its life (once predicted)
+    bool moved = false;                    // has been dynamic_after_m from where it was first seen
+    double last_moving_t = 0.0;            // s, when it last moved (predicted, or first found moved)
   };
   std::optional<msg::Pose2D> poseAt(double t_s) const;
+  bool predicted(const Track& track) const;  // seen often enough, and moving at a plausible speed
+  MovingObstacle inRobotFrame(const Track& track, double t_s, const msg::Pose2D& pose) const;
   static void fitVelocity(Track& track);
 
   MovingObstacleConfig config_;

@@ -18,7 +18,11 @@
 // that point). The grid counts the valid beams (hits and no-returns) so that a scan that says nothing (a
 // covered or failing sensor) is "unknown", never "free"; and a person pressed against the sensor, whose
 // beams are all too close while the rest of the scan is valid, blocks the robot (found by the soak: with
-// 44 % of the beams -inf and the person otherwise unseen, every candidate was free).
+// 44 % of the beams -inf and the person otherwise unseen, every candidate was free). A run of at least
+// contact_min_beams neighbouring -inf beams is contact and goes into the grid unfiltered: the soak found
+// such a run thinned to a few voxels at range_min whose nearest neighbours were the walls, so the
+// statistical outlier filter dropped them all and a person overlapping the footprint by 0.33 m left
+// every candidate free (a drive command followed). A shorter run is filtered like any return.
 //
 // `distance` holds each cell's distance to the nearest filtered point: a robot that has come inside
 // its margin (its own place inflated) may still take a path that never gets closer to anything than it
@@ -39,6 +43,7 @@ struct ObstacleGridConfig {
   double voxel_m = 0.05;          // voxel-grid leaf size
   int outlier_neighbours = 6;     // statistical outlier removal: neighbours considered
   double outlier_stddev = 2.0;    // ... and the allowed spread (standard deviations)
+  int contact_min_beams = 3;      // this many neighbouring beams too close to measure are contact: never filtered out
   double robot_radius_m = 0.3;    // inflation = robot radius + margin
   double safety_margin_m = 0.1;
   double lidar_x_m = 0.0, lidar_y_m = 0.0;  // sensor position in the robot frame

@@ -14,6 +14,7 @@
 #include "ffi/repeat/keyframe_tracker.hpp"
 #include "ffi/repeat/motion_probability.hpp"
 #include "ffi/repeat/moving_obstacles.hpp"
+#include "ffi/repeat/passive_safety.hpp"
 #include "ffi/repeat/obstacle_grid.hpp"
 #include "ffi/repeat/odometry_bridge.hpp"
 #include "ffi/repeat/published_behaviour.hpp"
@@ -45,6 +46,7 @@ struct RepeatConfig {
   MotionProbabilityConfig probability;
   ObstacleGridConfig grid;
   MovingObstacleConfig moving;
+  PassiveSafetyConfig passive;
   CandidateConfig candidates;
   SteeringConfig steering;
   HeadingDamperConfig damping;

@@ -4,7 +4,8 @@
 //   localisation (features + keyframe tracking with the odometry motion model)
 //   guidance     (flow window -> movement probability -> goal direction, wanted speed, corners)
 //   planning     (LiDAR -> obstacle grid, plus the moving objects tracked across scans and predicted
-//                 over the horizon, moving_obstacles.hpp -> trajectory candidates under the acceleration
+//                 over the horizon, moving_obstacles.hpp; near someone who has walked, no faster than
+//                 the robot can be at rest before they could reach it, passive_safety.hpp -> trajectory candidates under the acceleration
 //                 limits; moving out of a moving object's way, moving_evasion.hpp; a bounded detour round an obstacle that stays in the way, detour_planner.hpp; turning
 //                 on the spot, turn_in_place.hpp; backing off when stuck, stuck_recovery.hpp)
 //   bridge       (images stop matching shortly after a confident match: drive on along the taught
@@ -111,7 +112,7 @@ class RepeatLoop {
                 CycleRecord& r, SafetyInputs& in);
   bool arrivedNow(const Localised& here, const std::optional<BridgeGuidance>& bridge);
   void pollLidar(drivers::Nanoseconds now);
-  void trackMoving(ObstacleGrid& grid, drivers::Nanoseconds now);
+  std::vector<MovingObstacle> trackMoving(ObstacleGrid& grid, drivers::Nanoseconds now);  // -> the dynamic tracks (passive safety)
   double scanAge(drivers::Nanoseconds now) const;
   void act(CycleRecord& record, const SafetyDecision& decision, Velocity drive);
 

@@ -36,6 +36,7 @@ enum class StopReason {
   NoPassage,                // detouring, and no free way round within detour.max_lateral_m of the route
   Blocked,                  // no trajectory candidate is free of obstacles
   NoCandidateTowardsRoute,  // free candidates exist, but all turn too far from the route
+  PersonNear,               // someone who has walked is within reach: at rest until they move on (passive_safety.hpp)
 };
 // The enum's name as written in telemetry: "camera_stale", "tracking_lost", ...
 const char* toString(StopReason reason);
@@ -43,7 +44,7 @@ std::optional<StopReason> stopReasonFromString(const std::string& name);
 inline constexpr StopReason kAllStopReasons[] = {
     StopReason::None,         StopReason::Fault,      StopReason::Paused,       StopReason::CameraStale,
     StopReason::NoFirstScan,  StopReason::LidarStale, StopReason::ScanInvalid,  StopReason::TrackingLost,
-    StopReason::NoPassage,    StopReason::Blocked,    StopReason::NoCandidateTowardsRoute};
+    StopReason::NoPassage,    StopReason::Blocked,    StopReason::NoCandidateTowardsRoute, StopReason::PersonNear};
 
 struct SafetyInputs {
   std::optional<std::string> fault;        // what went wrong this cycle, if anything
@@ -57,6 +58,8 @@ struct SafetyInputs {
   bool have_candidate = false;             // the planner chose one
   bool detouring = false;                  // the detour planner widened the allowed deviation
   bool bridging = false;                   // tracking lost, the odometry bridge drives on within its distance (odometry_bridge.hpp)
+  std::optional<double> person_speed_limit;  // m/s, passive safety near someone who has walked (passive_safety.hpp); none: no one near
+  double slowest_speed = 0.1;              // m/s, the slowest candidate set (a limit below it stops the robot)
 };
 
 struct SafetyDecision {
