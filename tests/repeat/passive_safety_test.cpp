@@ -29,6 +29,12 @@ MovingObstacle person(double x, double y, double peak_speed = 0.8) {
 // Robot radius 0.3 m, margin C = 0.1 m, braking a = 0.8 m/s^2; T_r = 0.4 s (the defaults).
 constexpr PassiveSafetyInputs kRobot{0.3, 0.1, 0.8};
 
+PassiveSafetyConfig on() {
+  PassiveSafetyConfig c;
+  c.enabled = true;  // off by default (passive_safety.hpp)
+  return c;
+}
+
 // A scan from the robot's centre of one circle (robot frame), nothing else in range.
 ffi::msg::LaserScan circleScan(double cx, double cy, double r) {
   return ffi::test::makeScan([&](double a) {
@@ -44,7 +50,7 @@ ffi::msg::LaserScan circleScan(double cx, double cy, double r) {
 //   0.625 v^2 + 1.4 v - 0.58 <= 0  ->  v = (-1.4 + sqrt(1.96 + 1.45)) / 1.25 = 0.35730 m/s.
 // Beside or behind (c = 0): 0.8 (0.4 + v / 0.8) + 0.1 <= 1.0  ->  v = 0.58 m/s.
 TEST(PassiveSafety, SpeedLimitMatchesHandComputation) {
-  const PassiveSafetyConfig config;
+  const PassiveSafetyConfig config = on();
   const auto ahead = passiveSafetySpeed({person(1.55, 0.0)}, kRobot, config);
   ASSERT_TRUE(ahead);
   EXPECT_NEAR(*ahead, 0.35730, 1e-4);
@@ -61,7 +67,7 @@ TEST(PassiveSafety, SpeedLimitMatchesHandComputation) {
 }
 
 TEST(PassiveSafety, WithinReachTheRobotStandsAndNoOneMeansNoLimit) {
-  const PassiveSafetyConfig config;
+  const PassiveSafetyConfig config = on();
   // d = 0.9 - 0.55 = 0.35 m < v_p T_r + C = 0.42 m: no speed is safe.
   EXPECT_EQ(*passiveSafetySpeed({person(0.9, 0.0)}, kRobot, config), 0.0);
   EXPECT_EQ(*passiveSafetySpeed({person(0.0, 0.3)}, kRobot, config), 0.0);  // overlapping already
@@ -74,7 +80,7 @@ TEST(PassiveSafety, WithinReachTheRobotStandsAndNoOneMeansNoLimit) {
 // Someone tracked only slowly may still walk at min_person_speed; someone tracked faster (a jogger) is
 // assumed at their own speed: 2.5 m/s beside at d = 1.0: 2.5 (0.4 + v / 0.8) + 0.1 <= 1 -> v < 0 -> 0.
 TEST(PassiveSafety, ThePersonsSpeedIsTheFastestTheyWereSeenAtButNotSlowerThanTheFloor) {
-  const PassiveSafetyConfig config;  // min_person_speed 0.5
+  const PassiveSafetyConfig config = on();  // min_person_speed 0.5
   // 0.5 (0.4 + v / 0.8) + 0.1 <= 1.0 -> v = 0.7 / 0.625 = 1.12 m/s.
   EXPECT_NEAR(*passiveSafetySpeed({person(0.0, 1.55, 0.1)}, kRobot, config), 1.12, 1e-9);
   EXPECT_EQ(*passiveSafetySpeed({person(0.0, 1.55, 2.5)}, kRobot, config), 0.0);

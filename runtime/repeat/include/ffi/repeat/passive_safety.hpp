@@ -15,10 +15,13 @@
 // C    the safety margin (repeat.grid.safety_margin_m).
 // The largest such v is the positive root of the quadratic; none (d too small already): 0.
 //
-// Why: with the moving people predicted (moving_obstacles.hpp), the office soak's one collision left
-// was a colleague who had paused at the corridor's edge and stepped out 0.75 m in front of the robot
-// at 0.5 m/s: seeing the motion took 0.25 s, braking 0.6 s, and the robot was still rolling at 0.08 m/s
-// when they met it. Passing a standing person slowly is what lets a robot stop in time.
+// Why: with the moving people predicted (moving_obstacles.hpp), the office soak's 3 collisions in 17
+// runs were each a colleague who had paused at the corridor's edge and stepped out about 0.75 m in
+// front of the robot at 0.5 m/s: seeing the motion took 0.25 s, braking 0.6 s, and the robot was still
+// rolling at 0.03 to 0.08 m/s when they met it. Passing a standing person slowly is what lets a robot stop in time.
+// Off by default (finding, docs/benchmarks.md "Soak"): switched on, the first two office soak runs timed
+// out at 200 s, the robot waiting (person_near, then blocked) where the colleague walks to and fro
+// across the corridor through it; the simulator's people do not give way to a waiting robot.
 
 #include <optional>
 #include <vector>
@@ -28,7 +31,7 @@
 namespace ffi::repeat {
 
 struct PassiveSafetyConfig {
-  bool enabled = true;
+  bool enabled = false;  // off by default: in the office soak it stopped the robot where the colleague walks to and fro (2 of 2 runs timed out)
   double reaction_s = 0.4;        // s, T_r
   double min_person_speed = 0.5;  // m/s, v_p at least this (someone tracked only slowly may still walk)
 };
