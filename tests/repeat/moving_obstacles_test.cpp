@@ -117,6 +117,15 @@ TEST(MovingObstacleTracker, AStandingPillarPassedByADrivingRobotIsNotMoving) {
     none.observeScan(0.1 * k, foregroundObjects(sceneScan({{2.0, -1.5 + 0.08 * k, 0.25}}), {}, 0.2, 0.8));
   }
   EXPECT_TRUE(none.moving(0.8, {}).empty());
+  EXPECT_EQ(none.tracks(), 0u);
+  // Poses and objects that are not numbers are not taken in.
+  MovingObstacleTracker fed;
+  fed.observeOdometry(0.0, {std::nan(""), 0.0, 0.0});
+  fed.observeScan(0.0, {{1.0, 1.0, 0.2, 5}});
+  EXPECT_EQ(fed.tracks(), 0u) << "a scan was placed by a NaN pose";
+  fed.observeOdometry(0.0, {});
+  fed.observeScan(0.0, {{std::nan(""), 1.0, 0.2, 5}, {1.0, 1.0, std::nan(""), 5}});
+  EXPECT_EQ(fed.tracks(), 0u) << "a NaN object was tracked";
 }
 
 // Hand computation: a person at (2, -1) walking +y at 0.8 m/s, radius 0.25; robot radius + margin

@@ -57,6 +57,7 @@ TEST(PassiveSafety, SpeedLimitMatchesHandComputation) {
   const double v = *ahead;
   EXPECT_NEAR(0.8 * (0.4 + v / 0.8) + (0.4 * v + v * v / 1.6) + 0.1, 1.0, 1e-9);  // at rest exactly at the margin
   EXPECT_NEAR(*passiveSafetySpeed({person(0.0, 1.55)}, kRobot, config), 0.58, 1e-9);
+  EXPECT_NEAR(*passiveSafetySpeed({person(6e-17, 1.55)}, kRobot, config), 0.58, 1e-9) << "the root cancelled for someone a rotation left a hair ahead";
   EXPECT_NEAR(*passiveSafetySpeed({person(-1.55, 0.0)}, kRobot, config), 0.58, 1e-9);
   // Half-way round (60 degrees ahead): between the two.
   const auto diagonal = passiveSafetySpeed({person(1.55 * 0.5, 1.55 * std::sqrt(3.0) / 2.0)}, kRobot, config);

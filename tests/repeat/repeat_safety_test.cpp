@@ -317,6 +317,17 @@ TEST(ObstacleGridValidity, BeamsTooCloseToMeasureAreAnObstacleNotNothing) {
   EXPECT_TRUE(chooseCandidate(sampleCandidates({}), buildObstacleGrid(stray, gc), 0.0, 0.4).best.has_value());
   stray.ranges[101] = -std::numeric_limits<float>::infinity();
   EXPECT_TRUE(chooseCandidate(sampleCandidates({}), buildObstacleGrid(stray, gc), 0.0, 0.4).best.has_value());
+  // Three in a row (repeat.grid.contact_min_beams) are contact, also across the ring's seam (beams 359
+  // and 0, behind the robot); two there are not.
+  auto seam = makeScan([](double) { return 2.0; });
+  seam.ranges[359] = seam.ranges[0] = -std::numeric_limits<float>::infinity();
+  EXPECT_FALSE(buildObstacleGrid(seam, gc).blocked(0.0, 0.0)) << "two stray beams too close to measure stopped the robot";
+  seam.ranges[1] = -std::numeric_limits<float>::infinity();
+  EXPECT_TRUE(buildObstacleGrid(seam, gc).blocked(0.0, 0.0)) << "three beams too close to measure across the seam were filtered out";
+  auto open_arc = seam;  // not a full turn: no seam to wrap round, the run at the end is two beams
+  open_arc.angle_increment = M_PI / 360.0;
+  open_arc.ranges[1] = 2.0f;
+  EXPECT_FALSE(buildObstacleGrid(open_arc, gc).blocked(0.0, 0.0));
   // A mast nearer than range_min, covered by the self filter, does not block.
   ObstacleGridConfig with_mast = gc;
   with_mast.self_filter_radius_m = 0.1;

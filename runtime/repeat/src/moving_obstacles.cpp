@@ -44,14 +44,20 @@ std::vector<ScanObject> foregroundObjects(const msg::LaserScan& scan, const Scan
       if (std::hypot(x, y) <= mount.self_filter_radius_m) kind[u] = Beam::Invalid;
     }
   }
-  // A full turn is a ring: start at a beam that is not inside a segment, so none is cut at the seam.
+  // A full turn is a ring: start where no segment continues across (a no-return, or a hit that the
+  // beam before it, or the one before a missing beam, does not continue), so none is cut at the seam.
   const bool ring = std::abs(scan.angle_increment * n - 2.0 * M_PI) < 1.5 * scan.angle_increment;
+  const auto at = [&](int k) { return static_cast<std::size_t>(ring ? ((k % n) + n) % n : k); };
+  const auto continues = [&](int k, int back) { return kind[at(k - back)] == Beam::Hit && std::abs(range[at(k)] - range[at(k - back)]) <= gap_m; };
+  const auto breaks = [&](int k) {
+    if (kind[at(k)] == Beam::NoReturn) return true;
+    return kind[at(k)] == Beam::Hit && !continues(k, 1) && !(kind[at(k - 1)] == Beam::Invalid && continues(k, 2));
+  };
   int start = 0;
   if (ring) {
-    while (start < n && kind[static_cast<std::size_t>(start)] == Beam::Hit) ++start;
-    if (start == n) start = 0;  // every beam a hit: one ring, cut anywhere
+    while (start < n && !breaks(start)) ++start;
+    if (start == n) start = 0;  // no break anywhere (one ring of hits): cut anywhere
   }
-  const auto at = [&](int k) { return static_cast<std::size_t>(ring ? ((k % n) + n) % n : k); };
   const auto inside = [&](int k) { return ring || (k >= 0 && k < n); };
   // The first beam with something to say stepping away from k (at most 3 beams): its kind and range.
   const auto neighbour = [&](int k, int step) -> std::optional<std::pair<Beam, double>> {
@@ -111,6 +117,7 @@ std::vector<ScanObject> foregroundObjects(const msg::LaserScan& scan, const Scan
 MovingObstacleTracker::MovingObstacleTracker(MovingObstacleConfig config) : config_(config) {}
 
 void MovingObstacleTracker::observeOdometry(double t_s, const msg::Pose2D& pose) {
+  if (!std::isfinite(t_s) || !std::isfinite(pose.x) || !std::isfinite(pose.y) || !std::isfinite(pose.theta)) return;  // not a pose
   if (!odometry_.empty() && t_s < odometry_.back().first) odometry_.clear();  // time went back: start again
   odometry_.emplace_back(t_s, pose);
   while (odometry_.size() > 2 && odometry_.front().first < t_s - kOdometryKeptS) odometry_.pop_front();
@@ -158,7 +165,7 @@ void MovingObstacleTracker::fitVelocity(Track& track) {
 }
 
 void MovingObstacleTracker::observeScan(double t_s, const std::vector<ScanObject>& seen) {
-  if (!config_.enabled) return;
+  if (!config_.enabled || !std::isfinite(t_s)) return;
   const auto pose = poseAt(t_s);
   // Tracks not seen for a while are forgotten, also when this scan cannot be placed.
   std::erase_if(tracks_, [&](const Track& k) { return t_s - k.seen.back().t > config_.forget_after_s || t_s < k.seen.back().t; });
@@ -166,7 +173,7 @@ void MovingObstacleTracker::observeScan(double t_s, const std::vector<ScanObject
   const double c = std::cos(pose->theta), s = std::sin(pose->theta);
   std::vector<ScanObject> objects;
   for (const ScanObject& k : seen) {
-    if (k.radius_m > config_.max_object_radius_m) continue;  // background
+    if (!std::isfinite(k.x) || !std::isfinite(k.y) || !(k.radius_m <= config_.max_object_radius_m)) continue;  // background, or not an object
     objects.push_back({pose->x + c * k.x - s * k.y, pose->y + s * k.x + c * k.y, k.radius_m, k.beams});  // odometry frame
   }
   // Greedy association, nearest pairs first, within the gate around each track's prediction.
@@ -192,6 +199,7 @@ void MovingObstacleTracker::observeScan(double t_s, const std::vector<ScanObject
     track_used[p.track] = object_used[p.object] = true;
     Track& k = tracks_[p.track];
     k.seen.push_back({t_s, objects[p.object].x, objects[p.object].y});
+    ++k.observations;
     k.radius_m = objects[p.object].radius_m;
     while (k.seen.size() > 2 && k.seen.front().t < t_s - config_.velocity_window_s) k.seen.pop_front();
     fitVelocity(k);
@@ -213,7 +221,7 @@ void MovingObstacleTracker::observeScan(double t_s, const std::vector<ScanObject
 }
 
 bool MovingObstacleTracker::predicted(const Track& k) const {
-  if (static_cast<int>(k.seen.size()) < config_.min_observations) return false;
+  if (k.observations < config_.min_observations) return false;
   const double speed = std::hypot(k.vx, k.vy);
   return speed >= config_.min_speed && speed <= config_.max_speed;
 }
@@ -231,7 +239,7 @@ MovingObstacle MovingObstacleTracker::inRobotFrame(const Track& k, double t_s, c
   m.vx = c * vx + s * vy;
   m.vy = -s * vx + c * vy;
   m.radius_m = k.radius_m;
-  m.observations = static_cast<int>(k.seen.size());
+  m.observations = k.observations;
   m.peak_speed = k.peak_speed;
   return m;
 }
@@ -259,6 +267,7 @@ bool PredictedObstacles::conflicts(double x, double y, double t_s) const {
   for (const MovingObstacle& m : moving) {
     const double reach = clearance_m + m.radius_m + prediction_margin_m;
     const double d = std::hypot(x - (m.x + m.vx * t_s), y - (m.y + m.vy * t_s));
+    if (!std::isfinite(d)) return true;  // fail closed
     if (d < std::min(reach, std::hypot(m.x, m.y))) return true;  // inside already: only closer than now conflicts
   }
   return false;

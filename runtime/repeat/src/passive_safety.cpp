@@ -18,7 +18,8 @@ std::optional<double> passiveSafetySpeed(const std::vector<MovingObstacle>& peop
     const double b = v_p / robot.decel + c * config.reaction_s;
     const double k = v_p * config.reaction_s + robot.margin_m - d;
     double v = 0.0;
-    if (k < 0.0) v = a2 > 0.0 ? (-b + std::sqrt(b * b - 4.0 * a2 * k)) / (2.0 * a2) : -k / b;
+    // The positive root, written so that it does not cancel for a tiny a2 (someone nearly beside).
+    if (k < 0.0) v = -2.0 * k / (b + std::sqrt(b * b - 4.0 * a2 * k));
     limit = limit ? std::min(*limit, v) : v;
   }
   return limit;

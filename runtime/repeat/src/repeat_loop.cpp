@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 #include <cstdio>
+#include <limits>
 #include <stdexcept>
 
 #include "ffi/repeat/detour_motion.hpp"
@@ -346,13 +347,16 @@ Velocity RepeatLoop::plan(const Localised& l, const GuidanceResult& guidance, bo
   r.person_speed_limit = passiveSafetySpeed(people, {config_.grid.robot_radius_m, config_.grid.safety_margin_m, config_.candidates.max_accel}, config_.passive);
   if (r.person_speed_limit) r.wanted_speed = std::min(r.wanted_speed, *r.person_speed_limit);
   in.person_speed_limit = r.person_speed_limit;
-  in.slowest_speed = config_.candidates.slow_speed;
   if (scan_arrival_t_) r.scan_age_s = scanAge(now);
   in.scan_age_s = r.scan_age_s;
   in.scan_valid_fraction = r.scan_valid_fraction;
   const auto t3 = Stopwatch::now();
   const auto candidates = sampleCandidates(config_.candidates, current_,
                                            config_.candidates.follow_taught_speed ? std::optional(r.wanted_speed) : std::nullopt);
+  in.slowest_speed = std::numeric_limits<double>::infinity();  // of the sets sampled (the supervisor's person_near)
+  for (const Candidate& c : candidates) {
+    if (c.v > 0.0) in.slowest_speed = std::min(in.slowest_speed, c.v);
+  }
   CandidateChoice choice = chooseCandidate(candidates, grid, goal_deg, r.wanted_speed, config_.candidates.max_goal_deviation_deg, {},
                                            {config_.candidates.clearance_weight, config_.candidates.clearance_ref_m});
   // A bounded detour when the way towards the route stays blocked and tracking is confident.

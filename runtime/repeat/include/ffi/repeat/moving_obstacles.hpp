@@ -96,13 +96,14 @@ class MovingObstacleTracker {
   };
   struct Track {
     int id;
-    std::deque<Observation> seen;
+    std::deque<Observation> seen;  // the last velocity_window_s (at least 2)
     double radius_m;
     double first_x = 0.0, first_y = 0.0;  // where it was first seen (odometry frame)
     double vx = 0.0, vy = 0.0;             // least squares over the window
     double peak_speed = 0.0;               // m/s, the fastest over its life (once predicted)
     bool moved = false;                    // has been dynamic_after_m from where it was first seen
     double last_moving_t = 0.0;            // s, when it last moved (predicted, or first found moved)
+    int observations = 1;                  // scans it was seen on, over its life
   };
   std::optional<msg::Pose2D> poseAt(double t_s) const;
   bool predicted(const Track& track) const;  // seen often enough, and moving at a plausible speed

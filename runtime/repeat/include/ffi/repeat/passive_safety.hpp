@@ -42,7 +42,7 @@ struct PassiveSafetyInputs {
   double decel = 0.8;     // m/s^2, a
 };
 
-// The speed limit (m/s) near the given dynamic objects (robot frame); none: no one near enough to limit it. Pure.
+// The speed limit (m/s) near the given dynamic objects (robot frame), however far; none: no dynamic object, or off. Pure.
 std::optional<double> passiveSafetySpeed(const std::vector<MovingObstacle>& people, const PassiveSafetyInputs& robot, const PassiveSafetyConfig& config);
 
 }  // namespace ffi::repeat
