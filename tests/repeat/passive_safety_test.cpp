@@ -22,16 +22,19 @@ MovingObstacle person(double x, double y, double peak_speed = 0.8) {
   m.x = x;
   m.y = y;
   m.radius_m = 0.25;
+  m.near_m = 0.25;  // their centre, 0.25 m behind their near face
   m.peak_speed = peak_speed;
   return m;
 }
 
 // Robot radius 0.3 m, margin C = 0.1 m, braking a = 0.8 m/s^2; T_r = 0.4 s (the defaults).
-constexpr PassiveSafetyInputs kRobot{0.3, 0.1, 0.8};
+// The slowest candidate set v_s = 0.15 m/s (repeat.candidates.slow_speed).
+constexpr PassiveSafetyInputs kRobot{0.3, 0.1, 0.8, 0.15};
 
 PassiveSafetyConfig on() {
-  PassiveSafetyConfig c;
-  c.enabled = true;  // off by default (passive_safety.hpp)
+  PassiveSafetyConfig c;  // on by default, creeping at slow_speed where it may
+  EXPECT_TRUE(c.enabled);
+  EXPECT_TRUE(c.creep);
   return c;
 }
 
@@ -48,7 +51,8 @@ ffi::msg::LaserScan circleScan(double cx, double cy, double r) {
 // Someone straight ahead at 1.55 m (clearance d = 1.55 - 0.25 - 0.3 = 1.0 m), tracked at 0.8 m/s:
 //   0.8 (0.4 + v / 0.8) + (0.4 v + v^2 / 1.6) + 0.1 <= 1.0
 //   0.625 v^2 + 1.4 v - 0.58 <= 0  ->  v = (-1.4 + sqrt(1.96 + 1.45)) / 1.25 = 0.35730 m/s.
-// Beside or behind (c = 0): 0.8 (0.4 + v / 0.8) + 0.1 <= 1.0  ->  v = 0.58 m/s.
+// A hair ahead of beside (c -> 0): 0.8 (0.4 + v / 0.8) + 0.1 <= 1.0  ->  v = 0.58 m/s.
+// Beside or behind (c <= 0): no limit; the robot is not driving towards them.
 TEST(PassiveSafety, SpeedLimitMatchesHandComputation) {
   const PassiveSafetyConfig config = on();
   const auto ahead = passiveSafetySpeed({person(1.55, 0.0)}, kRobot, config);
@@ -56,26 +60,55 @@ TEST(PassiveSafety, SpeedLimitMatchesHandComputation) {
   EXPECT_NEAR(*ahead, 0.35730, 1e-4);
   const double v = *ahead;
   EXPECT_NEAR(0.8 * (0.4 + v / 0.8) + (0.4 * v + v * v / 1.6) + 0.1, 1.0, 1e-9);  // at rest exactly at the margin
-  EXPECT_NEAR(*passiveSafetySpeed({person(0.0, 1.55)}, kRobot, config), 0.58, 1e-9);
   EXPECT_NEAR(*passiveSafetySpeed({person(6e-17, 1.55)}, kRobot, config), 0.58, 1e-9) << "the root cancelled for someone a rotation left a hair ahead";
-  EXPECT_NEAR(*passiveSafetySpeed({person(-1.55, 0.0)}, kRobot, config), 0.58, 1e-9);
+  EXPECT_FALSE(passiveSafetySpeed({person(0.0, 1.55)}, kRobot, config)) << "someone exactly beside limited the speed";
+  EXPECT_FALSE(passiveSafetySpeed({person(-1.55, 0.0)}, kRobot, config)) << "someone behind limited the speed";
+  EXPECT_FALSE(passiveSafetySpeed({person(-0.2, 0.7)}, kRobot, config)) << "someone behind, within reach, stopped the robot";
   // Half-way round (60 degrees ahead): between the two.
   const auto diagonal = passiveSafetySpeed({person(1.55 * 0.5, 1.55 * std::sqrt(3.0) / 2.0)}, kRobot, config);
   EXPECT_GT(*diagonal, *ahead);
   EXPECT_LT(*diagonal, 0.58);
   // The nearest limits: the minimum over everyone.
-  EXPECT_NEAR(*passiveSafetySpeed({person(0.0, 1.55), person(1.55, 0.0)}, kRobot, config), v, 1e-12);
+  EXPECT_NEAR(*passiveSafetySpeed({person(1e-9, 1.55), person(1.55, 0.0), person(-0.5, 0.0)}, kRobot, config), v, 1e-12);
+  // The gap is to their near face: the same centre seen with its near face 0.1 m closer (near_m 0.35).
+  MovingObstacle nearer = person(1.55, 0.0);
+  nearer.near_m = 0.35;  // d = 0.9: 0.625 v^2 + 1.4 v - 0.48 -> v = (-1.4 + sqrt(1.96 + 1.2)) / 1.25 = 0.30213
+  EXPECT_NEAR(*passiveSafetySpeed({nearer}, kRobot, config), 0.30213, 1e-4);
 }
 
 TEST(PassiveSafety, WithinReachTheRobotStandsAndNoOneMeansNoLimit) {
   const PassiveSafetyConfig config = on();
   // d = 0.9 - 0.55 = 0.35 m < v_p T_r + C = 0.42 m: no speed is safe.
   EXPECT_EQ(*passiveSafetySpeed({person(0.9, 0.0)}, kRobot, config), 0.0);
-  EXPECT_EQ(*passiveSafetySpeed({person(0.0, 0.3)}, kRobot, config), 0.0);  // overlapping already
+  EXPECT_EQ(*passiveSafetySpeed({person(0.1, 0.3)}, kRobot, config), 0.0);  // overlapping already
   EXPECT_FALSE(passiveSafetySpeed({}, kRobot, config));
   PassiveSafetyConfig off;
   off.enabled = false;
   EXPECT_FALSE(passiveSafetySpeed({person(0.9, 0.0)}, kRobot, off));
+}
+
+// Someone paused 60 degrees ahead (c = 0.5) at d = 0.54 m (centre 1.09 m away), tracked at 0.8 m/s:
+// 0.3125 v^2 + 1.2 v - 0.12 <= 0 -> root v = 0.24 / (1.2 + sqrt(1.44 + 0.15)) = 0.097523 m/s, below
+// v_s = 0.15 (this test's slowest set). At v_s without the margin: 0.8 (0.4 + 0.15 / 0.8)
+// + 0.5 (0.15 * 0.4 + 0.0225 / 1.6) = 0.50703 m <= 0.54 m, so the robot creeps at 0.15 (creep off: 0.0975).
+// Straight ahead at the same d (c = 1): root 0.24 / (1.4 + sqrt(1.96 + 0.3)) = 0.08267; at v_s
+// 0.47 + 0.06 + 0.0140625 = 0.54406 m > 0.54 m: it would not stop in time, so the root stands.
+// 60 degrees ahead but nearer (d = 0.45 m): root 0.06 / (1.2 + sqrt(1.44 + 0.0375)) = 0.024839; at v_s
+// 0.50703 > 0.45: the root stands.
+TEST(PassiveSafety, CreepsAtTheSlowestSetOnlyWhereItStillStopsBeforeThePersonReachesIt) {
+  PassiveSafetyConfig config = on();
+  const auto at60 = [](double distance) { return person(distance * 0.5, distance * std::sqrt(3.0) / 2.0); };
+  EXPECT_NEAR(*passiveSafetySpeed({at60(1.09)}, kRobot, config), 0.15, 1e-12);
+  EXPECT_NEAR(*passiveSafetySpeed({person(1.09, 0.0)}, kRobot, config), 0.08267, 1e-5);
+  EXPECT_NEAR(*passiveSafetySpeed({at60(1.0)}, kRobot, config), 0.024839, 1e-5);
+  EXPECT_NEAR(*passiveSafetySpeed({at60(1.09), person(1.09, 0.0)}, kRobot, config), 0.08267, 1e-5) << "the minimum over everyone";
+  const double v_s = kRobot.creep_speed;
+  EXPECT_LE(0.8 * (0.4 + v_s / 0.8) + 0.5 * (v_s * 0.4 + v_s * v_s / 1.6), 0.54);  // 60 degrees: at rest before they arrive (margin given up)
+  EXPECT_GT(0.8 * (0.4 + v_s / 0.8) + v_s * 0.4 + v_s * v_s / 1.6, 0.54);            // ahead: would not be
+  config.creep = false;
+  EXPECT_NEAR(*passiveSafetySpeed({at60(1.09)}, kRobot, config), 0.097523, 1e-5);
+  // A NaN position stands the robot.
+  EXPECT_EQ(*passiveSafetySpeed({person(std::nan(""), 1.09)}, kRobot, on()), 0.0);
 }
 
 // Someone tracked only slowly may still walk at min_person_speed; someone tracked faster (a jogger) is
@@ -83,8 +116,8 @@ TEST(PassiveSafety, WithinReachTheRobotStandsAndNoOneMeansNoLimit) {
 TEST(PassiveSafety, ThePersonsSpeedIsTheFastestTheyWereSeenAtButNotSlowerThanTheFloor) {
   const PassiveSafetyConfig config = on();  // min_person_speed 0.5
   // 0.5 (0.4 + v / 0.8) + 0.1 <= 1.0 -> v = 0.7 / 0.625 = 1.12 m/s.
-  EXPECT_NEAR(*passiveSafetySpeed({person(0.0, 1.55, 0.1)}, kRobot, config), 1.12, 1e-9);
-  EXPECT_EQ(*passiveSafetySpeed({person(0.0, 1.55, 2.5)}, kRobot, config), 0.0);
+  EXPECT_NEAR(*passiveSafetySpeed({person(1e-9, 1.55, 0.1)}, kRobot, config), 1.12, 1e-6);
+  EXPECT_EQ(*passiveSafetySpeed({person(1e-9, 1.55, 2.5)}, kRobot, config), 0.0);
 }
 
 // A person walks 1.2 m across and stops 1 m beside the robot's path: still dynamic (they may walk on)

@@ -109,6 +109,7 @@ std::vector<ScanObject> foregroundObjects(const msg::LaserScan& scan, const Scan
     o.x /= o.beams;
     o.y /= o.beams;
     for (const auto& p : pts) o.radius_m = std::max(o.radius_m, std::hypot(p[0] - o.x, p[1] - o.y));
+    o.near_m = std::clamp(std::hypot(o.x - mount.x_m, o.y - mount.y_m) - nearest, 0.0, o.radius_m);
     if (o.radius_m <= max_radius_m) out.push_back(o);
   }
   return out;
@@ -174,7 +175,7 @@ void MovingObstacleTracker::observeScan(double t_s, const std::vector<ScanObject
   std::vector<ScanObject> objects;
   for (const ScanObject& k : seen) {
     if (!std::isfinite(k.x) || !std::isfinite(k.y) || !(k.radius_m <= config_.max_object_radius_m)) continue;  // background, or not an object
-    objects.push_back({pose->x + c * k.x - s * k.y, pose->y + s * k.x + c * k.y, k.radius_m, k.beams});  // odometry frame
+    objects.push_back({pose->x + c * k.x - s * k.y, pose->y + s * k.x + c * k.y, k.radius_m, k.near_m, k.beams});  // odometry frame
   }
   // Greedy association, nearest pairs first, within the gate around each track's prediction.
   struct Pair {
@@ -201,6 +202,7 @@ void MovingObstacleTracker::observeScan(double t_s, const std::vector<ScanObject
     k.seen.push_back({t_s, objects[p.object].x, objects[p.object].y});
     ++k.observations;
     k.radius_m = objects[p.object].radius_m;
+    k.near_m = objects[p.object].near_m;
     while (k.seen.size() > 2 && k.seen.front().t < t_s - config_.velocity_window_s) k.seen.pop_front();
     fitVelocity(k);
     if (predicted(k)) {
@@ -214,7 +216,7 @@ void MovingObstacleTracker::observeScan(double t_s, const std::vector<ScanObject
   }
   for (std::size_t j = 0; j < objects.size(); ++j) {
     if (object_used[j]) continue;
-    Track k{next_id_++, {}, objects[j].radius_m, objects[j].x, objects[j].y};
+    Track k{next_id_++, {}, objects[j].radius_m, objects[j].near_m, objects[j].x, objects[j].y};
     k.seen.push_back({t_s, objects[j].x, objects[j].y});
     tracks_.push_back(std::move(k));
   }
@@ -239,6 +241,7 @@ MovingObstacle MovingObstacleTracker::inRobotFrame(const Track& k, double t_s, c
   m.vx = c * vx + s * vy;
   m.vy = -s * vx + c * vy;
   m.radius_m = k.radius_m;
+  m.near_m = k.near_m;
   m.observations = k.observations;
   m.peak_speed = k.peak_speed;
   return m;

@@ -96,9 +96,12 @@ const FieldTable<MovingObstacleConfig> kMoving{
 
 const FieldTable<PassiveSafetyConfig> kPassive{
     {"enabled", &PassiveSafetyConfig::enabled, "", 0, 0,
-     "true: near someone who has walked (repeat.moving's dynamic tracks) the speed is at most one from which the robot is at rest before they "
+     "true (default): near someone who has walked (repeat.moving's dynamic tracks) the speed is at most one from which the robot is at rest before they "
      "could reach it, were they to walk straight at it now (runtime/repeat/passive_safety.hpp; ISO/TS 15066's speed and separation monitoring); "
-     "below the slowest candidate: stop (`person_near`); false (default): off, because in the office soak the robot then waited for ever where the colleague walks to and fro"},
+     "below the slowest candidate: stop (`person_near`); false: no such limit (the office soak then had 3 collisions in 17 runs)"},
+    {"creep", &PassiveSafetyConfig::creep, "", 0, 0,
+     "true (default): where that speed is below repeat.candidates.slow_speed, still pass at slow_speed if the robot is at rest before they could reach it "
+     "without repeat.grid.safety_margin_m (the margin is given up at creep speed, never the stopping distance); false: stop there"},
     {"reaction_s", &PassiveSafetyConfig::reaction_s, "s", 0, 5, "from someone's first step to the robot braking: the tracker's latency (min_observations scans) plus a cycle"},
     {"min_person_speed", &PassiveSafetyConfig::min_person_speed, "m/s", 0.01, 10,
      "someone who has walked may walk at least this fast (faster where they were tracked faster)"},

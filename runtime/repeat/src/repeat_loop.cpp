@@ -344,7 +344,8 @@ Velocity RepeatLoop::plan(const Localised& l, const GuidanceResult& guidance, bo
   r.moving_obstacles = static_cast<int>(grid.predicted.moving.size());
   // Near someone who has walked: no faster than the robot can be at rest before they could reach it.
   const double unlimited_speed = r.wanted_speed;
-  r.person_speed_limit = passiveSafetySpeed(people, {config_.grid.robot_radius_m, config_.grid.safety_margin_m, config_.candidates.max_accel}, config_.passive);
+  r.person_speed_limit = passiveSafetySpeed(
+      people, {config_.grid.robot_radius_m, config_.grid.safety_margin_m, config_.candidates.max_accel, config_.candidates.slow_speed}, config_.passive);
   if (r.person_speed_limit) r.wanted_speed = std::min(r.wanted_speed, *r.person_speed_limit);
   in.person_speed_limit = r.person_speed_limit;
   if (scan_arrival_t_) r.scan_age_s = scanAge(now);

@@ -56,13 +56,17 @@ struct MovingObstacle {
   double x = 0.0, y = 0.0;    // m, centre of its points
   double vx = 0.0, vy = 0.0;  // m/s, over the ground, in the same frame
   double radius_m = 0.0;      // centre to its farthest point
+  double near_m = 0.0;        // centre to its near face as last seen (<= radius_m): the gap to it is |centre| - near_m
   int observations = 0;
   double peak_speed = 0.0;    // m/s, the fastest it has been tracked at (once seen min_observations times)
 };
 
-// An object found in one scan (robot frame): the centre of its points and the farthest from it.
+// An object found in one scan (robot frame): the centre of its points, the farthest from it, and how far
+// the centre lies beyond the object's nearest point from the sensor (a person's seen arc: its centre
+// lies 2r/pi short of theirs, their near face r (1 - 2/pi) short of it).
 struct ScanObject {
   double x = 0.0, y = 0.0, radius_m = 0.0;
+  double near_m = 0.0;
   int beams = 0;
 };
 // Where the LiDAR sits and what of the scan counts (the obstacle grid's values).
@@ -98,6 +102,7 @@ class MovingObstacleTracker {
     int id;
     std::deque<Observation> seen;  // the last velocity_window_s (at least 2)
     double radius_m;
+    double near_m = 0.0;
     double first_x = 0.0, first_y = 0.0;  // where it was first seen (odometry frame)
     double vx = 0.0, vy = 0.0;             // least squares over the window
     double peak_speed = 0.0;               // m/s, the fastest over its life (once predicted)
