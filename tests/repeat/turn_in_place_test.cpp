@@ -112,3 +112,31 @@ TEST(TurnInPlace, InsideTheMarginOnlyPathsThatGetNoCloserAreFree) {
   ASSERT_GT(touching.points_kept, 0);
   EXPECT_FALSE(turnTowardsGoal(touching, 30.0, config, {}).has_value());
 }
+
+// Found by the office soak (session 19, seed 113): after a wide corner the robot stood 0.34 m from a desk
+// in the 1.2 m walkway, 0.04 m inside its margin, for 100 s "blocked". The cells' distances overstate
+// the true one by up to a diagonal, so escaping asked for 0.37 m and no path could start; the exact
+// distance to the filtered points needs only half a voxel beyond the radius (0.325 m).
+TEST(TurnInPlace, ARobotJustInsideTheMarginCanStillLeaveIt) {
+  ffi::msg::LaserScan wall;  // a desk edge along the robot's left, 0.34 m from its centre
+  wall.angle_min = -M_PI;
+  wall.angle_increment = M_PI / 360;
+  wall.range_min = 0.05;
+  wall.range_max = 10;
+  for (int i = 0; i < 720; ++i) {
+    const double a = wall.angle_min + i * wall.angle_increment;
+    wall.ranges.push_back(std::sin(a) > 0.05 ? static_cast<float>(0.34 / std::sin(a)) : std::numeric_limits<float>::infinity());
+  }
+  const ObstacleGrid grid = buildObstacleGrid(wall, {});
+  ASSERT_TRUE(grid.blocked(0.0, 0.0));
+  EXPECT_NEAR(grid.pointDistance(0.0, 0.0), 0.34, 0.01);
+  EXPECT_LT(grid.distanceAt(0.0, 0.0), 0.3 + std::sqrt(2.0) * grid.cell_m) << "not the dead band this test is about";
+  EXPECT_FALSE(grid.escapes(0.3, 0.1, grid.pointDistance(0.0, 0.0)));  // towards the desk
+  EXPECT_TRUE(grid.escapes(0.3, -0.2, grid.pointDistance(0.0, 0.0)));  // away from it
+  const CandidateConfig config;
+  const auto candidates = sampleCandidates(config, {});
+  const auto choice = chooseCandidate(candidates, grid, 0.0, 0.4, 180.0);
+  ASSERT_TRUE(choice.best.has_value()) << "no way out from 0.04 m inside the margin";
+  EXPECT_LE(choice.best->omega, 0.0) << "the way out turned towards the desk";
+  for (const auto& p : choice.best->points) EXPECT_GE(grid.pointDistance(p[0], p[1]) + 0.005, grid.pointDistance(0.0, 0.0));
+}

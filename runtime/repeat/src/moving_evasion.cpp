@@ -28,7 +28,7 @@ EvasionChoice evadeMoving(const std::vector<Candidate>& candidates, const Obstac
   out.braking_conflict_s = grid.predicted.firstConflict(brakingPath(current, config, horizon), config.step_s);
   if (!out.braking_conflict_s) return out;  // stopping is safe: stop
   const bool inside_margin = grid.blocked(0.0, 0.0);
-  const double here_m = grid.distanceAt(0.0, 0.0);
+  const double here_m = grid.pointDistance(0.0, 0.0);
   double best_t = *out.braking_conflict_s + margin_s;
   for (const Candidate& c : candidates) {
     if (std::abs(c.end_direction_deg) > max_deviation_deg || c.v > max_speed + 1e-9) continue;

@@ -31,10 +31,16 @@ double ObstacleGrid::distanceAt(double x, double y) const {
   return distance.at<float>(c);
 }
 
+double ObstacleGrid::pointDistance(double x, double y) const {
+  double nearest = std::numeric_limits<double>::infinity();
+  for (const cv::Point2f& p : points) nearest = std::min(nearest, std::hypot(p.x - x, p.y - y));
+  return nearest;
+}
+
 bool ObstacleGrid::escapes(double x, double y, double from_m) const {
-  const double d = distanceAt(x, y);
-  // Cell-centre distances can overstate the true one by up to a cell diagonal.
-  return d > robot_radius_m + std::sqrt(2.0) * cell_m && d >= from_m;
+  constexpr double kRipple = 0.005;  // m
+  const double d = pointDistance(x, y);
+  return d > robot_radius_m + 0.5 * voxel_m && d + kRipple >= from_m;
 }
 
 namespace {
@@ -70,6 +76,7 @@ std::vector<bool> contactBeams(const msg::LaserScan& scan, int min_beams) {
 ObstacleGrid buildObstacleGrid(const msg::LaserScan& scan, const ObstacleGridConfig& config) {
   ObstacleGrid grid;
   grid.cell_m = config.cell_m;
+  grid.voxel_m = config.voxel_m;
   grid.robot_radius_m = config.robot_radius_m;
   const int cells = static_cast<int>(std::lround(config.size_m / config.cell_m)) | 1;
   grid.occupied = cv::Mat::zeros(cells, cells, CV_8U);
@@ -129,7 +136,9 @@ ObstacleGrid buildObstacleGrid(const msg::LaserScan& scan, const ObstacleGridCon
   }
   for (const cv::Point2d& p : contact_points) kept.push_back(pcl::PointXYZ(static_cast<float>(p.x), static_cast<float>(p.y), 0.f));
   grid.points_kept = static_cast<int>(kept.size());
+  grid.points.reserve(kept.size());
   for (const auto& p : kept) {
+    grid.points.emplace_back(p.x, p.y);
     const cv::Point c = grid.toCell(p.x, p.y);
     if (c.x >= 0 && c.y >= 0 && c.x < cells && c.y < cells) grid.occupied.at<uchar>(c) = 255;
   }

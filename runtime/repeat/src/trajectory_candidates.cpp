@@ -79,7 +79,7 @@ CandidateChoice chooseCandidate(const std::vector<Candidate>& candidates, const 
   // Inside the margin already (obstacle_grid.hpp): a path of the slowest set that never gets closer
   // counts as free.
   const bool inside_margin = grid.blocked(0.0, 0.0);
-  const double here_m = grid.distanceAt(0.0, 0.0);
+  const double here_m = grid.pointDistance(0.0, 0.0);
   for (const Candidate& c : candidates) {
     bool free = true;
     const bool may_escape = inside_margin && !speeds.empty() && c.v <= speeds.back() + 1e-9;

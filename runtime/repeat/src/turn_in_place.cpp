@@ -10,7 +10,7 @@ std::optional<Candidate> turnTowardsGoal(const ObstacleGrid& grid, double goal_d
   if (std::abs(goal_direction_deg) < c.turn_in_place_min_goal_deg) return std::nullopt;
   // Still rolling: braking takes time and only the robot's place is checked; stop first, turn later.
   if (std::abs(current.v) > c.max_accel * c.control_period_s + 1e-9) return std::nullopt;
-  if (grid.blocked(0.0, 0.0) && !grid.escapes(0.0, 0.0, grid.distanceAt(0.0, 0.0))) return std::nullopt;  // touching
+  if (grid.blocked(0.0, 0.0) && !grid.escapes(0.0, 0.0, grid.pointDistance(0.0, 0.0))) return std::nullopt;  // touching
   const double side = goal_direction_deg > 0.0 ? 1.0 : -1.0;
   const double rate = std::min(c.turn_in_place_rate, c.max_turn_rate);
   Candidate k;

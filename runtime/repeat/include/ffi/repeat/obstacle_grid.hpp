@@ -29,6 +29,7 @@
 // is now and never touches (escapes(); trajectory_candidates.hpp), instead of standing for ever.
 
 #include <opencv2/core.hpp>
+#include <vector>
 
 #include "ffi/messages/laser_scan.hpp"
 #include "ffi/repeat/moving_obstacles.hpp"
@@ -53,8 +54,10 @@ struct ObstacleGrid {
   cv::Mat occupied;  // CV_8U, 255 = a filtered LiDAR point in the cell
   cv::Mat inflated;  // CV_8U, 255 = within robot radius + margin of an occupied cell
   cv::Mat distance;  // CV_32F, metres from the cell to the nearest occupied cell (empty: nothing occupied)
+  std::vector<cv::Point2f> points;  // the filtered points (robot frame, m), for exact distances inside the margin
   double robot_radius_m = 0.3;
   double cell_m = 0.05;
+  double voxel_m = 0.05;
   int points_in = 0, points_kept = 0;  // before and after filtering
   int beams = 0, valid_beams = 0;      // beams of the scan; hits plus no-returns (REP-117)
   // Moving obstacles predicted over the candidates' horizon (moving_obstacles.hpp); the loop fills it in
@@ -65,8 +68,12 @@ struct ObstacleGrid {
   cv::Point toCell(double x, double y) const;
   bool blocked(double x, double y) const;  // inflated; outside the grid counts as free
   double distanceAt(double x, double y) const;  // to the nearest occupied cell (m); +inf when none or outside
-  // Inside the margin: (x, y) is no closer to anything than `from_m` and the footprint there clears
-  // everything by more than a cell diagonal (cell-centre distances can overstate the true one by that).
+  double pointDistance(double x, double y) const;  // to the nearest filtered point itself (m); +inf when none
+  // Inside the margin: (x, y) is no closer to any point than `from_m` (pointDistance where the robot is;
+  // 5 mm for the ripple of a surface sampled once a voxel) and the footprint there clears every point by
+  // more than half a voxel. Exact point distances, not the cells': those overstate the true one by up
+  // to a cell diagonal (0.07 m), and a robot 0.34 m from a desk (0.04 m inside the margin) could then
+  // never escape (office soak, session 19, seed 113: 100 s "blocked" in the walkway).
   bool escapes(double x, double y, double from_m) const;
 };
 
