@@ -51,9 +51,10 @@ TEST(MovingObstacleSegments, OnlyThingsStandingInFrontOfTheirSurroundingsAreObje
   EXPECT_NEAR(person[0].x, 2.0 - 0.25 * 0.7, 0.1);  // the seen arc's centre lies short of the person's
   EXPECT_NEAR(person[0].y, 0.0, 0.02);
   EXPECT_NEAR(person[0].radius_m, 0.24, 0.04);
-  // Their near face (1.75 m) is the arc's centre less near_m, to a beam's resolution; the radius would put it 0.1 m nearer.
+  // Their near face (1.75 m) is the arc's centre (about pi r / 4 short of theirs: beams evenly spaced in
+  // bearing) less near_m, about r (1 - pi / 4) = 0.05 m; the radius (0.26) would put it 0.21 m nearer.
+  EXPECT_NEAR(person[0].near_m, 0.25 * (1.0 - M_PI / 4.0), 0.01);
   EXPECT_NEAR(std::hypot(person[0].x, person[0].y) - person[0].near_m, 1.75, 0.01);
-  EXPECT_LT(person[0].near_m, person[0].radius_m);
   // Two pillars 1 m behind the robot hide all but a 0.35 m stretch of the wall 3 m behind: not an object.
   const auto stretch = foregroundObjects(sceneScan({{-1.0, 0.3, 0.12}, {-1.0, -0.3, 0.12}}, -3.0), mount, 0.2, 0.8);
   for (const auto& o : stretch) EXPECT_GT(o.x, -2.0) << "the wall's stretch between the pillars was taken for an object";

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <string>
 #include <vector>
 
@@ -26,6 +27,8 @@ MovingObstacle person(double x, double y, double peak_speed = 0.8) {
   m.peak_speed = peak_speed;
   return m;
 }
+
+constexpr double kInf = std::numeric_limits<double>::infinity();
 
 // Robot radius 0.3 m, margin C = 0.1 m, braking a = 0.8 m/s^2; T_r = 0.4 s (the defaults).
 // The slowest candidate set v_s = 0.15 m/s (repeat.candidates.slow_speed).
@@ -72,8 +75,8 @@ TEST(PassiveSafety, SpeedLimitMatchesHandComputation) {
   EXPECT_NEAR(*passiveSafetySpeed({person(1e-9, 1.55), person(1.55, 0.0), person(-0.5, 0.0)}, kRobot, config), v, 1e-12);
   // The gap is to their near face: the same centre seen with its near face 0.1 m closer (near_m 0.35).
   MovingObstacle nearer = person(1.55, 0.0);
-  nearer.near_m = 0.35;  // d = 0.9: 0.625 v^2 + 1.4 v - 0.48 -> v = (-1.4 + sqrt(1.96 + 1.2)) / 1.25 = 0.30213
-  EXPECT_NEAR(*passiveSafetySpeed({nearer}, kRobot, config), 0.30213, 1e-4);
+  nearer.near_m = 0.35;  // d = 0.9: 0.625 v^2 + 1.4 v - 0.48 -> v = (-1.4 + sqrt(1.96 + 1.2)) / 1.25 = 0.30211
+  EXPECT_NEAR(*passiveSafetySpeed({nearer}, kRobot, config), 0.30211, 1e-4);
 }
 
 TEST(PassiveSafety, WithinReachTheRobotStandsAndNoOneMeansNoLimit) {
@@ -91,7 +94,7 @@ TEST(PassiveSafety, WithinReachTheRobotStandsAndNoOneMeansNoLimit) {
 // 0.3125 v^2 + 1.2 v - 0.12 <= 0 -> root v = 0.24 / (1.2 + sqrt(1.44 + 0.15)) = 0.097523 m/s, below
 // v_s = 0.15 (this test's slowest set). At v_s without the margin: 0.8 (0.4 + 0.15 / 0.8)
 // + 0.5 (0.15 * 0.4 + 0.0225 / 1.6) = 0.50703 m <= 0.54 m, so the robot creeps at 0.15 (creep off: 0.0975).
-// Straight ahead at the same d (c = 1): root 0.24 / (1.4 + sqrt(1.96 + 0.3)) = 0.08267; at v_s
+// Straight ahead at the same d (c = 1): root 0.24 / (1.4 + sqrt(1.96 + 0.3)) = 0.082664; at v_s
 // 0.47 + 0.06 + 0.0140625 = 0.54406 m > 0.54 m: it would not stop in time, so the root stands.
 // 60 degrees ahead but nearer (d = 0.45 m): root 0.06 / (1.2 + sqrt(1.44 + 0.0375)) = 0.024839; at v_s
 // 0.50703 > 0.45: the root stands.
@@ -99,9 +102,9 @@ TEST(PassiveSafety, CreepsAtTheSlowestSetOnlyWhereItStillStopsBeforeThePersonRea
   PassiveSafetyConfig config = on();
   const auto at60 = [](double distance) { return person(distance * 0.5, distance * std::sqrt(3.0) / 2.0); };
   EXPECT_NEAR(*passiveSafetySpeed({at60(1.09)}, kRobot, config), 0.15, 1e-12);
-  EXPECT_NEAR(*passiveSafetySpeed({person(1.09, 0.0)}, kRobot, config), 0.08267, 1e-5);
+  EXPECT_NEAR(*passiveSafetySpeed({person(1.09, 0.0)}, kRobot, config), 0.082664, 1e-5);
   EXPECT_NEAR(*passiveSafetySpeed({at60(1.0)}, kRobot, config), 0.024839, 1e-5);
-  EXPECT_NEAR(*passiveSafetySpeed({at60(1.09), person(1.09, 0.0)}, kRobot, config), 0.08267, 1e-5) << "the minimum over everyone";
+  EXPECT_NEAR(*passiveSafetySpeed({at60(1.09), person(1.09, 0.0)}, kRobot, config), 0.082664, 1e-5) << "the minimum over everyone";
   const double v_s = kRobot.creep_speed;
   EXPECT_LE(0.8 * (0.4 + v_s / 0.8) + 0.5 * (v_s * 0.4 + v_s * v_s / 1.6), 0.54);  // 60 degrees: at rest before they arrive (margin given up)
   EXPECT_GT(0.8 * (0.4 + v_s / 0.8) + v_s * 0.4 + v_s * v_s / 1.6, 0.54);            // ahead: would not be
@@ -109,6 +112,7 @@ TEST(PassiveSafety, CreepsAtTheSlowestSetOnlyWhereItStillStopsBeforeThePersonRea
   EXPECT_NEAR(*passiveSafetySpeed({at60(1.09)}, kRobot, config), 0.097523, 1e-5);
   // A NaN position stands the robot.
   EXPECT_EQ(*passiveSafetySpeed({person(std::nan(""), 1.09)}, kRobot, on()), 0.0);
+  EXPECT_EQ(*passiveSafetySpeed({person(kInf, 1.09), person(1.55, 0.0)}, kRobot, on()), 0.0) << "an infinite position dropped everyone's limit";
 }
 
 // Someone tracked only slowly may still walk at min_person_speed; someone tracked faster (a jogger) is

@@ -90,9 +90,9 @@ TEST(TurnInPlace, InsideTheMarginOnlyPathsThatGetNoCloserAreFree) {
   const ObstacleGrid grid = buildObstacleGrid(wall, {});
   ASSERT_TRUE(grid.blocked(0.0, 0.0));
   EXPECT_NEAR(grid.distanceAt(0.0, 0.0), 0.42, 0.05);
-  EXPECT_FALSE(grid.escapes(0.3, 0.1, grid.distanceAt(0.0, 0.0)));   // towards the wall
-  EXPECT_TRUE(grid.escapes(0.3, 0.0, grid.distanceAt(0.0, 0.0)));    // along it
-  EXPECT_TRUE(grid.escapes(0.3, -0.2, grid.distanceAt(0.0, 0.0)));   // away from it
+  EXPECT_FALSE(grid.escapes(0.3, 0.1, grid.pointDistance(0.0, 0.0)));   // towards the wall
+  EXPECT_TRUE(grid.escapes(0.3, 0.0, grid.pointDistance(0.0, 0.0)));    // along it
+  EXPECT_TRUE(grid.escapes(0.3, -0.2, grid.pointDistance(0.0, 0.0)));   // away from it
   const CandidateConfig config;
   const auto candidates = sampleCandidates(config, {});
   const auto choice = chooseCandidate(candidates, grid, 0.0, 0.4, 180.0);
@@ -114,7 +114,7 @@ TEST(TurnInPlace, InsideTheMarginOnlyPathsThatGetNoCloserAreFree) {
 }
 
 // Found by the office soak (session 19, seed 113): after a wide corner the robot stood 0.34 m from a desk
-// in the 1.2 m walkway, 0.04 m inside its margin, for 100 s "blocked". The cells' distances overstate
+// in the 1.2 m walkway, 0.06 m inside radius + margin (0.04 m clear of it), for 100 s "blocked". The cells' distances overstate
 // the true one by up to a diagonal, so escaping asked for 0.37 m and no path could start; the exact
 // distance to the filtered points needs only half a voxel beyond the radius (0.325 m).
 TEST(TurnInPlace, ARobotJustInsideTheMarginCanStillLeaveIt) {
@@ -136,7 +136,8 @@ TEST(TurnInPlace, ARobotJustInsideTheMarginCanStillLeaveIt) {
   const CandidateConfig config;
   const auto candidates = sampleCandidates(config, {});
   const auto choice = chooseCandidate(candidates, grid, 0.0, 0.4, 180.0);
-  ASSERT_TRUE(choice.best.has_value()) << "no way out from 0.04 m inside the margin";
+  ASSERT_TRUE(choice.best.has_value()) << "no way out from 0.06 m inside the margin";
   EXPECT_LE(choice.best->omega, 0.0) << "the way out turned towards the desk";
   for (const auto& p : choice.best->points) EXPECT_GE(grid.pointDistance(p[0], p[1]) + 0.005, grid.pointDistance(0.0, 0.0));
+  EXPECT_FALSE(ObstacleGrid{}.escapes(0.3, -0.2, 0.0)) << "a grid with no points let a path escape";
 }

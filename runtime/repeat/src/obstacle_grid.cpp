@@ -39,6 +39,7 @@ double ObstacleGrid::pointDistance(double x, double y) const {
 
 bool ObstacleGrid::escapes(double x, double y, double from_m) const {
   constexpr double kRipple = 0.005;  // m
+  if (points.empty()) return false;  // inside a margin with nothing to measure from: fail closed
   const double d = pointDistance(x, y);
   return d > robot_radius_m + 0.5 * voxel_m && d + kRipple >= from_m;
 }

@@ -33,6 +33,7 @@ std::optional<double> passiveSafetySpeed(const std::vector<MovingObstacle>& peop
     if (config.creep && v < robot.creep_speed && shortfall(robot.creep_speed, v_p, c, d, 0.0, config.reaction_s, robot.decel) <= 0.0) {
       v = robot.creep_speed;
     }
+    if (!std::isfinite(v)) v = 0.0;  // an infinite position or speed: stand (std::min would drop a NaN)
     limit = limit ? std::min(*limit, v) : v;
   }
   return limit;

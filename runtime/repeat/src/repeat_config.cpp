@@ -101,7 +101,8 @@ const FieldTable<PassiveSafetyConfig> kPassive{
      "below the slowest candidate: stop (`person_near`); false: no such limit (the office soak then had 3 collisions in 17 runs)"},
     {"creep", &PassiveSafetyConfig::creep, "", 0, 0,
      "true (default): where that speed is below repeat.candidates.slow_speed, still pass at slow_speed if the robot is at rest before they could reach it "
-     "without repeat.grid.safety_margin_m (the margin is given up at creep speed, never the stopping distance); false: stop there"},
+     "without repeat.grid.safety_margin_m (the margin is given up at creep speed, never the stopping distance); false: stop there. "
+     "slow_speed is a candidate set unless candidates.speed_levels is 1 with follow_taught_speed off: then there is no set that slow and the robot stops (person_near)"},
     {"reaction_s", &PassiveSafetyConfig::reaction_s, "s", 0, 5, "from someone's first step to the robot braking: the tracker's latency (min_observations scans) plus a cycle"},
     {"min_person_speed", &PassiveSafetyConfig::min_person_speed, "m/s", 0.01, 10,
      "someone who has walked may walk at least this fast (faster where they were tracked faster)"},

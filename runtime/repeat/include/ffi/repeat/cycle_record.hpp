@@ -70,7 +70,7 @@ struct CycleRecord {
   int free_candidates = 0, usable_candidates = 0, candidates = 0;
   int moving_obstacles = 0;            // tracked objects predicted as moving (moving_obstacles.hpp)
   bool evading = false;                // nothing usable and braking would be met by one: moved out of its way (moving_evasion.hpp)
-  std::optional<double> person_speed_limit;  // m/s, passive safety near someone who has walked (passive_safety.hpp); none: no one near
+  std::optional<double> person_speed_limit;  // m/s, passive safety near someone who has walked (passive_safety.hpp); none: no one ahead who has walked, or off
   bool detouring = false;              // the detour planner widened the allowed deviation
   double detour_lateral_m = 0.0;       // sideways offset from the route during a detour (odometry)
   bool backing_off = false;            // stuck: backing off (stuck_recovery.hpp)

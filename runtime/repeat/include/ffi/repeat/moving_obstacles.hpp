@@ -62,8 +62,8 @@ struct MovingObstacle {
 };
 
 // An object found in one scan (robot frame): the centre of its points, the farthest from it, and how far
-// the centre lies beyond the object's nearest point from the sensor (a person's seen arc: its centre
-// lies 2r/pi short of theirs, their near face r (1 - 2/pi) short of it).
+// the centre lies beyond the object's nearest point from the sensor (a person's seen arc, beams evenly
+// spaced in bearing: its centre lies about pi r / 4 short of theirs, their near face r (1 - pi / 4) short of it).
 struct ScanObject {
   double x = 0.0, y = 0.0, radius_m = 0.0;
   double near_m = 0.0;

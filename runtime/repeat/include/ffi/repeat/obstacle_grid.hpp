@@ -24,9 +24,10 @@
 // statistical outlier filter dropped them all and a person overlapping the footprint by 0.33 m left
 // every candidate free (a drive command followed). A shorter run is filtered like any return.
 //
-// `distance` holds each cell's distance to the nearest filtered point: a robot that has come inside
-// its margin (its own place inflated) may still take a path that never gets closer to anything than it
-// is now and never touches (escapes(); trajectory_candidates.hpp), instead of standing for ever.
+// `distance` holds each cell's distance to the nearest filtered point, `points` the points themselves:
+// a robot that has come inside its margin (its own place inflated) may still take a path that never
+// gets closer to any point than it is now and never touches (escapes(), on the exact point distances;
+// trajectory_candidates.hpp), instead of standing for ever.
 
 #include <opencv2/core.hpp>
 #include <vector>
@@ -72,8 +73,10 @@ struct ObstacleGrid {
   // Inside the margin: (x, y) is no closer to any point than `from_m` (pointDistance where the robot is;
   // 5 mm for the ripple of a surface sampled once a voxel) and the footprint there clears every point by
   // more than half a voxel. Exact point distances, not the cells': those overstate the true one by up
-  // to a cell diagonal (0.07 m), and a robot 0.34 m from a desk (0.04 m inside the margin) could then
-  // never escape (office soak, session 19, seed 113: 100 s "blocked" in the walkway).
+  // to a cell diagonal (0.07 m), and a robot 0.34 m from a desk (0.06 m inside radius + margin, 0.04 m
+  // clear of it) could then never escape (office soak, session 19, seed 113: 100 s "blocked" in the
+  // walkway). No points: false. The 5 mm is per cycle: over many cycles an escape may edge nearer,
+  // down to the half-voxel floor.
   bool escapes(double x, double y, double from_m) const;
 };
 

@@ -52,7 +52,7 @@ struct PassiveSafetyInputs {
   double creep_speed = 0.15;  // m/s, v_s: the slowest candidate set (repeat.candidates.slow_speed)
 };
 
-// The speed limit (m/s) near the given dynamic objects (robot frame), however far; none: no dynamic object, or off. Pure.
+// The speed limit (m/s) near the given dynamic objects (robot frame), however far; none: no dynamic object ahead, or off. Pure.
 std::optional<double> passiveSafetySpeed(const std::vector<MovingObstacle>& people, const PassiveSafetyInputs& robot, const PassiveSafetyConfig& config);
 
 }  // namespace ffi::repeat

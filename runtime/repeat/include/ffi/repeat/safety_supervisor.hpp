@@ -58,7 +58,7 @@ struct SafetyInputs {
   bool have_candidate = false;             // the planner chose one
   bool detouring = false;                  // the detour planner widened the allowed deviation
   bool bridging = false;                   // tracking lost, the odometry bridge drives on within its distance (odometry_bridge.hpp)
-  std::optional<double> person_speed_limit;  // m/s, passive safety near someone who has walked (passive_safety.hpp); none: no one near
+  std::optional<double> person_speed_limit;  // m/s, passive safety near someone who has walked (passive_safety.hpp); none: no one ahead who has walked, or off
   double slowest_speed = 0.1;              // m/s, the slowest candidate set (a limit below it stops the robot)
 };
 
