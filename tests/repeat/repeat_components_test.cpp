@@ -15,6 +15,7 @@
 #include "ffi/vision/feature_set_codec.hpp"
 #include "ffi/vision/orb_extractor.hpp"
 #include "fixtures.hpp"
+#include "laser_scans.hpp"
 #include "synthetic_images.hpp"
 #include "temp_dir.hpp"
 
@@ -123,15 +124,7 @@ TEST(TrajectoryCandidates, DetoursFurtherThanTheDeviationLimitAreNotTaken) {
 // 0.5 (clearance_ref_m 0.3) the paths that would come within 0.3 m of it lose score: the paper's choice
 // (0.24 rad/s, down to 0.15 m from the wall) gives way to a straighter one that keeps 0.3 m; both are free.
 TEST(TrajectoryCandidates, TheKeepingClearTermPrefersPathsThatStayClear) {
-  ffi::msg::LaserScan wall;
-  wall.angle_min = -M_PI;
-  wall.angle_increment = M_PI / 360;
-  wall.range_min = 0.05;
-  wall.range_max = 10;
-  for (int i = 0; i < 720; ++i) {
-    const double a = wall.angle_min + i * wall.angle_increment;
-    wall.ranges.push_back(std::sin(a) > 0.05 ? static_cast<float>(0.62 / std::sin(a)) : std::numeric_limits<float>::infinity());
-  }
+  const ffi::msg::LaserScan wall = ffi::test::wallOnTheLeft(0.62);
   const ObstacleGrid grid = buildObstacleGrid(wall, {});
   ASSERT_FALSE(grid.blocked(0.0, 0.0));
   const CandidateConfig config;

@@ -9,6 +9,7 @@
 #include "ffi/repeat/obstacle_grid.hpp"
 #include "ffi/repeat/trajectory_candidates.hpp"
 #include "ffi/repeat/turn_in_place.hpp"
+#include "laser_scans.hpp"
 
 using namespace ffi::repeat;
 
@@ -78,15 +79,7 @@ TEST(TurnInPlace, AGoalNearlyAheadABlockedPlaceOrTheOptionOffMeanWaiting) {
 // "blocked", for the rest of the run. Inside the margin a path that never gets closer to anything and
 // never touches is free.
 TEST(TurnInPlace, InsideTheMarginOnlyPathsThatGetNoCloserAreFree) {
-  ffi::msg::LaserScan wall;  // a wall along the robot's left, 0.42 m from its centre
-  wall.angle_min = -M_PI;
-  wall.angle_increment = M_PI / 360;
-  wall.range_min = 0.05;
-  wall.range_max = 10;
-  for (int i = 0; i < 720; ++i) {
-    const double a = wall.angle_min + i * wall.angle_increment;
-    wall.ranges.push_back(std::sin(a) > 0.05 ? static_cast<float>(0.42 / std::sin(a)) : std::numeric_limits<float>::infinity());
-  }
+  ffi::msg::LaserScan wall = ffi::test::wallOnTheLeft(0.42);  // a wall along the robot's left, 0.42 m from its centre
   const ObstacleGrid grid = buildObstacleGrid(wall, {});
   ASSERT_TRUE(grid.blocked(0.0, 0.0));
   EXPECT_NEAR(grid.distanceAt(0.0, 0.0), 0.42, 0.05);
@@ -118,15 +111,7 @@ TEST(TurnInPlace, InsideTheMarginOnlyPathsThatGetNoCloserAreFree) {
 // the true one by up to a diagonal, so escaping asked for 0.37 m and no path could start; the exact
 // distance to the filtered points needs only half a voxel beyond the radius (0.325 m).
 TEST(TurnInPlace, ARobotJustInsideTheMarginCanStillLeaveIt) {
-  ffi::msg::LaserScan wall;  // a desk edge along the robot's left, 0.34 m from its centre
-  wall.angle_min = -M_PI;
-  wall.angle_increment = M_PI / 360;
-  wall.range_min = 0.05;
-  wall.range_max = 10;
-  for (int i = 0; i < 720; ++i) {
-    const double a = wall.angle_min + i * wall.angle_increment;
-    wall.ranges.push_back(std::sin(a) > 0.05 ? static_cast<float>(0.34 / std::sin(a)) : std::numeric_limits<float>::infinity());
-  }
+  ffi::msg::LaserScan wall = ffi::test::wallOnTheLeft(0.34);  // a desk edge along the robot's left, 0.34 m from its centre
   const ObstacleGrid grid = buildObstacleGrid(wall, {});
   ASSERT_TRUE(grid.blocked(0.0, 0.0));
   EXPECT_NEAR(grid.pointDistance(0.0, 0.0), 0.34, 0.01);

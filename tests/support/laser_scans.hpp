@@ -22,4 +22,20 @@ msg::LaserScan makeScan(F range) {
 
 inline msg::LaserScan openScan() { return makeScan([](double) { return std::numeric_limits<double>::infinity(); }); }
 
+// A straight wall along the robot's left (+y), `distance_m` from its centre, seen by 720 beams half a
+// degree apart (range 0.05 to 10 m); beams that would meet it nearly edge-on (sin(angle) <= 0.05) see
+// nothing.
+inline msg::LaserScan wallOnTheLeft(double distance_m) {
+  msg::LaserScan wall;
+  wall.angle_min = -M_PI;
+  wall.angle_increment = M_PI / 360.0;
+  wall.range_min = 0.05;
+  wall.range_max = 10.0;
+  for (int i = 0; i < 720; ++i) {
+    const double a = wall.angle_min + i * wall.angle_increment;
+    wall.ranges.push_back(std::sin(a) > 0.05 ? static_cast<float>(distance_m / std::sin(a)) : std::numeric_limits<float>::infinity());
+  }
+  return wall;
+}
+
 }  // namespace ffi::test

@@ -147,6 +147,61 @@ TEST(BenchMatrix, ASoakCellDrawsItsStartOffsetFromTheSeed) {
   EXPECT_EQ(*startOffsetOf(fixed, 3), (std::array<double, 2>{0.5, 10}));
 }
 
+// A resumed benchmark must not mix runs of a cell as it was with runs of the cell as edited: the soak's
+// cells draw their start offsets from the seed, so an edited range changes every run's start.
+TEST(BenchRunner, ACellEditedSinceItsRunsWereRecordedIsNamedWithWhatChanged) {
+  ffi::test::TempDir dir;
+  std::string text = goodMatrix();
+  text.replace(text.find("start_offset: [0.5, 10]"), 23, "start_offset_range: [0.3, 8], agent_delay_max_s: 8");
+  const auto m = loadBenchMatrix(writeMatrix(dir, text));
+  const RouteSpec& route = m.route("office");
+  RunResult recorded = run("b", "ffi_vtr", 2, 0.1, 0.05);
+  recorded.scenario = "people";
+  recorded.start_offset = startOffsetOf(m.cells[1], 2);
+  recorded.agent_delay_max_s = 8.0;
+  EXPECT_EQ(cellChange(recorded, m.cells[1], route), "");
+  // Each change is named with the recorded value and the matrix's.
+  CellSpec wider = m.cells[1];
+  wider.start_offset_range = std::array<double, 2>{0.5, 8};
+  EXPECT_NE(cellChange(recorded, wider, route).find("start offset ["), std::string::npos) << cellChange(recorded, wider, route);
+  CellSpec fixed = m.cells[1];
+  fixed.start_offset_range.reset();
+  EXPECT_NE(cellChange(recorded, fixed, route).find("-> none"), std::string::npos) << cellChange(recorded, fixed, route);
+  CellSpec later = m.cells[1];
+  later.agent_delay_max_s = 20.0;
+  EXPECT_EQ(cellChange(recorded, later, route), "agent delay 8 s -> 20 s");
+  CellSpec other_scenario = m.cells[1];
+  other_scenario.scenario = "static";
+  EXPECT_EQ(cellChange(recorded, other_scenario, route), "scenario people -> static");
+  RouteSpec other_world = route;
+  other_world.world = "/elsewhere/campus_path1.yaml";
+  EXPECT_EQ(cellChange(recorded, m.cells[1], other_world), "world office.yaml -> campus_path1.yaml");
+  // A run recorded without an offset (an older line, or a cell that had none) against one that has one.
+  recorded.start_offset.reset();
+  EXPECT_NE(cellChange(recorded, m.cells[1], route).find("start offset none -> ["), std::string::npos);
+  EXPECT_EQ(cellChange(run("a", "ffi_vtr", 1, 0.1, 0.05), m.cells[0], route), "");
+  // ffi-bench run refuses to resume such a file before it runs anything, cell a's runs included (the
+  // tools here do not exist: running would fail otherwise).
+  RunResult stale = run("b", "ffi_vtr", 1, 0.1, 0.05);
+  stale.scenario = "people";
+  stale.start_offset = std::array<double, 2>{0.1, 1.0};
+  stale.agent_delay_max_s = 8.0;
+  const auto results = dir.path() / "results.jsonl";
+  appendResult(results, stale);
+  RunnerOptions options;
+  options.results = results;
+  options.work_dir = dir.path() / "work";
+  try {
+    runMatrix(m, BenchTools{"/nonexistent/ffi-teach", "/nonexistent/ffi-map", "/nonexistent/ffi-repeat"}, options,
+              [](const std::string&) {});
+    ADD_FAILURE() << "resumed a cell edited since";
+  } catch (const ffi::config::ConfigError& e) {  // bad input: ffi-bench exits 2
+    EXPECT_NE(std::string(e.what()).find("b/ffi_vtr/1 was recorded before cell b changed (start offset [0.1 m, 1 deg] -> ["), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("new name"), std::string::npos) << e.what();
+  }
+  EXPECT_FALSE(std::filesystem::exists(options.work_dir)) << "ran something before refusing";
+}
+
 TEST(BenchResults, RoundTripAndADamagedOrForeignLineIsReportedNotFatal) {
   ffi::test::TempDir dir;
   const auto file = dir.path() / "sub" / "results.jsonl";

@@ -42,8 +42,14 @@ struct RunResult {
   // Decimated true positions (about every 0.25 m): the taught path (keyframes' ground truth) and the repeat.
   std::vector<std::array<double, 2>> taught_path, trajectory;
 
-  std::string key() const { return cell + "/" + method + "/" + std::to_string(seed); }
+  std::string key() const;
 };
+
+// "cell/method/seed": what identifies a run in a results file.
+inline std::string runKey(const std::string& cell, const std::string& method, unsigned seed) {
+  return cell + "/" + method + "/" + std::to_string(seed);
+}
+inline std::string RunResult::key() const { return runKey(cell, method, seed); }
 
 nlohmann::json toJson(const RunResult& r);
 // Throws std::runtime_error naming the field on a missing or mistyped field or another version.

@@ -5,12 +5,13 @@
 
 #include <yaml-cpp/yaml.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <cstdio>
 #include <ctime>
 #include <fstream>
-#include <set>
+#include <map>
 #include <sstream>
 #include <stdexcept>
 
@@ -197,13 +198,53 @@ BenchTools BenchTools::find(const fs::path& tools_dir) {
   return {pick("ffi-teach", FFI_BENCH_TEACH_EXE), pick("ffi-map", FFI_BENCH_MAP_EXE), pick("ffi-repeat", FFI_BENCH_REPEAT_EXE)};
 }
 
+std::string cellChange(const RunResult& recorded, const CellSpec& cell, const RouteSpec& route) {
+  const auto offsetText = [](const std::optional<std::array<double, 2>>& o) {
+    if (!o) return std::string("none");
+    std::ostringstream out;
+    out << "[" << (*o)[0] << " m, " << (*o)[1] << " deg]";
+    return out.str();
+  };
+  const auto near = [](double a, double b) { return std::abs(a - b) <= 1e-9 * std::max(1.0, std::abs(a)); };
+  std::vector<std::string> changes;
+  if (recorded.route != route.name) changes.push_back("route " + recorded.route + " -> " + route.name);
+  if (recorded.world != route.world.filename().string()) changes.push_back("world " + recorded.world + " -> " + route.world.filename().string());
+  if (recorded.scenario != cell.scenario) changes.push_back("scenario " + recorded.scenario + " -> " + cell.scenario);
+  const auto offset = startOffsetOf(cell, recorded.seed);
+  if (offset.has_value() != recorded.start_offset.has_value() ||
+      (offset && !(near((*offset)[0], (*recorded.start_offset)[0]) && near((*offset)[1], (*recorded.start_offset)[1])))) {
+    changes.push_back("start offset " + offsetText(recorded.start_offset) + " -> " + offsetText(offset));
+  }
+  if (!near(recorded.agent_delay_max_s, cell.agent_delay_max_s)) {
+    std::ostringstream d;
+    d << "agent delay " << recorded.agent_delay_max_s << " s -> " << cell.agent_delay_max_s << " s";
+    changes.push_back(d.str());
+  }
+  std::string out;
+  for (const auto& c : changes) out += (out.empty() ? "" : ", ") + c;
+  return out;
+}
+
 RunnerSummary runMatrix(const BenchMatrix& matrix, const BenchTools& tools, const RunnerOptions& options,
                         const std::function<void(const std::string&)>& progress) {
   RunnerSummary summary;
   const ResultsFile existing = readResults(options.results);
   for (const auto& p : existing.problems) progress("warning: " + options.results.string() + ": " + p + " (that run will be run again)");
-  std::set<std::string> done;
-  for (const auto& r : existing.runs) done.insert(r.key());
+  std::map<std::string, RunResult> done;
+  for (const auto& r : existing.runs) done.emplace(r.key(), r);
+  // Before anything runs: no recorded run of a cell that has been edited since.
+  for (const auto& cell : matrix.cells) {
+    for (const auto& method : matrix.methods) {
+      for (const unsigned seed : matrix.seeds) {
+        const auto found = done.find(runKey(cell.name, method.name, seed));
+        if (found == done.end()) continue;
+        if (const std::string change = cellChange(found->second, cell, matrix.route(cell.route)); !change.empty()) {
+          throw config::ConfigError(options.results.string() + ": " + found->first + " was recorded before cell " + cell.name + " changed (" + change +
+                                    "): give the changed cell a new name, or remove its lines from the results file, and run again");
+        }
+      }
+    }
+  }
   summary.planned = static_cast<int>(matrix.cells.size() * matrix.methods.size() * matrix.seeds.size());
   const auto start = std::chrono::steady_clock::now();
   const auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count(); };
@@ -268,7 +309,7 @@ RunnerSummary runMatrix(const BenchMatrix& matrix, const BenchTools& tools, cons
         run.host_note = options.host_note;
         run.taught_path = taught;
         appendResult(options.results, run);
-        done.insert(run.key());
+        done.emplace(run.key(), run);
         ++summary.ran;
         char line[320];
         std::snprintf(line, sizeof line, "[%d/%d] %s: %s, end %.3f m, lateral RMSE %.3f m, %d collisions, %.1f s (%.2f x the teach), wall %.0f s, elapsed %s",

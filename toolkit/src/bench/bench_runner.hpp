@@ -3,7 +3,8 @@
 // route ffi-teach records the teach in the simulator and ffi-map builds its map (once, kept in the work
 // folder); for each cell, method and seed ffi-repeat repeats it in closed loop with the compute time
 // charged, and the run's result (bench_result.hpp) is appended to the results file at once. A run
-// already in the results file is not run again, so an interrupted benchmark resumes where it stopped.
+// already in the results file is not run again, so an interrupted benchmark resumes where it stopped; a
+// cell edited since its runs were recorded (cellChange) is refused, not resumed.
 
 #include <filesystem>
 #include <functional>
@@ -35,6 +36,11 @@ struct RunnerSummary {
 // seed (the caller knows them). Throws std::runtime_error naming the file and field when the summary is
 // missing, damaged, of the wrong types, or lacks what scoring needs (end-point distance, clearance).
 RunResult readRepeatRun(const std::filesystem::path& dir);
+
+// What in a cell differs from how `recorded` (a run of that cell in the results file) was run: its route,
+// world, scenario, start offset (the cell's for the run's seed) or agents' delay; empty when nothing
+// does. A resumed benchmark refuses to mix the two (the table would average runs of different cells).
+std::string cellChange(const RunResult& recorded, const CellSpec& cell, const RouteSpec& route);
 
 // `progress` gets one line per event for people (teaching, building, each run's result).
 RunnerSummary runMatrix(const BenchMatrix& matrix, const BenchTools& tools, const RunnerOptions& options,
