@@ -37,10 +37,12 @@ DetourConfig enabled() {
 TEST(DetourPlanner, StartsOnlyAfterWaitingWithConfidentTrackingAndWidensTheDeviation) {
   const DetourConfig c = enabled();  // wait 5 s, 70 degrees
   DetourPlanner planner(c, 25.0);
-  EXPECT_FALSE(planner.update(blocked(0.0)).active);
-  EXPECT_FALSE(planner.update(blocked(4.9)).active);
-  auto unsure = blocked(5.1);
-  unsure.confident = false;
+  auto unsure = blocked(0.0);
+  unsure.confident = false;  // and never confident before (nor within confident_within_m: next test)
+  EXPECT_FALSE(planner.update(unsure).active);
+  unsure.t_s = 4.9;
+  EXPECT_FALSE(planner.update(unsure).active);
+  unsure.t_s = 5.1;
   EXPECT_FALSE(planner.update(unsure).active) << "no detour while tracking is unsure";
   const auto plan = planner.update(blocked(5.2));
   EXPECT_TRUE(plan.active);
@@ -62,6 +64,50 @@ TEST(DetourPlanner, StartsOnlyAfterWaitingWithConfidentTrackingAndWidensTheDevia
   DetourPlanner never(off, 25.0);
   never.update(blocked(0.0));
   EXPECT_FALSE(never.update(blocked(100.0)).active);
+}
+
+// Found by the campus path 2 soak (session 20, seed 101, detour on): a cart parked on the path; the
+// robot stopped 0.28 m behind it, the cart filled the camera's view and the keyframes matched with 20 to
+// 35 inliers (under min_inliers 40), so the detour waited 65 s for one confident frame. Confident 1.3 m
+// of odometry before the stop is confident enough to know where along the route the robot is.
+TEST(DetourPlanner, AnObstacleFillingTheViewStillLetsItStartIfTrackingWasConfidentJustBefore) {
+  const DetourConfig c = enabled();  // wait 5 s, confident within 2 m
+  const auto unsure = [](double t, double x) {
+    auto in = blocked(t, {x, 0.0, 0.0});
+    in.confident = false;
+    return in;
+  };
+  DetourPlanner planner(c, 25.0);
+  auto moving = unsure(0.0, 0.0);
+  moving.confident = true;
+  moving.blocked_towards_route = false;
+  planner.update(moving);  // confident at x = 0, driving
+  EXPECT_FALSE(planner.update(unsure(1.0, 1.3)).active);  // stopped 1.3 m on, blocked, unsure
+  const auto plan = planner.update(unsure(6.1, 1.3));
+  EXPECT_TRUE(plan.active);
+  EXPECT_TRUE(plan.started);
+  // Lost is not unsure: no start.
+  DetourPlanner lost_planner(c, 25.0);
+  lost_planner.update(moving);
+  auto lost = unsure(1.0, 1.3);
+  lost.lost = true;
+  lost_planner.update(lost);
+  lost.t_s = 6.1;
+  EXPECT_FALSE(lost_planner.update(lost).active);
+  EXPECT_TRUE(lost_planner.update(unsure(6.2, 1.3)).active) << "found again (searching), still within 2 m";
+  // Too far since the last confident frame (odometry alone over 2.5 m): no start.
+  DetourPlanner far_planner(c, 25.0);
+  far_planner.update(moving);
+  far_planner.update(unsure(1.0, 2.5));
+  EXPECT_FALSE(far_planner.update(unsure(6.1, 2.5)).active);
+  // confident_within_m 0: only a confident frame starts it, as before.
+  DetourConfig strict = c;
+  strict.confident_within_m = 0.0;
+  DetourPlanner strict_planner(strict, 25.0);
+  strict_planner.update(moving);
+  strict_planner.update(unsure(1.0, 1.3));
+  EXPECT_FALSE(strict_planner.update(unsure(6.1, 1.3)).active);
+  EXPECT_TRUE(strict_planner.update(blocked(6.2, {1.3, 0.0, 0.0})).active);
 }
 
 TEST(DetourPlanner, MeasuresTheOffsetBiasesBackAndKeepsToTheCorridor) {

@@ -11,13 +11,17 @@ DetourPlan DetourPlanner::update(const DetourInputs& in) {
   DetourPlan plan;
   plan.max_deviation_deg = normal_deg_;
   if (!config_.enabled) return plan;
+  if (in.confident && in.odometry) last_confident_ = in.odometry;
   if (!route_origin_) {
     if (!in.blocked_towards_route) {
       blocked_since_.reset();
       return plan;
     }
     if (!blocked_since_) blocked_since_ = in.t_s;
-    if (in.t_s - *blocked_since_ < config_.wait_s || !in.confident || !in.odometry) return plan;
+    if (in.t_s - *blocked_since_ < config_.wait_s || !in.odometry) return plan;
+    const bool recently_confident = config_.confident_within_m > 0.0 && !in.lost && last_confident_ &&
+                                    std::hypot(in.odometry->x - last_confident_->x, in.odometry->y - last_confident_->y) <= config_.confident_within_m;
+    if (!in.confident && !recently_confident) return plan;
     route_origin_ = in.odometry;  // stopped in front of the obstacle, facing along the route
     plan.started = true;
   }

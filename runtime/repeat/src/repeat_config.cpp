@@ -194,6 +194,8 @@ const FieldTable<DetourConfig> kDetour{
      "a detour never takes the robot further than this sideways from the route (odometry from where it began); no way round within it: `no_passage`"},
     {"min_inliers", &DetourConfig::min_inliers, "matches", 5, 10000,
      "tracking counts as confident (a detour may start) with at least this many inliers on the tracked keyframe; a lost tracker suspends a detour under way"},
+    {"confident_within_m", &DetourConfig::confident_within_m, "m", 0, 20,
+     "a detour may also start while tracking is unsure but not lost, if it was confident within this much odometry travel (an obstacle close in front fills the camera's view); 0: only while confident"},
     {"done_lateral_m", &DetourConfig::done_lateral_m, "m", 0.01, 5, "back within this of the route with the way free: the detour is over"},
     {"max_speed", &DetourConfig::max_speed, "m/s", 0.01, 5, "speed cap while detouring"},
     {"lane_clear_m", &DetourConfig::lane_clear_m, "m", 0.1, 20,

@@ -2,8 +2,11 @@
 // A bounded detour round an obstacle that was not there when the route was taught. Normally the robot
 // only takes candidates within candidates.max_goal_deviation_deg of the goal direction and waits when
 // none is free: a detour that turns the camera far from the route loses the keyframes. When the way
-// towards the route has stayed blocked for wait_s (a person who steps aside has had the time to) while
-// tracking is confident, the detour planner steers in the route's frame, measured by odometry from where
+// towards the route has stayed blocked for wait_s (a person who steps aside has had the time to) and
+// tracking is confident, or was within the last confident_within_m of odometry travel and is not lost (an
+// obstacle the robot stopped close to fills the camera's view: the keyframes then match poorly, but where
+// the robot is along the route is known from the last confident frame and the short odometry since), the
+// detour planner steers in the route's frame, measured by odometry from where
 // the detour began (the camera's goal direction means little while it looks past an obstacle):
 // candidates may end up to max_deviation_deg from the route's direction (not from a goal that swings
 // with the offset, which would let the heading run away) and must keep the robot within max_lateral_m of
@@ -26,6 +29,7 @@ struct DetourConfig {
   double max_deviation_deg = 70.0;      // candidates end at most this far from the route's direction
   double max_lateral_m = 1.5;           // never further than this from the route, sideways
   int min_inliers = 40;                 // the tracked keyframe's inliers for tracking to count as confident
+  double confident_within_m = 2.0;      // m of odometry travel since the last confident frame that still count as confident to start
   double done_lateral_m = 0.2;          // back within this, and the way is free: the detour is over
   double max_speed = 0.2;               // m/s while detouring
   double lane_clear_m = 1.5;            // a lane parallel to the route counts as free when free this far ahead
@@ -83,6 +87,7 @@ class DetourPlanner {
   double normal_deg_;
   std::optional<double> blocked_since_;
   std::optional<msg::Pose2D> route_origin_;  // pose where the detour began; its heading is the route's
+  std::optional<msg::Pose2D> last_confident_;  // odometry at the last confident cycle
   double peak_lateral_m_ = 0.0;             // furthest from the route during this detour
   int side_ = 0;
   std::optional<double> backoff_to_m_;
