@@ -8,6 +8,7 @@ ffi_library(vision SOURCES
   src/orb_extractor.cpp
   src/feature_matcher.cpp
   src/shift_scale_ransac.cpp
+  src/fundamental_ransac.cpp
   src/geometric_verifier.cpp
   src/feature_flow.cpp
   src/flow_estimator.cpp

@@ -5,7 +5,7 @@
 //   - inliers on different-place pairs (place a month m against place b month m: every "inlier" is
 //     false), mean, maximum, and how many pairs reach the tracker's 30 (tracking.min_inliers);
 //   - verification time per pair, p50 / p95 / max, over the same-place pairs.
-//   verifier_comparison [--features xfeat|orb] [--json]
+//   verifier_comparison [--features xfeat|orb] [--only NAME-PART] [--json]
 
 #include <CLI/CLI.hpp>
 
@@ -63,6 +63,8 @@ int main(int argc, char** argv) {
   bool json = false;
   app.add_option("--features", features, "feature backend")->check(CLI::IsMember({"xfeat", "orb"}));
   app.add_flag("--json", json, "one JSON object per verifier instead of the table");
+  std::string only;
+  app.add_option("--only", only, "only the verifiers whose name contains this (e.g. \"bailout\")");
   CLI11_PARSE(app, argc, argv);
   try {
     VisionConfig config;
@@ -85,12 +87,25 @@ int main(int argc, char** argv) {
 
     std::vector<Variant> variants;
     const auto add = [&](std::string name, const std::function<void(VerifierConfig&)>& change) {
+      if (!only.empty() && name.find(only) == std::string::npos) return;
       VerifierConfig v = config.estimator.verifier;
       change(v);
       variants.push_back({std::move(name), v});
     };
     add("fundamental, ransac (default)", [](VerifierConfig&) {});
     add("fundamental, usac", [](VerifierConfig& v) { v.method = RansacMethod::Usac; });
+    for (const double sigmas : {0.0, 2.0, 3.0}) {
+      add("fundamental, bailout " + std::to_string(static_cast<int>(sigmas)) + " sigmas", [sigmas](VerifierConfig& v) {
+        v.method = RansacMethod::Bailout;
+        v.bailout_sigmas = sigmas;
+      });
+    }
+    for (const int cap : {1000, 2000}) {
+      add("fundamental, bailout 3 sigmas, at most " + std::to_string(cap) + " draws", [cap](VerifierConfig& v) {
+        v.method = RansacMethod::Bailout;
+        v.max_iterations = cap;
+      });
+    }
     for (const int cap : {100, 200, 300, 400, 500, 600, 800, 1000}) {
       add("fundamental, ransac, at most " + std::to_string(cap) + " draws", [cap](VerifierConfig& v) { v.max_iterations = cap; });
     }

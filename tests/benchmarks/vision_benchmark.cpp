@@ -124,13 +124,18 @@ const RealMatches& realMatches() {
   return m;
 }
 
-// The verifiers measured: the default (fundamental, classic RANSAC), OpenCV's USAC, the shift-scale
-// consensus alone, and the shift-scale pre-filter before USAC.
+// The verifiers measured: the default (fundamental, classic RANSAC), OpenCV's USAC, the bail-out RANSAC
+// (with and without its test), the shift-scale consensus alone, and the shift-scale pre-filter before USAC.
 VerifierConfig verifier(const std::string& name) {
   VerifierConfig config;
   if (name == "usac") config.method = RansacMethod::Usac;
   if (name == "ransac_2000") config.max_iterations = 2000;  // the default before 2026-12-17
   if (name == "ransac_500") config.max_iterations = 500;
+  if (name == "bailout") config.method = RansacMethod::Bailout;
+  if (name == "bailout_0_sigmas") {  // the same seven-point RANSAC, every hypothesis scored (the exact cut only)
+    config.method = RansacMethod::Bailout;
+    config.bailout_sigmas = 0.0;
+  }
   if (name == "shift_scale_24px") {
     config.model = GeometricModel::ShiftScale;
     config.shift_scale_threshold_px = 24;
@@ -190,12 +195,15 @@ BENCHMARK(Matching1000x1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(MatchingOrb1000x1000)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(RansacFundamental, ransac, std::string("ransac"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(RansacFundamental, usac, std::string("usac"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(RansacFundamental, bailout, std::string("bailout"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(RansacFundamental, shift_scale_24px, std::string("shift_scale_24px"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(RansacFundamental, prefilter_24px_usac, std::string("prefilter_24px_usac"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, ransac, std::string("ransac"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, ransac_2000, std::string("ransac_2000"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, ransac_500, std::string("ransac_500"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, usac, std::string("usac"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, bailout, std::string("bailout"))->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, bailout_0_sigmas, std::string("bailout_0_sigmas"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, shift_scale_24px, std::string("shift_scale_24px"))->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(RansacFundamental40PercentInliers, prefilter_24px_usac, std::string("prefilter_24px_usac"))->Unit(benchmark::kMillisecond);
 BENCHMARK(RansacHomography)->Unit(benchmark::kMillisecond);

@@ -8,8 +8,11 @@ namespace ffi::vision {
 
 namespace {
 
-std::vector<int> opencvInliers(const std::vector<cv::Point2f>& query_points, const std::vector<cv::Point2f>& reference_points,
+std::vector<int> ransacInliers(const std::vector<cv::Point2f>& query_points, const std::vector<cv::Point2f>& reference_points,
                                const std::vector<FeatureMatch>& matches, const VerifierConfig& config) {
+  if (config.method == RansacMethod::Bailout && config.model == GeometricModel::Fundamental) {
+    return fitFundamentalRansac(query_points, reference_points, matches, fundamentalRansacConfig(config)).inliers;
+  }
   std::vector<int> inliers;
   const std::size_t needed = config.model == GeometricModel::Fundamental ? 8 : 4;
   if (matches.size() < needed) return inliers;
@@ -51,6 +54,15 @@ std::vector<int> opencvInliers(const std::vector<cv::Point2f>& query_points, con
 
 }  // namespace
 
+FundamentalRansacConfig fundamentalRansacConfig(const VerifierConfig& config) {
+  FundamentalRansacConfig f;
+  f.threshold_px = config.ransac_threshold_px;
+  f.confidence = config.confidence;
+  f.max_iterations = config.max_iterations;
+  f.bailout_sigmas = config.bailout_sigmas;
+  return f;
+}
+
 ShiftScaleConfig shiftScaleConfig(const VerifierConfig& config) {
   ShiftScaleConfig s;
   s.threshold_px = config.shift_scale_threshold_px;
@@ -70,12 +82,12 @@ std::vector<int> verifyMatches(const std::vector<cv::Point2f>& query_points, con
   if (config.model == GeometricModel::ShiftScale) {
     return fitShiftScaleRansac(query_points, reference_points, matches, shiftScaleConfig(config)).inliers;
   }
-  if (!config.shift_scale_prefilter) return opencvInliers(query_points, reference_points, matches, config);
+  if (!config.shift_scale_prefilter) return ransacInliers(query_points, reference_points, matches, config);
   const ShiftScaleFit consensus = fitShiftScaleRansac(query_points, reference_points, matches, shiftScaleConfig(config));
   std::vector<FeatureMatch> kept;
   kept.reserve(consensus.inliers.size());
   for (const int i : consensus.inliers) kept.push_back(matches[static_cast<std::size_t>(i)]);
-  std::vector<int> inliers = opencvInliers(query_points, reference_points, kept, config);
+  std::vector<int> inliers = ransacInliers(query_points, reference_points, kept, config);
   for (int& i : inliers) i = consensus.inliers[static_cast<std::size_t>(i)];  // back to indices into `matches`
   return inliers;
 }

@@ -16,7 +16,8 @@ const std::map<std::string, FitMode> kFits{{"letterbox", FitMode::Letterbox}, {"
 const std::map<std::string, GeometricModel> kModels{
     {"fundamental", GeometricModel::Fundamental}, {"homography", GeometricModel::Homography}, {"shift_scale", GeometricModel::ShiftScale},
     {"none", GeometricModel::None}};
-const std::map<std::string, RansacMethod> kMethods{{"ransac", RansacMethod::Ransac}, {"usac", RansacMethod::Usac}};
+const std::map<std::string, RansacMethod> kMethods{
+    {"ransac", RansacMethod::Ransac}, {"usac", RansacMethod::Usac}, {"bailout", RansacMethod::Bailout}};
 const std::map<std::string, FlowStatistic> kStatistics{
     {"mean", FlowStatistic::Mean}, {"median", FlowStatistic::Median}, {"mode", FlowStatistic::Mode}};
 
@@ -58,10 +59,15 @@ const FieldTable<VerifierConfig> kVerifier{
      "hypothesis, docs/vision.md); `none` keeps all mutual matches"},
     {"method", enumMember(&VerifierConfig::method, kMethods), "", 0, 0,
      "`ransac`: OpenCV's classic RANSAC; `usac`: OpenCV's USAC_FAST, 4.2 ms instead of 43 ms at 40 % inliers but about a third more "
-     "inliers on wrong pairs too (docs/vision.md)"},
+     "inliers on wrong pairs too; `bailout`: the classic RANSAC's consensus with its own seven-point solver and scoring that drops a "
+     "clearly worse hypothesis early, 0.8 ms instead of 9.3 ms at 40 % inliers, 85.8 % instead of 87.9 % on the Michigan pairs "
+     "(fundamental matrix only; docs/vision.md)"},
     {"ransac_threshold_px", &VerifierConfig::ransac_threshold_px, "px", 0.1, 100, "largest epipolar / reprojection distance of an inlier"},
     {"confidence", &VerifierConfig::confidence, "", 0.5, 0.999999, "RANSAC confidence"},
     {"max_iterations", &VerifierConfig::max_iterations, "draws", 1, 1000000, "RANSAC draws at most (adaptive stopping ends sooner on clean pairs); 500: as accurate on the Michigan seasonal pairs as 2000, fewer false inliers, a quarter of the time at 40 % inliers (docs/vision.md)"},
+    {"bailout_sigmas", &VerifierConfig::bailout_sigmas, "sigmas", 0, 10,
+     "method `bailout`: a hypothesis this many standard deviations below the best one's inlier rate is dropped before it is scored on "
+     "every match; 0: only when the matches left could not lift it above the best"},
     {"shift_scale_threshold_px", &VerifierConfig::shift_scale_threshold_px, "px", 0.1, 100,
      "shift-scale consensus: largest distance of an inlier from the point the model predicts (it also absorbs parallax)"},
     {"shift_scale_min_scale", &VerifierConfig::shift_scale_min_scale, "", 0.1, 1,

@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "ffi/vision/feature_matcher.hpp"
+#include "ffi/vision/fundamental_ransac.hpp"
 #include "ffi/vision/shift_scale_ransac.hpp"
 
 namespace ffi::vision {
@@ -24,6 +25,8 @@ enum class GeometricModel {
 enum class RansacMethod {
   Ransac,  // OpenCV's classic RANSAC: every hypothesis scored on every match
   Usac,    // OpenCV's USAC (USAC_FAST): SPRT drops bad hypotheses after a few matches, local optimisation
+  Bailout, // the classic RANSAC's consensus, scoring that drops a hypothesis once it is clearly worse than the
+           // best (fundamental_ransac.hpp; fundamental matrix only, a homography uses the classic RANSAC)
 };
 
 struct VerifierConfig {
@@ -36,6 +39,9 @@ struct VerifierConfig {
   // 290 anywhere from 300 up), different places keep fewer false inliers (15 of 240 pairs reach the
   // tracker's 30 instead of 28), and a 40 %-inlier pair costs a quarter (docs/vision.md).
   int max_iterations = 500;
+  // method bailout: a hypothesis this many standard deviations below the best's inlier rate is dropped
+  // unscored (fundamental_ransac.hpp); 0: only when the matches left could not lift it above the best.
+  double bailout_sigmas = 3.0;
   // Shift-scale consensus (model shift_scale, or the pre-filter): its own inlier distance, since it
   // tolerates the parallax the epipolar constraint absorbs.
   double shift_scale_threshold_px = 8.0;  // (px) largest distance of an inlier from its predicted point
@@ -45,6 +51,8 @@ struct VerifierConfig {
 
 // The shift-scale part of a verifier config.
 ShiftScaleConfig shiftScaleConfig(const VerifierConfig& config);
+// The bail-out RANSAC part of a verifier config.
+FundamentalRansacConfig fundamentalRansacConfig(const VerifierConfig& config);
 
 // Returns the indices (into `matches`) of the inliers, ascending. Fewer matches than the model needs (8
 // for a fundamental matrix, 4 for a homography, 2 for shift-scale) gives no inliers.
