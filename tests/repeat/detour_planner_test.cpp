@@ -110,6 +110,39 @@ TEST(DetourPlanner, AnObstacleFillingTheViewStillLetsItStartIfTrackingWasConfide
   EXPECT_TRUE(strict_planner.update(blocked(6.2, {1.3, 0.0, 0.0})).active);
 }
 
+// Going round, the camera looks past the route and the tracker may be lost: while the odometry bridge
+// carries the robot (at most bridge.max_distance_m from the last confident match) the detour goes on by
+// odometry; past the bridge it is suspended (the safety rules stop the robot) and resumes when found.
+// Lost and bridged never starts one.
+TEST(DetourPlanner, ALostTrackerSuspendsTheDetourOnlyWhenNoBridgeCarriesTheRobot) {
+  const DetourConfig c = enabled();
+  DetourPlanner planner(c, 25.0);
+  planner.update(blocked(0.0));
+  ASSERT_TRUE(planner.update(blocked(5.5)).active);
+  auto lost = blocked(7.0, {0.8, 0.6, 0.5});
+  lost.confident = false;
+  lost.lost = true;
+  lost.bridged = true;
+  const auto carried = planner.update(lost);
+  EXPECT_TRUE(carried.active);
+  EXPECT_NEAR(carried.lateral_m, 0.6, 1e-12);
+  lost.bridged = false;  // the bridge's distance used up
+  EXPECT_FALSE(planner.update(lost).active);
+  EXPECT_TRUE(planner.active()) << "suspended, not ended";
+  lost.lost = false;  // found again
+  EXPECT_TRUE(planner.update(lost).active);
+
+  DetourPlanner never(c, 25.0);
+  auto bridged_lost = blocked(0.0);
+  bridged_lost.confident = false;
+  bridged_lost.lost = true;
+  bridged_lost.bridged = true;
+  never.update(bridged_lost);
+  bridged_lost.t_s = 6.0;
+  EXPECT_FALSE(never.update(bridged_lost).active);
+  EXPECT_FALSE(never.active());
+}
+
 TEST(DetourPlanner, MeasuresTheOffsetBiasesBackAndKeepsToTheCorridor) {
   const DetourConfig c = enabled();
   DetourPlanner planner(c, 25.0);

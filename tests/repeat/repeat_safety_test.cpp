@@ -600,6 +600,69 @@ TEST(KeyframeTrackerPrediction, ALostTrackerTakesAPlaceOnlyWhenConsecutiveFrames
   }
 }
 
+// A find waiting for confirmation is confirmed only by the frames right after it: once the tracker has
+// found the route again, a later lost spell starts afresh (one find of the same place is not enough).
+TEST(KeyframeTrackerPrediction, AFindIsConfirmedOnlyByTheFramesRightAfterIt) {
+  ffi::vision::OrbExtractor orb;
+  std::vector<cv::Mat> distinct;
+  for (int i = 0; i < 12; ++i) distinct.push_back(ffi::test::texturedScene({640, 480}, 200 + i));
+  MemoryKeyframes route(distinct, orb);
+  const auto black = orb.detectAndCompute(cv::Mat::zeros(480, 640, CV_8UC1));
+  const auto view = [&](int k) { return orb.detectAndCompute(distinct[static_cast<std::size_t>(k)]); };
+  TrackingConfig c;
+  c.lost_after_frames = 2;
+  KeyframeTracker tracker(route, {}, c, 6.0);
+  for (int i = 0; i < 3; ++i) tracker.update(black, {});
+  EXPECT_FALSE(tracker.update(view(4), {}).relocalised);  // lost: K4 found once, waiting
+  EXPECT_EQ(tracker.update(view(6), {}).state, TrackingState::Tracking);  // where it was: found by K_l
+  for (int i = 0; i < 2; ++i) EXPECT_EQ(tracker.update(black, {}).state, i ? TrackingState::Lost : TrackingState::Searching);
+  const TrackingResult once = tracker.update(view(4), {});  // the first search of the new lost spell
+  EXPECT_FALSE(once.relocalised) << "confirmed by a find from before the tracker found the route again";
+  EXPECT_TRUE(tracker.update(view(4), {}).relocalised);
+}
+
+// Found by the campus path 2 soak with the detour on (seed 101): going round a parked cart, the camera
+// looking past the route, three one-frame finds at 34 to 41 inliers (the noise floor is 20 to 30) walked
+// the tracker back from keyframe 242 to 236 in 0.8 s while the robot drove on; it ended 2.5 m off.
+// While detouring, a place found by search is taken only when the next frame finds it too, lost or not.
+TEST(KeyframeTrackerPrediction, WhileDetouringAPlaceFoundBySearchNeedsConfirmingToo) {
+  ffi::vision::OrbExtractor orb;
+  std::vector<cv::Mat> distinct;
+  for (int i = 0; i < 12; ++i) distinct.push_back(ffi::test::texturedScene({640, 480}, 200 + i));
+  MemoryKeyframes route(distinct, orb);
+  const auto black = orb.detectAndCompute(cv::Mat::zeros(480, 640, CV_8UC1));
+  const auto view = [&](int k) { return orb.detectAndCompute(distinct[static_cast<std::size_t>(k)]); };
+  {
+    KeyframeTracker tracker(route, {}, {}, 6.0);  // searching, not lost (lost_after_frames 10)
+    tracker.setDetouring(true);
+    EXPECT_EQ(tracker.update(black, {}).state, TrackingState::Searching);
+    const TrackingResult once = tracker.update(view(4), {});
+    EXPECT_FALSE(once.relocalised);
+    EXPECT_EQ(once.state, TrackingState::Searching);
+    EXPECT_NEAR(once.position, 6.0, 1e-9);  // the odometry's position (no travel), not the find's
+    const TrackingResult twice = tracker.update(view(4), {});
+    EXPECT_TRUE(twice.relocalised);
+    EXPECT_EQ(twice.tracked, 4u);
+  }
+  {
+    // Two frames that find different places: neither is taken; the second, found again, is.
+    KeyframeTracker tracker(route, {}, {}, 6.0);
+    tracker.setDetouring(true);
+    tracker.update(black, {});
+    EXPECT_FALSE(tracker.update(view(4), {}).relocalised);
+    EXPECT_FALSE(tracker.update(view(8), {}).relocalised);
+    EXPECT_TRUE(tracker.update(view(8), {}).relocalised);
+  }
+  {
+    // The detour over, a find is taken at once again (searching, as before).
+    KeyframeTracker tracker(route, {}, {}, 6.0);
+    tracker.setDetouring(true);
+    tracker.update(black, {});
+    tracker.setDetouring(false);
+    EXPECT_TRUE(tracker.update(view(4), {}).relocalised);
+  }
+}
+
 // Found in CI (twice): on the campus leg the robot waited behind a person, the tracker got lost, and the
 // search, widened to 12 keyframes whatever the robot did, took a place 13 keyframes ahead; arrival was
 // then declared 3.0 m early. A lost robot is stopped: the search reaches as far as the position's

@@ -47,7 +47,7 @@ DetourPlan DetourPlanner::update(const DetourInputs& in) {
   plan.side = side_;
   if (backoff_to_m_ && plan.forward_m <= *backoff_to_m_) backoff_to_m_.reset();
   plan.backing_off = backoff_to_m_.has_value();
-  plan.active = !in.lost;
+  plan.active = !in.lost || in.bridged;  // round the obstacle by odometry while the bridge's distance lasts
   if (plan.active) {
     constexpr double kDeg = 180.0 / M_PI;
     plan.max_deviation_deg = config_.max_deviation_deg;

@@ -140,8 +140,9 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     matchAll(search);
     best = bestOf(matches);
     found = good(matches[best].second) && distinct(best);
-    if (failures_ >= config_.lost_after_frames) {
-      // Lost: take the place only when consecutive frames find it (the same keyframe or the next).
+    if (failures_ >= config_.lost_after_frames || detouring_) {
+      // Lost (or going round an obstacle): take the place only when consecutive frames find it (the same
+      // keyframe or the next).
       if (!found) {
         pending_.reset();
         pending_frames_ = 0;
@@ -194,6 +195,8 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
   }
   if (found) {
     failures_ = 0;
+    pending_.reset();  // a find waiting for confirmation must be confirmed by the frames right after it
+    pending_frames_ = 0;
     const auto z = static_cast<double>(matches[best].first);
     const double R = config_.measurement_noise * 100.0 / std::max(1, matches[best].second.flow.inliers);
     const double K = p_ / (p_ + R);

@@ -201,6 +201,7 @@ RepeatLoop::Localised RepeatLoop::localise(const drivers::TimedImage& frame, dri
   } else if (!l.decide && held_tracking_) {
     tracking = *held_tracking_;  // published, between decisions: what the last decision saw
   } else {
+    localisation_.setDetouring(detour_.active());  // going round an obstacle: the odometry's position, not a look-alike's
     tracking = localisation_.track(l.features, odometry);
     if (published_) {
       held_tracking_ = tracking;
@@ -371,6 +372,7 @@ Velocity RepeatLoop::plan(const Localised& l, const GuidanceResult& guidance, bo
   detour_in.free_towards_route = choice.best.has_value();
   detour_in.route_clear = detour_route_clear_;
   detour_in.lost = tracking.state == TrackingState::Lost && !l.along;  // the baselines by odometry are never "lost"
+  detour_in.bridged = bridging;  // round the obstacle by odometry, at most bridge.max_distance_m from the last confident match
   const DetourPlan detour = detour_.update(detour_in);
   if (detour.started && hooks_.log) hooks_.log("detour started at t = " + timeText(now) + " s: the way towards the route stayed blocked");
   if (detour.ended && hooks_.log) hooks_.log("detour ended at t = " + timeText(now) + " s: back on the route");

@@ -12,7 +12,10 @@
 // with the offset, which would let the heading run away) and must keep the robot within max_lateral_m of
 // the route; detour_motion.hpp picks the lane parallel to the route to drive in and the motion. The detour ends once the robot went round (further than done_lateral_m from
 // the route) and is back within done_lateral_m with the way towards the route free. A lost tracker
-// suspends it (the safety rules stop the robot until tracking finds the route again).
+// suspends it (the safety rules stop the robot until tracking finds the route again), unless the
+// odometry bridge carries the robot (odometry_bridge.hpp: at most bridge.max_distance_m from the last
+// confident match); a lost tracker never starts one. While a detour is under way the tracker takes a
+// place found by search only when consecutive frames confirm it (keyframe_tracker.hpp).
 //
 // Pure: odometry, tracking confidence and the candidate situation in; the deviation and goal to plan
 // with out.
@@ -42,7 +45,8 @@ struct DetourInputs {
   double t_s = 0.0;                      // robot clock
   std::optional<msg::Pose2D> odometry;    // the newest odometry pose (none: no detour can be measured)
   bool confident = false;                // tracking state Tracking with at least min_inliers (to start)
-  bool lost = false;                     // the tracker is lost (suspends a detour under way)
+  bool lost = false;                     // the tracker is lost (never starts a detour; suspends one under way unless bridged)
+  bool bridged = false;                  // the odometry bridge carries the robot (a lost tracker does not suspend the detour)
   bool blocked_towards_route = false;    // no usable candidate at the normal deviation
   bool free_towards_route = false;       // a usable candidate at the normal deviation exists
   bool route_clear = false;              // the detour's lane last cycle was the route itself (free ahead)

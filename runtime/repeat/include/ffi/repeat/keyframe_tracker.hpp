@@ -11,7 +11,12 @@
 // When odometry has moved on by stall_probe_keyframes while the tracked keyframe did not advance
 // (outdoors K_l can keep beating K_l+1 with neither near), the keyframes ahead are matched once, and the best of them is taken if it beats K_l and K_l+1. Once lost,
 // a place found by the widened search is taken only when relocalise_confirm_frames frames in a row find
-// it (or the keyframe after it): at the noise floor a look-alike wins one frame, rarely two.
+// it (or the keyframe after it): at the noise floor a look-alike wins one frame, rarely two. The same
+// holds while the robot goes round an obstacle (setDetouring): its camera then looks past the route, the
+// keyframes match at the noise floor, and the position is the odometry's, not a one-frame look-alike's
+// (found by the campus path 2 soak with the detour on, seed 101: three one-frame finds at 34 to 41
+// inliers walked the tracker back from keyframe 242 to 236 in 0.8 s while the robot drove on; it
+// came back 5 keyframes, 3 m, behind and turned the last corner 3 m late).
 
 #include <optional>
 #include <vector>
@@ -63,6 +68,8 @@ class KeyframeTracker {
                   double start_position = 0.0);
   // `move`: the odometry change of pose since the previous frame, in the body frame.
   TrackingResult update(const vision::ImageFeatures& live, const BodyMotion& move);
+  // While true, a place found by search is taken only when confirmed on consecutive frames, as when lost.
+  void setDetouring(bool detouring) { detouring_ = detouring; }
   double position() const { return s_; }
   // f(live | K_index) with the tracker's estimator, nothing else changed (the Bearnav-style baseline).
   vision::PairFlow matchKeyframe(const vision::ImageFeatures& live, std::size_t index);
@@ -82,6 +89,7 @@ class KeyframeTracker {
   double since_advance_ = 0.0;  // odometry progress (keyframes) since furthest_ last advanced
   std::optional<std::size_t> pending_;  // lost: the place the search found, waiting for confirmation
   int pending_frames_ = 0;              // frames in a row that found it
+  bool detouring_ = false;              // going round an obstacle: finds need confirming (setDetouring)
 };
 
 }  // namespace ffi::repeat

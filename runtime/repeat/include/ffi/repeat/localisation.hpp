@@ -19,6 +19,8 @@ class Localisation {
   // `odometry`: the newest sample, if one arrived since the previous frame (travel is measured between
   // consecutive samples; without a new one the robot is taken not to have moved).
   TrackingResult track(const vision::ImageFeatures& live, const std::optional<msg::Odometry>& odometry);
+  // Going round an obstacle: the tracker takes a place found by search only when confirmed (keyframe_tracker.hpp).
+  void setDetouring(bool detouring) { tracker_.setDetouring(detouring); }
   // f(live | K_index) alone (repeat.method: published, its K_g+3).
   vision::PairFlow flowAgainst(const vision::ImageFeatures& live, std::size_t index) { return tracker_.matchKeyframe(live, index); }
   // The flows against K_index and K_index+1 only, with no tracking (repeat.method: bearnav, which picks
