@@ -36,6 +36,7 @@
 #include "ffi/vision/vision_config.hpp"
 #include "ffi/vision/xfeat_extractor.hpp"
 #include "michigan_dataset.hpp"
+#include "reordered_features.hpp"
 #include "shared_data.hpp"
 
 using namespace ffi::vision;
@@ -103,25 +104,7 @@ double sampleSd(const std::vector<double>& v) {
   return std::sqrt(s / static_cast<double>(v.size() - 1));
 }
 
-// The same features in another order (order 0: as extracted).
-ImageFeatures reordered(const ImageFeatures& f, unsigned order) {
-  if (order == 0) return f;
-  std::vector<int> index(f.size());
-  std::iota(index.begin(), index.end(), 0);
-  std::mt19937 rng(order);
-  std::shuffle(index.begin(), index.end(), rng);
-  ImageFeatures out;
-  out.image_size = f.image_size;
-  out.kind = f.kind;
-  out.descriptors.create(f.descriptors.rows, f.descriptors.cols, f.descriptors.type());
-  for (std::size_t i = 0; i < index.size(); ++i) {
-    const int from = index[i];
-    out.keypoints.push_back(f.keypoints[static_cast<std::size_t>(from)]);
-    out.scores.push_back(f.scores[static_cast<std::size_t>(from)]);
-    f.descriptors.row(from).copyTo(out.descriptors.row(static_cast<int>(i)));
-  }
-  return out;
-}
+using ffi::test::reordered;
 
 }  // namespace
 

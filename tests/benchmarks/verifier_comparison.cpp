@@ -5,7 +5,9 @@
 //   - inliers on different-place pairs (place a month m against place b month m: every "inlier" is
 //     false), mean, maximum, and how many pairs reach the tracker's 30 (tracking.min_inliers);
 //   - verification time per pair, p50 / p95 / max, over the same-place pairs.
-//   verifier_comparison [--features xfeat|orb] [--only NAME-PART] [--json]
+//   - with --orders N, the accuracy again with the query side's keypoints in N - 1 more random orders (a
+//     lossless change that moves RANSAC's draws): mean, standard deviation and range over the N orders;
+//   verifier_comparison [--features xfeat|orb] [--only NAME-PART] [--orders N] [--json]
 
 #include <CLI/CLI.hpp>
 
@@ -26,6 +28,7 @@
 #include "ffi/vision/vision_config.hpp"
 #include "ffi/vision/xfeat_extractor.hpp"
 #include "michigan_dataset.hpp"
+#include "reordered_features.hpp"
 #include "shared_data.hpp"
 
 using namespace ffi::vision;
@@ -53,6 +56,7 @@ struct Result {
   double median_error = 0, same_inliers_mean = 0, wrong_inliers_mean = 0, wrong_inliers_max = 0;
   int wrong_pairs = 0, wrong_reaching_tracker = 0;
   double p50_ms = 0, p95_ms = 0, max_ms = 0;
+  std::vector<double> within_by_order;  // order 0 first
 };
 
 }  // namespace
@@ -65,6 +69,8 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "one JSON object per verifier instead of the table");
   std::string only;
   app.add_option("--only", only, "only the verifiers whose name contains this (e.g. \"bailout\")");
+  int orders = 1;
+  app.add_option("--orders", orders, "orders of the query side's keypoints the accuracy is also scored in")->check(CLI::Range(1, 100))->capture_default_str();
   CLI11_PARSE(app, argc, argv);
   try {
     VisionConfig config;
@@ -131,7 +137,11 @@ int main(int argc, char** argv) {
       }
     }
 
-    if (!json) std::printf("| verifier | within 15 px | median error | inliers, same place | inliers, different places (mean / max / >= %d) | time p50 / p95 / max |\n|---|---|---|---|---|---|\n", kTrackerMinInliers);
+    if (!json) {
+      std::printf("| verifier | within 15 px | median error | inliers, same place | inliers, different places (mean / max / >= %d) | time p50 / p95 / max "
+                  "| within 15 px over %d orders: mean (pairs +- sd, range) |\n|---|---|---|---|---|---|---|\n",
+                  kTrackerMinInliers, orders);
+    }
     for (const Variant& variant : variants) {
       FlowEstimatorConfig estimator_config = config.estimator;
       estimator_config.verifier = variant.verifier;
@@ -167,22 +177,44 @@ int main(int argc, char** argv) {
           }
         }
       }
+      r.within_by_order.push_back(r.within);
+      for (int order = 1; order < orders; ++order) {
+        int within = 0;
+        for (int p = 0; p < kPlaces; ++p) {
+          for (int i = 0; i < kMonths; ++i) {
+            for (int j = i + 1; j < kMonths; ++j) {
+              const PairFlow pf = estimator.estimate(ffi::test::reordered(f[p][j], static_cast<unsigned>(order)), f[p][i]);
+              const double truth = -(angles[p][j] - angles[p][i]);
+              if (pf.flow.valid && std::abs(pf.value - truth) <= 15.0) ++within;
+            }
+          }
+        }
+        r.within_by_order.push_back(within);
+      }
       r.median_error = percentile(errors, 0.5);
       r.same_inliers_mean = same_inliers / r.pairs;
       r.wrong_inliers_mean = wrong / r.wrong_pairs;
       r.p50_ms = percentile(times, 0.5);
       r.p95_ms = percentile(times, 0.95);
       r.max_ms = percentile(times, 1.0);
+      double order_mean = 0.0, order_sd = 0.0;
+      for (const double w : r.within_by_order) order_mean += w / static_cast<double>(r.within_by_order.size());
+      for (const double w : r.within_by_order) order_sd += (w - order_mean) * (w - order_mean);
+      if (r.within_by_order.size() > 1) order_sd = std::sqrt(order_sd / static_cast<double>(r.within_by_order.size() - 1));
+      const auto [order_min, order_max] = std::minmax_element(r.within_by_order.begin(), r.within_by_order.end());
       if (json) {
         std::printf("{\"verifier\":\"%s\",\"features\":\"%s\",\"pairs\":%d,\"within_15px\":%d,\"median_error_px\":%.2f,\"same_place_inliers_mean\":%.1f,"
                     "\"wrong_pairs\":%d,\"wrong_inliers_mean\":%.1f,\"wrong_inliers_max\":%.0f,\"wrong_reaching_%d\":%d,\"verify_ms_p50\":%.3f,"
-                    "\"verify_ms_p95\":%.3f,\"verify_ms_max\":%.3f}\n",
+                    "\"verify_ms_p95\":%.3f,\"verify_ms_max\":%.3f,\"orders\":%d,\"within_15px_mean\":%.1f,\"within_15px_sd\":%.1f,"
+                    "\"within_15px_min\":%.0f,\"within_15px_max\":%.0f}\n",
                     variant.name.c_str(), features.c_str(), r.pairs, r.within, r.median_error, r.same_inliers_mean, r.wrong_pairs,
-                    r.wrong_inliers_mean, r.wrong_inliers_max, kTrackerMinInliers, r.wrong_reaching_tracker, r.p50_ms, r.p95_ms, r.max_ms);
+                    r.wrong_inliers_mean, r.wrong_inliers_max, kTrackerMinInliers, r.wrong_reaching_tracker, r.p50_ms, r.p95_ms, r.max_ms, orders,
+                    order_mean, order_sd, *order_min, *order_max);
       } else {
-        std::printf("| %s | %.1f %% (%d / %d) | %.1f px | %.0f | %.1f / %.0f / %d of %d | %.2f / %.2f / %.2f ms |\n", variant.name.c_str(),
-                    100.0 * r.within / r.pairs, r.within, r.pairs, r.median_error, r.same_inliers_mean, r.wrong_inliers_mean, r.wrong_inliers_max,
-                    r.wrong_reaching_tracker, r.wrong_pairs, r.p50_ms, r.p95_ms, r.max_ms);
+        std::printf("| %s | %.1f %% (%d / %d) | %.1f px | %.0f | %.1f / %.0f / %d of %d | %.2f / %.2f / %.2f ms | %.1f %% (%.1f +- %.1f, %.0f to %.0f) |\n",
+                    variant.name.c_str(), 100.0 * r.within / r.pairs, r.within, r.pairs, r.median_error, r.same_inliers_mean, r.wrong_inliers_mean,
+                    r.wrong_inliers_max, r.wrong_reaching_tracker, r.wrong_pairs, r.p50_ms, r.p95_ms, r.max_ms, 100.0 * order_mean / r.pairs,
+                    order_mean, order_sd, *order_min, *order_max);
       }
       std::fflush(stdout);
     }

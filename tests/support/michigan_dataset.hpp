@@ -34,7 +34,7 @@ inline std::array<std::array<double, kMonths>, kPlaces> readAngles() {
 
 // The image of `place` in `month` (both 0-based), in colour; throws when it cannot be read.
 inline cv::Mat image(int place, int month) {
-  char name[16];
+  char name[32];  // room for any two ints: -Wformat-truncation
   std::snprintf(name, sizeof name, "%02d%02d.png", month + 1, place + 1);
   const auto file = datasetDir() / "images" / name;
   cv::Mat out = cv::imread(file.string(), cv::IMREAD_COLOR);
