@@ -58,10 +58,10 @@ const FieldTable<VerifierConfig> kVerifier{
      "RANSAC model: `fundamental` (epipolar), `homography`, `shift_scale` (u_r = s u_q + t, a level ground camera: 2 matches per "
      "hypothesis, docs/vision.md); `none` keeps all mutual matches"},
     {"method", enumMember(&VerifierConfig::method, kMethods), "", 0, 0,
-     "`ransac`: OpenCV's classic RANSAC; `usac`: OpenCV's USAC_FAST, 4.2 ms instead of 43 ms at 40 % inliers but about a third more "
-     "inliers on wrong pairs too; `bailout`: the classic RANSAC's consensus with its own seven-point solver and scoring that drops a "
-     "clearly worse hypothesis early, 0.8 ms instead of 9.3 ms at 40 % inliers, as accurate on the Michigan pairs over 8 keypoint orders "
-     "(85.6 % against 85.4 %; fundamental matrix only; docs/vision.md)"},
+     "`bailout` (the default): the classic RANSAC's consensus with its own seven-point solver and scoring that drops a clearly worse "
+     "hypothesis early, 0.8 ms instead of 9.3 ms at 40 % inliers, as accurate on the Michigan pairs over 8 keypoint orders (85.6 % "
+     "against 85.4 %; fundamental matrix only, a homography uses `ransac`; docs/vision.md); `ransac`: OpenCV's classic RANSAC; "
+     "`usac`: OpenCV's USAC_FAST, 4.2 ms instead of 43 ms at 40 % inliers but about a third more inliers on wrong pairs too"},
     {"ransac_threshold_px", &VerifierConfig::ransac_threshold_px, "px", 0.1, 100, "largest epipolar / reprojection distance of an inlier"},
     {"confidence", &VerifierConfig::confidence, "", 0.5, 0.999999, "RANSAC confidence"},
     {"max_iterations", &VerifierConfig::max_iterations, "draws", 1, 1000000, "RANSAC draws at most (adaptive stopping ends sooner on clean pairs); 500: as accurate on the Michigan seasonal pairs as 2000, fewer false inliers, a quarter of the time at 40 % inliers (docs/vision.md)"},

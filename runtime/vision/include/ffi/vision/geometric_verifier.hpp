@@ -31,7 +31,10 @@ enum class RansacMethod {
 
 struct VerifierConfig {
   GeometricModel model = GeometricModel::Fundamental;
-  RansacMethod method = RansacMethod::Ransac;
+  // Bail-out by default since 2026-12-22: as accurate on the Michigan pairs over 8 keypoint orders,
+  // the same false inliers on wrong pairs, 5 to 10 times cheaper at low inlier ratios; on the seasonal
+  // route the loop's p95 cycle went from 13.9 to 18.2 decisions per second (docs/benchmarks.md).
+  RansacMethod method = RansacMethod::Bailout;
   double ransac_threshold_px = 3.0;  // maximum reprojection / epipolar distance of an inlier (pixels)
   double confidence = 0.999;         // RANSAC confidence
   // RANSAC draws at most (adaptive stopping ends sooner on clean pairs). 500, not OpenCV's 2000: on the
