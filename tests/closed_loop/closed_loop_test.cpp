@@ -80,10 +80,14 @@ nlohmann::json repeatRun(const std::filesystem::path& map, const std::string& wo
   return summary;
 }
 
-// Issue 13's metrics, reported; the duration held to `max_duration_ratio` times the teach's where given
-// (1.2 on static routes: the taught scene, unchanged). The tracking figure (tracked keyframe within 2 of
-// the nearest on 95 % of frames) is reported, not yet held to: the seasonal repeat reaches 86 to 90 %.
-void reportTrackingAndDuration(const nlohmann::json& summary, std::optional<double> max_duration_ratio = std::nullopt) {
+// Issue 13's metrics: the duration held to `max_duration_ratio` times the teach's where given (1.2 on
+// static routes: the taught scene, unchanged), the tracked keyframe within 2 of the nearest pose on at
+// least `min_tracking` of the frames. Issue 13 asks 95 %: every route in the taught season holds it (100 %
+// in the runs of 2026-12-22); the seasonal repeat reaches 84.6 to 95.0 % and is held to a floor below that
+// (kSeasonalTrackingFloor).
+constexpr double kTrackingTarget = 0.95;
+void reportTrackingAndDuration(const nlohmann::json& summary, std::optional<double> max_duration_ratio = std::nullopt,
+                               double min_tracking = kTrackingTarget) {
   ASSERT_TRUE(summary.contains("tracking_within_2_keyframes")) << summary.dump();
   ASSERT_TRUE(summary.contains("duration_ratio")) << summary.dump();
   std::printf("[ info ] tracking within 2 keyframes on %.1f %% of frames (at most %d ahead, %d behind); duration %.1f s = %.2f x the teach's %.1f s\n",
@@ -93,11 +97,13 @@ void reportTrackingAndDuration(const nlohmann::json& summary, std::optional<doub
   if (max_duration_ratio) {
     EXPECT_LE(summary["duration_ratio"].get<double>(), *max_duration_ratio) << "the repeat took too long against the teach";
   }
+  EXPECT_GE(summary["tracking_within_2_keyframes"].get<double>(), min_tracking) << "the tracked keyframe strayed from the robot";
 }
 
 // Arrived at the route's last keyframe (not early), no collision, within `max_end_distance_m` of the
 // taught end; on static routes in at most `max_duration_ratio` times the teach's duration.
-void expectArrived(const nlohmann::json& summary, double max_end_distance_m, std::optional<double> max_duration_ratio = std::nullopt) {
+void expectArrived(const nlohmann::json& summary, double max_end_distance_m, std::optional<double> max_duration_ratio = std::nullopt,
+                   double min_tracking = kTrackingTarget) {
   ASSERT_FALSE(summary.is_null()) << "no summary.json";
   EXPECT_EQ(summary["status"], "arrived");
   EXPECT_EQ(summary["collisions"].get<int>(), 0);
@@ -106,7 +112,7 @@ void expectArrived(const nlohmann::json& summary, double max_end_distance_m, std
   EXPECT_TRUE(summary["compute_time_charged"].get<bool>());
   std::printf("[ info ] %d frames processed, %d dropped while busy, %.1f decisions per simulated second\n", summary["frames"].get<int>(),
               summary["frames_dropped"].get<int>(), summary["decisions_per_s"].get<double>());
-  reportTrackingAndDuration(summary, max_duration_ratio);
+  reportTrackingAndDuration(summary, max_duration_ratio, min_tracking);
 }
 
 // Issue 13: on static routes (the taught scene, unchanged) the repeat takes at most 1.2 times the teach.
@@ -366,13 +372,20 @@ std::filesystem::path michiganSummerMap() {
 // 500 RANSAC draws and K_l, K_l+1 verified side by side it ended 0.09, 0.18 and 0.22 m off (3 seeds, idle,
 // 2026-12-17; 0.25 m in a clean-clone CI run); before that 0.31 to 0.41 m, with the other core busy up to
 // 0.39 m. The test holds issue 13's 0.5 m: before the bridge the robot stopped lost 1.7 m short and timed out.
+// The seasonal repeat's tracking floor: with the bail-out verifier 84.6 to 95.0 % (5 runs of the same
+// map, seeds 1 to 3; seed 1 gave 94.6 % and then 84.6 %: with the compute time charged, runs differ), with
+// the classic RANSAC 85 to 94 %, 53.6 % before the odometry bridge; the misses are the robot's wide arcs
+// through corners taught with a keyframe every 3 degrees (docs/telemetry.md). Issue 13's 95 % is the
+// goal; this floor catches a regression of that size.
+constexpr double kSeasonalTrackingFloor = 0.80;
+
 TEST(ClosedLoop, TaughtInSummerRepeatedInWinterArrivesAtTheEnd) {
   if (!ffi::test::haveXFeatModel()) GTEST_SKIP() << "the seasonal route needs XFeat (ORB does not match across the seasons)";
   const auto map = michiganSummerMap();
   ffi::test::TempDir out;
   std::ofstream(out / "cap.yaml") << "repeat: {max_duration_s: 240}\n";
   const auto summary = repeatRun(map, worldFile("michigan_park"), "--scenario winter --config " + (out / "cap.yaml").string(), out);
-  expectArrived(summary, 0.5);
+  expectArrived(summary, 0.5, std::nullopt, kSeasonalTrackingFloor);
   ASSERT_TRUE(summary.contains("arrival"));
   std::printf("[ info ] arrival by %s (%.2f m on odometry), end-point distance %.3f m (issue 13 asks 0.5 m)\n",
               summary["arrival"].get<std::string>().c_str(), summary.value("arrived_by_odometry_m", 0.0),
