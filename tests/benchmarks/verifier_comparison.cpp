@@ -98,7 +98,7 @@ int main(int argc, char** argv) {
       change(v);
       variants.push_back({std::move(name), v});
     };
-    add("fundamental, ransac (default)", [](VerifierConfig&) {});
+    add("fundamental, ransac (the default until 2026-12-22)", [](VerifierConfig& v) { v.method = RansacMethod::Ransac; });
     add("fundamental, usac", [](VerifierConfig& v) { v.method = RansacMethod::Usac; });
     for (const double sigmas : {0.0, 2.0, 3.0}) {
       add("fundamental, bailout " + std::to_string(static_cast<int>(sigmas)) + " sigmas", [sigmas](VerifierConfig& v) {
@@ -113,7 +113,10 @@ int main(int argc, char** argv) {
       });
     }
     for (const int cap : {100, 200, 300, 400, 500, 600, 800, 1000}) {
-      add("fundamental, ransac, at most " + std::to_string(cap) + " draws", [cap](VerifierConfig& v) { v.max_iterations = cap; });
+      add("fundamental, ransac, at most " + std::to_string(cap) + " draws", [cap](VerifierConfig& v) {
+        v.method = RansacMethod::Ransac;
+        v.max_iterations = cap;
+      });
     }
     for (const double t : {4.0, 8.0, 16.0, 24.0, 32.0}) {
       add("shift_scale " + std::to_string(static_cast<int>(t)) + " px", [t](VerifierConfig& v) {

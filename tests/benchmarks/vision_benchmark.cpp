@@ -124,10 +124,12 @@ const RealMatches& realMatches() {
   return m;
 }
 
-// The verifiers measured: the default (fundamental, classic RANSAC), OpenCV's USAC, the bail-out RANSAC
-// (with and without its test), the shift-scale consensus alone, and the shift-scale pre-filter before USAC.
+// The verifiers measured: OpenCV's classic RANSAC (the default until 2026-12-22), OpenCV's USAC, the
+// bail-out RANSAC (the default since; with and without its test), the shift-scale consensus alone, and the
+// shift-scale pre-filter before USAC.
 VerifierConfig verifier(const std::string& name) {
   VerifierConfig config;
+  if (name.rfind("ransac", 0) == 0) config.method = RansacMethod::Ransac;
   if (name == "usac") config.method = RansacMethod::Usac;
   if (name == "ransac_2000") config.max_iterations = 2000;  // the default before 2026-12-17
   if (name == "ransac_500") config.max_iterations = 500;

@@ -89,7 +89,9 @@ TEST(FundamentalRansac, FindsTheTrueInliersAmongHalfOutliersAsOpenCVDoes) {
   EXPECT_LE(false_found, 3);   // of 300
   for (std::size_t k = 1; k < fit.inliers.size(); ++k) EXPECT_LT(fit.inliers[k - 1], fit.inliers[k]);  // ascending
 
-  const auto [cv_true, cv_false] = judge(verifyMatches(s.q, s.r, s.matches, VerifierConfig{}));  // OpenCV's classic RANSAC
+  VerifierConfig classic;
+  classic.method = RansacMethod::Ransac;  // OpenCV's classic RANSAC (the default is the bail-out one)
+  const auto [cv_true, cv_false] = judge(verifyMatches(s.q, s.r, s.matches, classic));
   EXPECT_GE(cv_true, 297);
   EXPECT_LE(cv_false, 3);
   VerifierConfig bailout;
