@@ -1,6 +1,8 @@
 # Outdoor-like route "path 2", about 125 m: along a long facade, across an open lawn, a zig-zag between
 # two buildings; wide open spaces where the nearest texture is far, five turns.
-# Scenarios: static, dynamic (the default as written).
+# Scenarios: static, dynamic (the default as written: a jogger crosses, a cart drives ahead of the robot,
+# stands in the path twice and then leaves it), parked_cart (no agents; a cart-sized box stands on the path
+# for good: only a detour gets past it).
 name: campus_path2
 seed: 31
 textures:
@@ -47,9 +49,10 @@ agents:
     radius: 0.5
     height: 1.2
     texture: hedge
-    waypoints: [[28, 34], [22, 34], [16, 34]]
+    # Stands 10 s at each waypoint (twice in the path), then moves off it to the north.
+    waypoints: [[28, 34], [22, 34], [16, 34], [16, 37.5]]
     speed: 0.7
-    pause_s: 6.0
+    pause_s: 10.0
     start_when_robot_within: 10.0
 robot: {radius: 0.35, max_speed: 0.9, max_turn_rate: 1.0, max_accel: 0.8, max_turn_accel: 2.5}
 camera: {width: 640, height: 480, fx: 500, rate_hz: 15, noise_sigma: 2.5, mount: {x: 0.25, z: 1.1}}
@@ -58,3 +61,4 @@ base: {latency_s: 0.05, slip_sigma: 0.03, odom_scale_error: 0.015, odom_heading_
 scenarios:
   static: {agents: false}
   dynamic: {}
+  parked_cart: {agents: false, add_boxes: [{centre: [16, 34], size: [1.0, 1.0], height: 1.2, texture: hedge}]}
