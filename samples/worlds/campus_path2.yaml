@@ -1,8 +1,9 @@
 # Outdoor-like route "path 2", about 125 m: along a long facade, across an open lawn, a zig-zag between
 # two buildings; wide open spaces where the nearest texture is far, five turns.
-# Scenarios: static, dynamic (the default as written: a jogger crosses, a cart drives ahead of the robot,
-# stands in the path twice and then leaves it), parked_cart (no agents; a cart-sized box stands on the path
-# for good: only a detour gets past it).
+# Scenarios: static, dynamic (the default as written: a jogger crosses the first leg as the robot comes
+# near and stands on it for 4 s; on the leg west between the buildings a cart comes from the side as the
+# robot comes near, stands in the path for 15 s and goes on across), parked_cart (no agents; a cart-sized
+# box stands on the path for good: only a detour gets past it).
 name: campus_path2
 seed: 31
 textures:
@@ -43,17 +44,20 @@ agents:
     waypoints: [[44, 6], [44, 0], [44, -5]]
     speed: 1.4
     pause_s: 4.0
-    start_when_robot_within: 10.0
+    # The robot on the first leg (y = 0) is never nearer (44, 6) than 6 m; at 7 m it is 3.6 m before x = 44,
+    # and the jogger reaches the path 4.3 s later and stands there for 4 s, 1 to 2 m ahead of the robot.
+    start_when_robot_within: 7.0
   - name: cart
     shape: box
     radius: 0.5
     height: 1.2
     texture: hedge
-    # Stands 10 s at each waypoint (twice in the path), then moves off it to the north.
-    waypoints: [[28, 34], [22, 34], [16, 34], [16, 37.5]]
+    # Off the path to the north, onto it at x = 22 (5 s at 0.7 m/s after the robot comes within 8 m, when
+    # the robot is about 5 m before it), 15 s standing there, then on across to the south.
+    waypoints: [[22, 37.5], [22, 34], [22, 30.5]]
     speed: 0.7
-    pause_s: 10.0
-    start_when_robot_within: 10.0
+    pause_s: 15.0
+    start_when_robot_within: 8.0
 robot: {radius: 0.35, max_speed: 0.9, max_turn_rate: 1.0, max_accel: 0.8, max_turn_accel: 2.5}
 camera: {width: 640, height: 480, fx: 500, rate_hz: 15, noise_sigma: 2.5, mount: {x: 0.25, z: 1.1}}
 lidar: {beams: 360, fov_deg: 360, range_min: 0.1, range_max: 20, rate_hz: 10, noise_sigma: 0.02, dropout: 0.02, mount: {z: 0.4}}

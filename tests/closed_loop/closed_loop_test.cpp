@@ -378,8 +378,10 @@ std::filesystem::path michiganSummerMap() {
 // The seasonal repeat's tracking floor: with the bail-out verifier 84.6 to 95.0 % (4 runs of the same
 // map: seeds 1, 2, 3 and seed 1 again, 94.6 % and then 84.6 %: with the compute time charged, runs
 // differ), with the classic RANSAC 75 to 94 %, 53.6 % before the odometry bridge; the misses are the robot's wide arcs
-// through corners taught with a keyframe every 3 degrees (docs/telemetry.md). Issue 13's 95 % is the
-// goal; this floor catches a regression of that size.
+// through corners taught with a keyframe every 3 degrees (docs/telemetry.md). With the taught turn ahead
+// counted up to the look-ahead and from the cell position (2026-12-23) 84.4 to 97.2 % in 6 seeds on one
+// map, 89.5 to 91.1 % in 4 before on the same map. Issue 13's 95 % is the goal; this floor catches a
+// regression of that size.
 constexpr double kSeasonalTrackingFloor = 0.80;
 
 TEST(ClosedLoop, TaughtInSummerRepeatedInWinterArrivesAtTheEnd) {

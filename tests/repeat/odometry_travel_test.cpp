@@ -128,6 +128,7 @@ PoseOnlyKeyframes cornerRoute() {
 TrackingResult straightAheadAt(std::size_t keyframe) {
   TrackingResult tracking;
   tracking.tracked = keyframe;
+  tracking.position = tracking.cell_position = static_cast<double>(keyframe);
   tracking.flows = {0.0, 0.0};  // p(straight) = 1: the flow says nothing about turning
   return tracking;
 }
@@ -156,6 +157,47 @@ TEST(TaughtRouteAhead, SignedTurnAndDistanceToTheCorner) {
   EXPECT_NEAR(upcomingSignedTurnDeg(PoseOnlyKeyframes(u), 0, 0.3), 180.1, 1e-9);
   for (auto& p : u) p.theta = -p.theta;
   EXPECT_NEAR(upcomingSignedTurnDeg(PoseOnlyKeyframes(u), 0, 0.3), -180.1, 1e-9);
+}
+
+// From a position between keyframes only what lies ahead of it counts, by hand on cornerRoute().
+TEST(TaughtRouteAhead, TheTurnAheadOfAPositionBetweenKeyframes) {
+  const PoseOnlyKeyframes route = cornerRoute();
+  EXPECT_NEAR(signedTurnAheadDeg(route, 4.0, 0.3), upcomingSignedTurnDeg(route, 4, 0.3), 1e-12);
+  // 3.6: x = 0.72, 0.08 m to keyframe 4 and 0.2 m more to the corner: 0.28 m, all of the turn.
+  EXPECT_NEAR(signedTurnAheadDeg(route, 3.6, 0.3), 90.0, 1e-9);
+  // 3.4: x = 0.68, 0.32 m to the corner: none of it (the tracked keyframe 4 would give all 90).
+  EXPECT_NEAR(signedTurnAheadDeg(route, 3.4, 0.3), 0.0, 1e-9);
+  // Halfway through the turn's second step (keyframe 6 at +30, 7 at +60): 15 of it, then 30 more.
+  EXPECT_NEAR(signedTurnAheadDeg(route, 6.5, 0.3), 45.0, 1e-9);
+  EXPECT_NEAR(signedTurnAheadDeg(route, 99.0, 0.3), 0.0, 1e-9);  // past the end: the last keyframe
+  EXPECT_NEAR(signedTurnAheadDeg(route, -3.0, 0.3), 0.0, 1e-9);  // before the start: keyframe 0
+  EXPECT_EQ(signedTurnAheadDeg(route, std::nan(""), 0.3), 0.0);
+  // An arc taught with a keyframe every 0.1 m and 10 degrees: over 0.25 m, two edges and half the third,
+  // 25 degrees (whole edges alone: 20, a curvature a fifth low); from 0.5, half an edge less at the start.
+  std::vector<TaughtPose> arc;
+  for (int i = 0; i <= 8; ++i) {
+    const double th = i * 10.0 * M_PI / 180.0;
+    arc.push_back({1, arc.empty() ? 0.0 : arc.back().x + 0.1 * std::cos(th - 0.0873), arc.empty() ? 0.0 : arc.back().y + 0.1 * std::sin(th - 0.0873), th});
+  }
+  const PoseOnlyKeyframes arc_route(arc);
+  const double edge = std::hypot(arc[1].x - arc[0].x, arc[1].y - arc[0].y);
+  EXPECT_NEAR(edge, 0.1, 1e-9);
+  EXPECT_NEAR(signedTurnAheadDeg(arc_route, 0.0, 0.25), 25.0, 1e-9);
+  EXPECT_NEAR(signedTurnAheadDeg(arc_route, 0.5, 0.25), 25.0, 1e-9);
+  EXPECT_NEAR(signedTurnAheadDeg(arc_route, 0.5, 0.05), 5.0, 1e-9);
+}
+
+// The feed-forward is the taught turn ahead of the cell position, not of the tracked keyframe: on a
+// straight taught with a keyframe every 2 m, K_l+1 begins to win 1 m before it, and a feed-forward from
+// it started the corner 1 m early (campus path 2, 2026-12-23).
+TEST(TaughtRouteAhead, TheFeedForwardStartsFromTheCellPositionNotTheTrackedKeyframe) {
+  const PoseOnlyKeyframes route = cornerRoute();
+  CandidateConfig c;  // turn_feedforward on, look-ahead 0.3 m
+  TrackingResult tracking = straightAheadAt(4);
+  tracking.cell_position = 3.4;  // nearer keyframe 4 than 3, but 0.32 m before the corner
+  EXPECT_NEAR(guide(tracking, 640, route, MotionProbabilityConfig{}, c).feedforward_deg, 0.0, 1e-9);
+  tracking.cell_position = 3.6;
+  EXPECT_NEAR(guide(tracking, 640, route, MotionProbabilityConfig{}, c).feedforward_deg, 90.0, 1e-9);
 }
 
 // guide(): the taught turn ahead is added to the goal (turn_feedforward), and with corner_decel the

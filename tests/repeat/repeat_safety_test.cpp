@@ -491,6 +491,32 @@ TEST(KeyframeTrackerPrediction, SteeringBackAndForthOnTheSpotDoesNotMoveThePosit
   EXPECT_NEAR(r.position, 5.0, 0.05);
 }
 
+// The cell position (guidance's place between keyframes): a match says the robot is nearer the best
+// keyframe than its neighbours, in its cell [k - 0.5, k + 0.5], not at it. Found on campus path 2
+// (2026-12-23): with a keyframe every 2 m, K_l+1 began to win 1.2 m before it and the taught turn ahead
+// of the tracked keyframe started the corner early.
+TEST(KeyframeTrackerPrediction, TheCellPositionIsTheOdometrysWithinTheBestKeyframesCell) {
+  ffi::vision::OrbExtractor orb;
+  const cv::Mat scene = ffi::test::texturedScene({640 + 12 * 30 + 40, 500}, 21);
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < 12; ++i) images.push_back(ffi::test::window(scene, 30 * i));
+  MemoryKeyframes route(images, orb);  // straight, 0.2 m apart
+  const auto k5 = orb.detectAndCompute(images[5]);
+  const auto after = [&](double forward_m) {
+    KeyframeTracker tracker(route, {}, {}, 4.0);
+    return tracker.update(k5, BodyMotion{forward_m, 0.0, 0.0});
+  };
+  // Odometry says 4.6 and K5 matches best: the filter is pulled nearly to 5, the cell position stays 4.6.
+  const TrackingResult in_cell = after(0.12);
+  EXPECT_EQ(in_cell.tracked, 5u);
+  EXPECT_GT(in_cell.position, 4.9);
+  EXPECT_NEAR(in_cell.cell_position, 4.6, 1e-9);
+  // Odometry says 4.2: the match moves it to the cell's edge, 4.5.
+  EXPECT_NEAR(after(0.04).cell_position, 4.5, 1e-9);
+  // Odometry says 5.8: back to the cell's other edge.
+  EXPECT_NEAR(after(0.32).cell_position, 5.5, 1e-9);
+}
+
 // Found in the box detour run: after a relocalisation behind the robot, K_l kept beating K_l+1 (neither
 // near) and the tracked keyframe stayed 5 m behind for 40 s. When odometry has moved on by
 // stall_probe_keyframes with no advance, the keyframes ahead are matched once.

@@ -35,17 +35,28 @@ std::optional<double> distanceToCorner(const KeyframeSource& route, std::size_t 
 }
 
 double upcomingSignedTurnDeg(const KeyframeSource& route, std::size_t from, double lookahead_m) {
-  if (from >= route.size()) return 0.0;
-  const TaughtPose start = route.taughtPose(from);
+  return signedTurnAheadDeg(route, static_cast<double>(from), lookahead_m);
+}
+
+double signedTurnAheadDeg(const KeyframeSource& route, double position, double lookahead_m) {
+  if (route.size() == 0 || !std::isfinite(position)) return 0.0;
+  position = std::clamp(position, 0.0, static_cast<double>(route.size() - 1));
+  const auto first = static_cast<std::size_t>(std::floor(position));
+  const double done = position - static_cast<double>(first);  // of the first edge, already behind
+  const TaughtPose start = route.taughtPose(first);
   double travelled = 0.0, turn = 0.0;
-  for (std::size_t i = from; i + 1 < route.size(); ++i) {
+  for (std::size_t i = first; i + 1 < route.size(); ++i) {
     const TaughtPose a = route.taughtPose(i), b = route.taughtPose(i + 1);
     if (b.segment_id != start.segment_id) break;
-    travelled += std::hypot(b.x - a.x, b.y - a.y);
-    if (travelled > lookahead_m) break;
+    double ahead = i == first ? 1.0 - done : 1.0;  // the part of the edge still ahead
+    const double length = std::hypot(b.x - a.x, b.y - a.y);
+    const bool last_edge = travelled + ahead * length > lookahead_m;
+    if (last_edge) ahead = (lookahead_m - travelled) / length;  // the edge reaching past the look-ahead: up to it
+    travelled += ahead * length;
     // Step by step, so that a U-turn on the spot (180 degrees or a little more within the look-ahead)
     // stays a turn its own way instead of wrapping to the other side.
-    turn += msg::wrapAngle(b.theta - a.theta) * 180.0 / M_PI;
+    turn += ahead * msg::wrapAngle(b.theta - a.theta) * 180.0 / M_PI;
+    if (last_edge) break;
   }
   return turn;
 }
@@ -91,7 +102,7 @@ GuidanceResult guide(const TrackingResult& tracking, int image_width_px, const K
   g.decision = motionProbability(tracking.flows, image_width_px, probability);
   g.goal_deg = goalDirectionDeg(g.decision, probability);
   if (c.turn_feedforward) {
-    g.feedforward_deg = upcomingSignedTurnDeg(route, tracking.tracked, c.turn_feedforward_lookahead_m);
+    g.feedforward_deg = signedTurnAheadDeg(route, tracking.cell_position, c.turn_feedforward_lookahead_m);
     g.goal_deg = std::clamp(g.goal_deg + g.feedforward_deg, -90.0, 90.0);
   }
   const double straight = g.decision.valid ? g.decision.probability[0] : 0.0;

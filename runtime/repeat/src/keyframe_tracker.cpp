@@ -19,7 +19,7 @@ const char* toString(TrackingState state) {
 
 KeyframeTracker::KeyframeTracker(KeyframeSource& route, vision::FlowEstimatorConfig estimator, TrackingConfig config,
                                  double start_position)
-    : route_(route), estimator_(estimator), config_(config), s_(start_position),
+    : route_(route), estimator_(estimator), config_(config), s_(start_position), cell_s_(start_position),
       furthest_(static_cast<std::size_t>(std::max(0.0, std::floor(start_position)))) {}
 
 vision::PairFlow KeyframeTracker::matchKeyframe(const vision::ImageFeatures& live, std::size_t index) {
@@ -60,6 +60,9 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
   const auto here = static_cast<std::size_t>(std::clamp(std::floor(s_), 0.0, last));
   const double ds = routeProgress(route_, here, move);
   s_ = std::clamp(s_ + ds, 0.0, last);
+  // The cell position moves on its own edge (which may be another, of another length, than the filter's).
+  const auto cell_edge = static_cast<std::size_t>(std::clamp(std::floor(cell_s_), 0.0, last));
+  cell_s_ = std::clamp(cell_s_ + (cell_edge == here ? ds : routeProgress(route_, cell_edge, move)), 0.0, last);
   p_ += config_.process_noise * std::abs(ds) + 0.01;
   since_advance_ += std::max(0.0, ds);
 
@@ -112,7 +115,7 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
   const auto relocaliseAt = [&](std::size_t i) {
     r.relocalised = true;
     const std::size_t at = matches[i].first, after = std::min<std::size_t>(at + 1, route_.size() - 1);
-    s_ = static_cast<double>(at);
+    s_ = cell_s_ = static_cast<double>(at);
     p_ = 1.0;
     const auto flowOf = [&](std::size_t k) -> std::optional<double> {
       for (const auto& [index, m] : matches) {
@@ -202,6 +205,7 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     const double K = p_ / (p_ + R);
     s_ = std::clamp(s_ + K * (z - s_), 0.0, last);
     p_ = (1.0 - K) * p_;
+    cell_s_ = std::clamp(cell_s_, z - 0.5, z + 0.5);
     r.state = TrackingState::Tracking;
     r.tracked = matches[best].first;
     r.tracked_flow = matches[best].second;
@@ -215,6 +219,7 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     r.tracked = l;
   }
   r.position = s_;
+  r.cell_position = cell_s_;
   r.variance = p_;
   return r;
 }

@@ -13,7 +13,7 @@ vision::ImageFeatures Localisation::extract(const cv::Mat& image) { return extra
 TrackingResult Localisation::flowsAt(const vision::ImageFeatures& live, std::size_t index, double position, int min_inliers) {
   TrackingResult r;
   r.tracked = index;
-  r.position = position;
+  r.position = r.cell_position = position;  // the odometry's along-route position
   r.state = TrackingState::Searching;
   for (std::size_t k = index; k <= index + 1 && k < route_.size(); ++k) {
     const vision::PairFlow m = tracker_.matchKeyframe(live, k);

@@ -195,7 +195,7 @@ RepeatLoop::Localised RepeatLoop::localise(const drivers::TimedImage& frame, dri
   if (by_odometry_ && (l.replay || !l.along)) {
     tracking.state = TrackingState::Lost;  // no visual match (odometry replay looks at none; without odometry there is no keyframe)
     tracking.tracked = l.along ? l.along->keyframe : tracked_;
-    tracking.position = l.along ? l.along->path.position : static_cast<double>(tracked_);
+    tracking.position = tracking.cell_position = l.along ? l.along->path.position : static_cast<double>(tracked_);
   } else if (by_odometry_) {
     tracking = localisation_.flowsAt(l.features, l.along->keyframe, l.along->path.position, config_.tracking.min_inliers);  // Bearnav-style
   } else if (!l.decide && held_tracking_) {

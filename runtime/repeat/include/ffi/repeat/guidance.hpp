@@ -12,9 +12,11 @@
 // one) or from the route's end, at most sqrt(slow_speed^2 + 2 corner_decel d), looking ahead at least
 // as far as braking from the fast speed takes, (fast^2 - slow^2) / (2 corner_decel).
 // With turn_feedforward (not in the paper) the goal direction also gets the taught route's own turn
-// ahead of the tracked keyframe, upcomingSignedTurnDeg(turn_feedforward_lookahead_m), the sum clamped
-// to +-90 degrees: the flow steers towards the next keyframe, the feed-forward towards where the teach
-// was heading a little further on.
+// ahead of the cell position (TrackingResult::cell_position, between keyframes; not the tracked keyframe,
+// which on a straight taught with a keyframe every 2 m is up to 1 m ahead of the robot, so the turn began
+// 1 m early), signedTurnAheadDeg(turn_feedforward_lookahead_m), the sum clamped to +-90 degrees: the
+// flow steers towards the next keyframe, the feed-forward towards where the teach was heading a little
+// further on.
 
 #include <optional>
 
@@ -72,11 +74,19 @@ double upcomingTurnDeg(const KeyframeSource& route, std::size_t from, double loo
 // from its own by more than `turn_deg`, if there is one within `up_to_m` (same segment).
 std::optional<double> distanceToCorner(const KeyframeSource& route, std::size_t from, double up_to_m, double turn_deg);
 
-// The taught route's turn from keyframe `from` to the last keyframe within `lookahead_m` (odometry
-// distance) after it: the sum of the wrapped heading steps between consecutive keyframes (degrees,
-// left positive; a U-turn on the spot is about +-180 its own way, not wrapped to the other side).
-// Keyframes of a turn on the spot add no distance, so all of them count. Stops at a segment boundary;
-// 0 at the route's end.
+// The taught route's turn over the `lookahead_m` metres (odometry distance) after keyframe `from`: the
+// sum of the wrapped heading steps between consecutive keyframes (degrees, left positive; a U-turn on the
+// spot is about +-180 its own way, not wrapped to the other side), of the edge that reaches past the
+// look-ahead only the part up to it (the heading taken as turning evenly along an edge): divided by
+// lookahead_m it is the taught curvature there. (Counting only whole edges, it came out up to a fifth low
+// in a corner taught with a keyframe every 6 cm, and the repeat drove the corner wide.) Keyframes of a
+// turn on the spot add no distance, so all of them count. Stops at a segment boundary; 0 at the route's end.
 double upcomingSignedTurnDeg(const KeyframeSource& route, std::size_t from, double lookahead_m);
+
+// The same from a position between keyframes (keyframes, as TrackingResult::cell_position: i + f is the
+// fraction f of the way from keyframe i to i + 1): of the first edge only the part ahead, 1 - f of its
+// length and of its turn, counts. At a whole number it is upcomingSignedTurnDeg; outside the route it is
+// clamped to it; not finite: 0.
+double signedTurnAheadDeg(const KeyframeSource& route, double position, double lookahead_m);
 
 }  // namespace ffi::repeat

@@ -8,6 +8,11 @@
 // filter, which grows with odometry travel and frames since the last match; at least 2 keyframes, at
 // most 3 x search_window); when that keeps failing the tracker is lost (the robot must stop) and keeps
 // searching: a robot standing behind a person cannot be 13 keyframes further on, nor 8 back.
+// Beside the filter, the cell position (TrackingResult::cell_position, for guidance; not in the paper): the
+// best-matching keyframe k says the robot is nearer k than its neighbours, in k's cell [k - 0.5, k + 0.5],
+// not at k; the cell position is the odometry's travel clamped into the cell of every match, so between
+// keyframes it follows the robot instead of jumping to the next keyframe as K_l+1 begins to win (on a
+// straight taught with a keyframe every 2 m, 1 m early; campus path 2, 2026-12-23).
 // When odometry has moved on by stall_probe_keyframes while the tracked keyframe did not advance
 // (outdoors K_l can keep beating K_l+1 with neither near), the keyframes ahead are matched once, and the best of them is taken if it beats K_l and K_l+1. Once lost,
 // a place found by the widened search is taken only when relocalise_confirm_frames frames in a row find
@@ -50,6 +55,7 @@ struct TrackingResult {
   TrackingState state = TrackingState::Tracking;
   std::size_t tracked = 0;                    // index of the tracked keyframe
   double position = 0.0;                      // filtered along-route position (keyframes)
+  double cell_position = 0.0;                 // odometry travel clamped into the matched keyframe's cell (keyframes)
   double variance = 0.0;
   // f(I_t | K_{l+n}), n = 0, 1: l is the keyframe predicted from odometry, or after a relocalisation the
   // keyframe found (steering never uses the flows of keyframes that failed to match).
@@ -84,6 +90,7 @@ class KeyframeTracker {
   vision::FlowEstimator estimator_;
   TrackingConfig config_;
   double s_, p_ = 1.0;
+  double cell_s_;  // the cell position (see above)
   int failures_ = 0;
   std::size_t furthest_ = 0;    // the furthest keyframe tracked since the last relocalisation
   double since_advance_ = 0.0;  // odometry progress (keyframes) since furthest_ last advanced
