@@ -469,15 +469,23 @@ TEST(KeyframeTrackerRelocalisation, SteersByTheKeyframesFoundNotByThoseThatFaile
   EXPECT_NEAR(*r.flows[1], -30.0, 5.0);
 }
 
+// Twelve views along a straight route, 30 px of one textured scene apart (MemoryKeyframes: 0.2 m apart).
+namespace {
+std::vector<cv::Mat> straightRouteViews() {
+  const cv::Mat scene = ffi::test::texturedScene({640 + 12 * 30 + 40, 500}, 21);
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < 12; ++i) images.push_back(ffi::test::window(scene, 30 * i));
+  return images;
+}
+}  // namespace
+
 // ----------------------------------------------------- steering on the spot is no travel along the route
 // Found in CI: outdoors, where the route curves and keyframes are 0.1 to 0.3 m apart, the tracker ran
 // 22 keyframes (6 m) ahead of the robot and arrival was declared early; the motion model counted every
 // radian of heading correction as 0.5 m of travel, whichever way the robot turned.
 TEST(KeyframeTrackerPrediction, SteeringBackAndForthOnTheSpotDoesNotMoveThePosition) {
   ffi::vision::OrbExtractor orb;
-  const cv::Mat scene = ffi::test::texturedScene({640 + 12 * 30 + 40, 500}, 21);
-  std::vector<cv::Mat> images;
-  for (int i = 0; i < 12; ++i) images.push_back(ffi::test::window(scene, 30 * i));
+  std::vector<cv::Mat> images = straightRouteViews();
   MemoryKeyframes route(images, orb);  // straight, 0.2 m apart
   KeyframeTracker tracker(route, {}, {}, 3.0);
   // A black view matches nothing, so only the prediction moves the position: 0.15 rad left, then right.
@@ -497,9 +505,7 @@ TEST(KeyframeTrackerPrediction, SteeringBackAndForthOnTheSpotDoesNotMoveThePosit
 // of the tracked keyframe started the corner early.
 TEST(KeyframeTrackerPrediction, TheCellPositionIsTheOdometrysWithinTheBestKeyframesCell) {
   ffi::vision::OrbExtractor orb;
-  const cv::Mat scene = ffi::test::texturedScene({640 + 12 * 30 + 40, 500}, 21);
-  std::vector<cv::Mat> images;
-  for (int i = 0; i < 12; ++i) images.push_back(ffi::test::window(scene, 30 * i));
+  std::vector<cv::Mat> images = straightRouteViews();
   MemoryKeyframes route(images, orb);  // straight, 0.2 m apart
   const auto k5 = orb.detectAndCompute(images[5]);
   const auto after = [&](double forward_m) {
@@ -522,9 +528,7 @@ TEST(KeyframeTrackerPrediction, TheCellPositionIsTheOdometrysWithinTheBestKeyfra
 // stall_probe_keyframes with no advance, the keyframes ahead are matched once.
 TEST(KeyframeTrackerPrediction, AStalledTrackerLooksAheadWhenOdometryHasMovedOn) {
   ffi::vision::OrbExtractor orb;
-  const cv::Mat scene = ffi::test::texturedScene({640 + 12 * 30 + 40, 500}, 21);
-  std::vector<cv::Mat> images;
-  for (int i = 0; i < 12; ++i) images.push_back(ffi::test::window(scene, 30 * i));
+  std::vector<cv::Mat> images = straightRouteViews();
   images[5] = ffi::test::texturedScene({640, 480}, 77);  // K5 matches nothing: K4 keeps winning
   MemoryKeyframes route(images, orb);
   const auto view = orb.detectAndCompute(images[8]);
