@@ -1,10 +1,13 @@
-# The extended rows of issue 12, for ffi-vtr and the best baseline of the core table (docs/benchmarks.md
-# names it; change `methods` if another baseline wins there): illumination (evening outdoors, dim
-# indoors), appearance change (the Michigan park taught in July, repeated in January: real GRIEF
-# photographs, needs XFeat and the shared data), a start offset of 0.5 m and 10 degrees, and two more
-# outdoor routes (a long straight with sparse far texture, a loop with tight turns); 3 seeds each.
+# The extended rows of issue 12, for ffi-vtr and the best baseline of the core table: odometry replay,
+# the lowest end-point distance of the baselines on every outdoor cell and the only one that arrives in
+# all of them (docs/benchmarks.md; change `methods` if another baseline wins there): illumination
+# (evening outdoors, dim indoors), appearance change (the Michigan park taught in July, repeated in
+# January: real GRIEF photographs, needs XFeat and the shared data), a start offset of 0.5 m and 10
+# degrees, and two more outdoor routes (a long straight with sparse far texture, a loop with tight
+# turns); 3 seeds each. Its results are kept apart from the core table's:
 #
-#   ffi-bench run samples/bench/extended.yaml --results docs/benchmarks/results.jsonl
+#   ffi-bench run samples/bench/extended.yaml --results docs/benchmarks/extended.jsonl
+#   ffi-bench table --matrix samples/bench/extended.yaml --results docs/benchmarks/extended.jsonl -o docs/benchmarks/extended
 routes:
   campus_path1: {world: ../worlds/campus_path1.yaml}
   office: {world: ../worlds/office.yaml}
@@ -23,6 +26,6 @@ cells:
   - {name: campus_loop_dynamic, route: campus_loop, scenario: dynamic, max_duration_s: 450}
 methods:
   - {name: ffi_vtr}
-  - {name: bearnav, config: bearnav.yaml}
+  - {name: odometry_replay, config: odometry_replay.yaml}
 seeds: [1, 2, 3]
 quick: {cells: [campus_straight_static, campus_loop_static], methods: [ffi_vtr], seeds: [1]}
