@@ -38,6 +38,10 @@ struct SessionWriter::Impl {
     flusher = std::jthread([this](std::stop_token stop) { flushLoop(stop); });
   }
 
+  // While recording the file is in WAL mode (appends that survive SIGKILL); a finished recording is left
+  // in rollback mode, as a finished map is (map_store.cpp): its readers (`ffi-map build`, `inspect`) then
+  // leave no -wal/-shm files beside it. Not possible while another connection has it open: it then stays
+  // WAL, which readers handle too.
   ~Impl() {
     flusher.request_stop();
     wake.notify_all();
@@ -47,6 +51,11 @@ struct SessionWriter::Impl {
       commitLocked();
     } catch (...) {
       // Destructors must not throw; what was committed before stays in the file.
+    }
+    for (auto* st : {&frame, &scan, &odometry, &command, &ground_truth, &event}) st->reset();
+    if (db.handle()) {
+      sqlite3_busy_timeout(db.handle(), 0);
+      sqlite3_exec(db.handle(), "PRAGMA journal_mode = DELETE", nullptr, nullptr, nullptr);
     }
   }
 

@@ -3,6 +3,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <filesystem>
 #include <limits>
 
 #include "ffi/mapformat/errors.hpp"
@@ -111,6 +112,21 @@ TEST(SessionStore, RefusesToOverwriteARecording) {
   options.overwrite = true;
   { SessionWriter replaced(file, ffi::test::sampleSessionInfo(), options); }
   EXPECT_EQ(SessionReader(file).counts().frames, 0);
+}
+
+// A finished recording is left in rollback mode: reading it (as `ffi-map build` does) leaves no -wal or
+// -shm file beside it. Until 2026-12-23 every read of a session left both behind.
+TEST(SessionStoreWal, AFinishedRecordingIsReadWithoutLeavingWalFiles) {
+  TempDir dir;
+  const auto file = dir / "teach.ffisession";
+  {
+    SessionWriter writer(file, ffi::test::sampleSessionInfo());
+    for (int i = 0; i < 3; ++i) writer.addFrame(ffi::test::sampleFrame(i, 32, static_cast<unsigned>(i)));
+  }
+  EXPECT_FALSE(std::filesystem::exists(file.string() + "-wal"));
+  { EXPECT_EQ(SessionReader(file).counts().frames, 3); }
+  EXPECT_FALSE(std::filesystem::exists(file.string() + "-wal")) << "reading the session left a -wal file";
+  EXPECT_FALSE(std::filesystem::exists(file.string() + "-shm")) << "reading the session left a -shm file";
 }
 
 TEST(SessionStoreWal, ReaderSeesCommittedFramesWhileWriterAppends) {
