@@ -118,7 +118,8 @@ ffi_add_gtest(toolkit_tests
           toolkit/map_edit_test.cpp
           toolkit/map_report_test.cpp
           toolkit/telemetry_log_test.cpp
-  LIBS ffi::toolkit ffi::mapformat ffi::robot ffi::teach ffi::repeat opencv_imgcodecs nlohmann_json::nlohmann_json)
+          toolkit/line_chart_test.cpp
+  LIBS ffi::toolkit ffi::mapformat ffi::robot ffi::teach ffi::repeat opencv_imgcodecs opencv_imgproc nlohmann_json::nlohmann_json)
 target_compile_definitions(toolkit_tests PRIVATE
   FFI_MAP_EXE="$<TARGET_FILE:ffi-map>" FFI_SAMPLE_SESSION_EXE="$<TARGET_FILE:ffi-sample-session>" FFI_REPEAT_EXE="$<TARGET_FILE:ffi-repeat>"
   FFI_TEACH_EXE="$<TARGET_FILE:ffi-teach>" FFI_SIM_EXE="$<TARGET_FILE:ffi-sim>")

@@ -146,7 +146,10 @@ std::vector<std::filesystem::path> drawFigures(const std::vector<RunResult>& run
     ChartSpec spec;
     spec.title = "End-point distance per run (x: cell " + std::to_string(1) + ".." + std::to_string(layout.cells.size()) + ", methods side by side)";
     spec.x_label = "cell: ";
-    for (std::size_t c = 0; c < layout.cells.size(); ++c) spec.x_label += (c ? ", " : "") + std::to_string(c + 1) + " " + layout.cells[c];
+    for (std::size_t c = 0; c < layout.cells.size(); ++c) {
+      spec.x_label += (c ? ", " : "") + std::to_string(c + 1) + " " + layout.cells[c];
+      spec.x_ticks.emplace_back(static_cast<double>(c + 1), std::to_string(c + 1));
+    }
     spec.y_label = "end-point distance (m)";
     const double width = 0.6 / std::max<std::size_t>(1, layout.methods.size());
     for (std::size_t m = 0; m < layout.methods.size(); ++m) {

@@ -45,11 +45,49 @@ std::string label(double v, double step) {
   return text;
 }
 
+constexpr double kLabelScale = 0.45;
+constexpr int kLabelLineStep = 18;  // px between wrapped lines of the x label
+
+int labelWidth(const std::string& text) {
+  int baseline = 0;
+  return cv::getTextSize(text, cv::FONT_HERSHEY_SIMPLEX, kLabelScale, 1, &baseline).width;
+}
+
 }  // namespace
+
+std::vector<std::string> wrapChartLabel(const std::string& text, int max_width_px) {
+  // Pieces end after ", " where there is one, else after a space: "cell: 1 a, 2 b" -> "cell: 1 a, ", "2 b".
+  std::vector<std::string> pieces;
+  const std::string sep = text.find(", ") != std::string::npos ? ", " : " ";
+  for (std::size_t at = 0; at < text.size();) {
+    const std::size_t next = text.find(sep, at);
+    const std::size_t end = next == std::string::npos ? text.size() : next + sep.size();
+    pieces.push_back(text.substr(at, end - at));
+    at = end;
+  }
+  std::vector<std::string> lines;
+  std::string line;
+  for (const auto& piece : pieces) {
+    std::string longer = line + piece;
+    while (!longer.empty() && longer.back() == ' ') longer.pop_back();
+    if (!line.empty() && labelWidth(longer) > max_width_px) {
+      while (!line.empty() && line.back() == ' ') line.pop_back();
+      lines.push_back(line);
+      line = piece;
+    } else {
+      line += piece;
+    }
+  }
+  while (!line.empty() && line.back() == ' ') line.pop_back();
+  if (!line.empty()) lines.push_back(line);
+  return lines;
+}
 
 cv::Mat drawLineChart(const ChartSpec& spec, cv::Size size) {
   cv::Mat img(size, CV_8UC3, cv::Scalar(255, 255, 255));
-  const cv::Rect plot(70, 60, size.width - 140, size.height - 110);
+  const auto x_label_lines = wrapChartLabel(spec.x_label, size.width - 40);
+  const int extra_lines = std::max(0, static_cast<int>(x_label_lines.size()) - 1);
+  const cv::Rect plot(70, 60, size.width - 140, std::max(40, size.height - 110 - kLabelLineStep * extra_lines));
   Range xr{1e18, -1e18}, yl{1e18, -1e18}, yr{1e18, -1e18};
   bool has_right = false;
   for (const auto& s : spec.series) {
@@ -77,9 +115,16 @@ cv::Mat drawLineChart(const ChartSpec& spec, cv::Size size) {
   const auto px = [&](double x) { return plot.x + static_cast<int>((x - xr.lo) / (xr.hi - xr.lo) * plot.width); };
   const auto py = [&](double y, const Range& r) { return plot.y + plot.height - static_cast<int>((y - r.lo) / (r.hi - r.lo) * plot.height); };
   const cv::Scalar grid(235, 235, 235), ink(60, 60, 60);
-  for (double x = firstTick(xr.lo, xs); x <= xr.hi + 1e-9; x += xs) {
+  const auto xTick = [&](double x, const std::string& text) {
     cv::line(img, {px(x), plot.y}, {px(x), plot.y + plot.height}, grid);
-    cv::putText(img, label(x, xs), {px(x) - 10, plot.y + plot.height + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
+    cv::putText(img, text, {px(x) - 10, plot.y + plot.height + 18}, cv::FONT_HERSHEY_SIMPLEX, 0.42, ink, 1, cv::LINE_AA);
+  };
+  if (spec.x_ticks.empty()) {
+    for (double x = firstTick(xr.lo, xs); x <= xr.hi + 1e-9; x += xs) xTick(x, label(x, xs));
+  } else {
+    for (const auto& [x, text] : spec.x_ticks) {
+      if (x >= xr.lo && x <= xr.hi) xTick(x, text);
+    }
   }
   for (double y = firstTick(yl.lo, ys); y <= yl.hi + 1e-9; y += ys) {
     cv::line(img, {plot.x, py(y, yl)}, {plot.x + plot.width, py(y, yl)}, grid);
@@ -105,7 +150,12 @@ cv::Mat drawLineChart(const ChartSpec& spec, cv::Size size) {
     }
   }
   cv::putText(img, spec.title, {plot.x, 20}, cv::FONT_HERSHEY_SIMPLEX, 0.6, ink, 1, cv::LINE_AA);
-  cv::putText(img, spec.x_label, {plot.x + plot.width / 2 - 40, size.height - 12}, cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1, cv::LINE_AA);
+  // The x label under the axis, centred, one or more lines (the last at the old single line's place).
+  const int first_baseline = plot.y + plot.height + 40;
+  for (std::size_t i = 0; i < x_label_lines.size(); ++i) {
+    const int x = std::max(8, size.width / 2 - labelWidth(x_label_lines[i]) / 2);
+    cv::putText(img, x_label_lines[i], {x, first_baseline + kLabelLineStep * static_cast<int>(i)}, cv::FONT_HERSHEY_SIMPLEX, kLabelScale, ink, 1, cv::LINE_AA);
+  }
   cv::putText(img, spec.y_label, {8, plot.y - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1, cv::LINE_AA);
   if (has_right) cv::putText(img, spec.y2_label, {plot.x + plot.width - 60, plot.y - 10}, cv::FONT_HERSHEY_SIMPLEX, 0.45, ink, 1, cv::LINE_AA);
   int lx = plot.x + plot.width - 10;
