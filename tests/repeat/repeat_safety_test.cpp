@@ -523,6 +523,65 @@ TEST(KeyframeTrackerPrediction, TheCellPositionIsTheOdometrysWithinTheBestKeyfra
   EXPECT_NEAR(after(0.32).cell_position, 5.5, 1e-9);
 }
 
+// A tie decides no cell: halfway between K5 and K6 both match about as well, and whichever wins by a few
+// inliers, the robot may be in either cell. Found on the seasonal route (2026-12-24): K_59 and K_60, 0.5 m
+// apart, won in turn, and each time K_59 won the cell position was pulled back to 59.5 while the robot
+// drove on into the corner after K_60; the taught turn ahead, counted from there, began a second late.
+TEST(KeyframeTrackerPrediction, AKeyframeThatWinsByAFewInliersDoesNotPullTheCellPositionBack) {
+  ffi::vision::OrbExtractor orb;
+  const cv::Mat scene = ffi::test::texturedScene({640 + 12 * 30 + 40, 500}, 21);
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < 12; ++i) images.push_back(ffi::test::window(scene, 30 * i));
+  MemoryKeyframes route(images, orb);  // straight, 0.2 m apart
+  const auto halfway = orb.detectAndCompute(ffi::test::window(scene, 30 * 5 + 14));  // a little nearer K5
+  const auto after = [&](double forward_m, double tie_ratio) {
+    TrackingConfig config;
+    config.cell_tie_ratio = tie_ratio;
+    KeyframeTracker tracker(route, {}, config, 5.0);
+    return tracker.update(halfway, BodyMotion{forward_m, 0.0, 0.0});
+  };
+  // Odometry says 5.9; K5 wins, K6 is within 10 % of it.
+  const TrackingResult tie = after(0.18, 0.9);
+  ASSERT_EQ(tie.tracked, 5u);
+  ASSERT_EQ(tie.inliers.size(), 2u);
+  ASSERT_GE(tie.inliers[1], 0.9 * tie.inliers[0]) << "the test's views should tie";
+  EXPECT_NEAR(tie.cell_position, 5.9, 1e-9);  // the cell spans K5's and K6's: odometry decides
+  EXPECT_NEAR(after(0.18, 1.0).cell_position, 5.5, 1e-9);  // the winner's cell alone (before): pulled back
+  // A clear winner still decides: the view at K5 itself, odometry 5.9.
+  KeyframeTracker tracker(route, {}, {}, 5.0);
+  const TrackingResult clear = tracker.update(orb.detectAndCompute(images[5]), BodyMotion{0.18, 0.0, 0.0});
+  ASSERT_EQ(clear.tracked, 5u);
+  ASSERT_LT(clear.inliers[1], 0.9 * clear.inliers[0]);
+  EXPECT_NEAR(clear.cell_position, 5.5, 1e-9);
+}
+
+// Standing still, the robot is where it was. Found by the campus path 2 soak (seed 115): stopped behind
+// a person for 7 s, the tracker walked 4 keyframes (2.4 m) on look-alike wins at the noise floor and
+// the last corner was turned 3 m early. Here the view changes to K7's while the odometry shows no move:
+// at rest the position and the tracked keyframe stay; the same frames with the robot moving do move them.
+TEST(KeyframeTrackerPrediction, AtRestTheChangingViewMovesNeitherThePositionNorTheTrackedKeyframe) {
+  ffi::vision::OrbExtractor orb;
+  std::vector<cv::Mat> images = straightRouteViews();
+  MemoryKeyframes route(images, orb);  // straight, 0.2 m apart
+  const auto k5 = orb.detectAndCompute(images[5]), k7 = orb.detectAndCompute(images[7]);
+  const auto run = [&](bool at_rest) {
+    KeyframeTracker tracker(route, {}, {}, 5.0);
+    TrackingResult r = tracker.update(k5, BodyMotion{0.002, 0.0, 0.0});
+    EXPECT_EQ(r.tracked, 5u);
+    tracker.setAtRest(at_rest);
+    for (int i = 0; i < 20; ++i) r = tracker.update(k7, BodyMotion{});
+    return r;
+  };
+  const TrackingResult held = run(true);
+  EXPECT_EQ(held.state, TrackingState::Tracking);  // K5 and K6 still match: tracking, not searching
+  EXPECT_EQ(held.tracked, 5u);
+  EXPECT_NEAR(held.position, 5.0, 0.02);
+  EXPECT_FALSE(held.flows.empty());  // the flows of K_l, K_l+1 are still measured (steering)
+  const TrackingResult moved = run(false);
+  EXPECT_GE(moved.tracked, 6u);
+  EXPECT_GT(moved.position, 5.9);
+}
+
 // Found in the box detour run: after a relocalisation behind the robot, K_l kept beating K_l+1 (neither
 // near) and the tracked keyframe stayed 5 m behind for 40 s. When odometry has moved on by
 // stall_probe_keyframes with no advance, the keyframes ahead are matched once.

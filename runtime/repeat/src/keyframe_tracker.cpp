@@ -85,6 +85,29 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     const auto& m = matches[k].second;
     r.flows.push_back(m.flow.valid ? std::optional<double>(m.value) : std::nullopt);
   }
+  const auto good = [&](const vision::PairFlow& m) { return m.flow.valid && m.flow.inliers >= config_.min_inliers; };
+  const auto report = [&] {
+    for (const auto& [index, m] : matches) {
+      r.matched.push_back(index);
+      r.inliers.push_back(m.flow.inliers);
+      r.match_ms += m.match_ms;
+      r.verify_ms += m.verify_ms;
+    }
+    r.position = s_;
+    r.cell_position = cell_s_;
+    r.variance = p_;
+  };
+  if (at_rest_ && tracked_ && failures_ < config_.lost_after_frames) {  // standing still: held (see the header)
+    const bool any = std::any_of(matches.begin(), matches.end(), [&](const auto& m) { return good(m.second); });
+    failures_ = any ? 0 : failures_ + 1;
+    r.state = any ? TrackingState::Tracking : failures_ >= config_.lost_after_frames ? TrackingState::Lost : TrackingState::Searching;
+    r.tracked = *tracked_;
+    for (const auto& [index, m] : matches) {
+      if (index == *tracked_ && good(m)) r.tracked_flow = m;
+    }
+    report();
+    return r;
+  }
 
   const auto bestOf = [&](const std::vector<std::pair<std::size_t, vision::PairFlow>>& ms) {
     std::size_t best = 0;
@@ -94,7 +117,6 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     return best;
   };
   std::size_t best = bestOf(matches);
-  const auto good = [&](const vision::PairFlow& m) { return m.flow.valid && m.flow.inliers >= config_.min_inliers; };
   // A place found by search must stand out: relocalise_margin x the median inliers of the other keyframes
   // matched (its neighbours excepted, they look alike). At the noise floor (outdoors 20 to 30 inliers
   // with any keyframe) every keyframe looks the same and none is taken.
@@ -181,12 +203,6 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     }
   }
 
-  for (const auto& [index, m] : matches) {
-    r.matched.push_back(index);
-    r.inliers.push_back(m.flow.inliers);
-    r.match_ms += m.match_ms;
-    r.verify_ms += m.verify_ms;
-  }
   // K_l+2 (a turn on the spot) matched best: steering follows the keyframes the robot is between now,
   // K_l+1 and K_l+2, not the one it has turned past.
   if (found && !r.relocalised && window.size() == 3 && matches[best].first == window[2]) {
@@ -205,10 +221,21 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     const double K = p_ / (p_ + R);
     s_ = std::clamp(s_ + K * (z - s_), 0.0, last);
     p_ = (1.0 - K) * p_;
-    cell_s_ = std::clamp(cell_s_, z - 0.5, z + 0.5);
+    // The cell: the winner's, widened to a neighbour that matched about as well (a tie).
+    double cell_lo = z, cell_hi = z;
+    const double tie = config_.cell_tie_ratio * matches[best].second.flow.inliers;
+    for (const auto& [index, m] : matches) {
+      const auto gap = index > matches[best].first ? index - matches[best].first : matches[best].first - index;
+      if (gap == 1 && good(m) && m.flow.inliers >= tie) {
+        cell_lo = std::min(cell_lo, static_cast<double>(index));
+        cell_hi = std::max(cell_hi, static_cast<double>(index));
+      }
+    }
+    cell_s_ = std::clamp(cell_s_, cell_lo - 0.5, cell_hi + 0.5);
     r.state = TrackingState::Tracking;
     r.tracked = matches[best].first;
     r.tracked_flow = matches[best].second;
+    tracked_ = r.tracked;
     if (r.relocalised || r.tracked > furthest_) {
       furthest_ = r.tracked;
       since_advance_ = 0.0;
@@ -218,9 +245,7 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     r.state = failures_ >= config_.lost_after_frames ? TrackingState::Lost : TrackingState::Searching;
     r.tracked = l;
   }
-  r.position = s_;
-  r.cell_position = cell_s_;
-  r.variance = p_;
+  report();
   return r;
 }
 

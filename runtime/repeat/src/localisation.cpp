@@ -1,5 +1,7 @@
 #include "ffi/repeat/localisation.hpp"
 
+#include <cmath>
+
 #include "ffi/repeat/odometry_travel.hpp"
 
 namespace ffi::repeat {
@@ -32,12 +34,17 @@ TrackingResult Localisation::flowsAt(const vision::ImageFeatures& live, std::siz
 
 TrackingResult Localisation::track(const vision::ImageFeatures& live, const std::optional<msg::Odometry>& odometry) {
   BodyMotion move;
+  bool at_rest = false;
   if (odometry) {
     if (last_odometry_) {
       move = bodyMotion(last_odometry_->x, last_odometry_->y, last_odometry_->theta, odometry->x, odometry->y, odometry->theta);
+      // Still: no move since the last frame and no speed now (1 mm, 1 mrad; 1 mm/s, 1 mrad/s).
+      at_rest = std::hypot(move.forward_m, move.left_m) < 1e-3 && std::abs(move.turn_rad) < 1e-3 && std::abs(odometry->v) < 1e-3 &&
+                std::abs(odometry->omega) < 1e-3;
     }
     last_odometry_ = odometry;
   }
+  tracker_.setAtRest(at_rest);
   return tracker_.update(live, move);
 }
 

@@ -40,6 +40,8 @@ const FieldTable<TrackingConfig> kTracking{
     {"process_noise", &TrackingConfig::process_noise, "keyframes^2 per keyframe", 0.001, 100, "Kalman prediction noise of the odometry travel"},
     {"measurement_noise", &TrackingConfig::measurement_noise, "keyframes^2", 0.001, 100,
      "Kalman noise of a match with 100 inliers (scales with 100 / inliers)"},
+    {"cell_tie_ratio", &TrackingConfig::cell_tie_ratio, "", 0.01, 1,
+     "a neighbour of the best-matching keyframe with at least this x its inliers shares its cell (the cell position, for the taught turn ahead); 1: the best alone"},
     {"turn_lookahead_deg", &TrackingConfig::turn_lookahead_deg, "deg", 0, 90,
      "where the taught edge after K_l+1 turns by at least this much within 5 cm of travel (a turn on the spot, keyframes a few degrees apart), K_l+2 is matched too, so that the position can keep up with a robot passing more than one keyframe per frame; 0: only K_l and K_l+1"},
     {"match_threads", &TrackingConfig::match_threads, "threads", 1, 16,

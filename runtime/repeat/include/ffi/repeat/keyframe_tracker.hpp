@@ -12,7 +12,20 @@
 // best-matching keyframe k says the robot is nearer k than its neighbours, in k's cell [k - 0.5, k + 0.5],
 // not at k; the cell position is the odometry's travel clamped into the cell of every match, so between
 // keyframes it follows the robot instead of jumping to the next keyframe as K_l+1 begins to win (on a
-// straight taught with a keyframe every 2 m, 1 m early; campus path 2, 2026-12-23).
+// straight taught with a keyframe every 2 m, 1 m early; campus path 2, 2026-12-23). A match decides the
+// cell only when it stands out: a neighbour of the winner matched this frame with at least cell_tie_ratio
+// x its inliers is as likely the nearest (the count of a pair varies by 5 to 10 % from frame to frame),
+// and the cell spans both, [min - 0.5, max + 0.5]. (Clamped into the winner's cell alone, a robot
+// between two keyframes that win in turn was pulled back half a keyframe each time the one behind won:
+// on the seasonal route's straight before the U, 0.5 m apart, the cell stayed 0.3 m behind the robot
+// and the taught turn ahead, counted from it, began a second late.)
+// At rest (setAtRest: the odometry shows no move and no speed) the robot is where it was, and whatever
+// changes in the images is the scene's doing: while tracking (not lost), K_l and K_l+1 are matched for
+// the flows and the state, but neither the position nor the tracked keyframe moves and nothing is
+// searched. (Found by the campus path 2 soak, seed 115: stopped 7 s behind a person, with 23 to 40
+// inliers, the position walked from keyframe 225 to 229, 2.4 m, in steps of one look-alike win; on the
+// straight after it the tracker stayed 2 to 4 keyframes ahead, the last corner was turned 3 m early,
+// the robot drove 4.8 m from the route and "arrived" 2.6 m from the end.)
 // When odometry has moved on by stall_probe_keyframes while the tracked keyframe did not advance
 // (outdoors K_l can keep beating K_l+1 with neither near), the keyframes ahead are matched once, and the best of them is taken if it beats K_l and K_l+1. Once lost,
 // a place found by the widened search is taken only when relocalise_confirm_frames frames in a row find
@@ -42,6 +55,7 @@ struct TrackingConfig {
   double stall_probe_keyframes = 2.0;  // odometry moved this far (keyframes) with no advance: match ahead once
   double process_noise = 0.3;      // Kalman: keyframes^2 per keyframe of odometry travel
   double measurement_noise = 0.25; // Kalman: keyframes^2 of a match with 100 inliers (scales 100 / inliers)
+  double cell_tie_ratio = 0.9;     // keyframes matched with at least this x the best's inliers share its cell; 1: the best alone
   int match_threads = 2;           // keyframes matched at once (K_l and K_l+1 side by side); 1: one after another
   // K_l+2 is matched too where the taught edge K_l+1 -> K_l+2 turns by at least this much (degrees) within
   // kMinSpacingM of travel (a turn on the spot: keyframes a few degrees apart); 0: never.
@@ -55,7 +69,7 @@ struct TrackingResult {
   TrackingState state = TrackingState::Tracking;
   std::size_t tracked = 0;                    // index of the tracked keyframe
   double position = 0.0;                      // filtered along-route position (keyframes)
-  double cell_position = 0.0;                 // odometry travel clamped into the matched keyframe's cell (keyframes)
+  double cell_position = 0.0;                 // odometry travel clamped into the matched keyframe's cell, or a tie's two (keyframes)
   double variance = 0.0;
   // f(I_t | K_{l+n}), n = 0, 1: l is the keyframe predicted from odometry, or after a relocalisation the
   // keyframe found (steering never uses the flows of keyframes that failed to match).
@@ -76,6 +90,8 @@ class KeyframeTracker {
   TrackingResult update(const vision::ImageFeatures& live, const BodyMotion& move);
   // While true, a place found by search is taken only when confirmed on consecutive frames, as when lost.
   void setDetouring(bool detouring) { detouring_ = detouring; }
+  // The robot stands still (odometry): hold the position and the tracked keyframe (see above).
+  void setAtRest(bool at_rest) { at_rest_ = at_rest; }
   double position() const { return s_; }
   // f(live | K_index) with the tracker's estimator, nothing else changed (the Bearnav-style baseline).
   vision::PairFlow matchKeyframe(const vision::ImageFeatures& live, std::size_t index);
@@ -97,6 +113,8 @@ class KeyframeTracker {
   std::optional<std::size_t> pending_;  // lost: the place the search found, waiting for confirmation
   int pending_frames_ = 0;              // frames in a row that found it
   bool detouring_ = false;              // going round an obstacle: finds need confirming (setDetouring)
+  bool at_rest_ = false;                // standing still: the position is held (setAtRest)
+  std::optional<std::size_t> tracked_;  // the keyframe tracked at the last confident match
 };
 
 }  // namespace ffi::repeat
