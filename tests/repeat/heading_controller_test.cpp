@@ -49,6 +49,25 @@ TEST(HeadingController, OneFlowIsTheHeadingErrorTimesTheGainTimesHalfTheHorizon)
   EXPECT_NEAR(steerTowardsRoute(in, c).goal_deg, -5.7106, 1e-4);
 }
 
+// heading_at_place: each flow's error is taken against the taught heading at the robot's place, K_l+n's
+// plus the taught turn from K_l+n to there, weighted as the flows are: the place's taught heading is
+// 0.2 rad on from K_l's and 0.1 rad short of K_l+1's, so 0.2 is added to f_0's error and -0.1 to f_1's.
+TEST(HeadingController, TheErrorIsAgainstTheTaughtHeadingAtTheRobotsPlace) {
+  SteeringConfig c = unitGain();
+  c.heading_at_place = true;  // opt-in
+  const double w1 = std::exp(-1.0 / 8.0);
+  auto in = flows({50.0, -100.0});
+  in.turn_to_place_rad = {0.2, -0.1};
+  const double expected = std::atan((50.0 - w1 * 100.0) / (1.0 + w1) / 500.0) + (0.2 - w1 * 0.1) / (1.0 + w1);
+  EXPECT_NEAR(steerTowardsRoute(in, c).heading_error_deg, expected * kDeg, 1e-9);
+  // A missing flow drops its turn too.
+  in.flows = {std::nullopt, -100.0};
+  EXPECT_NEAR(steerTowardsRoute(in, c).heading_error_deg, (std::atan(-100.0 / 500.0) - 0.1) * kDeg, 1e-9);
+  // Off (the default): the flows alone.
+  c.heading_at_place = false;
+  EXPECT_NEAR(steerTowardsRoute(in, c).heading_error_deg, std::atan(-100.0 / 500.0) * kDeg, 1e-9);
+}
+
 TEST(HeadingController, TheWindowIsWeightedLikeThePapersMovementProbability) {
   const SteeringConfig c = unitGain();  // sigma_w 2: w_1 = exp(-1/8)
   const double w1 = std::exp(-1.0 / 8.0);

@@ -187,6 +187,19 @@ TEST(TaughtRouteAhead, TheTurnAheadOfAPositionBetweenKeyframes) {
   EXPECT_NEAR(signedTurnAheadDeg(arc_route, 0.5, 0.05), 5.0, 1e-9);
 }
 
+// The taught heading change between two places, by hand on cornerRoute() (keyframes 5 to 8 turn on the
+// spot by 30 degrees each): half of 5 -> 6 and all of 6 -> 7, 45; backwards the same, negative.
+TEST(TaughtRouteAhead, TheTurnBetweenTwoPlacesCountsThePartsOfEdgesBetweenThem) {
+  const PoseOnlyKeyframes route = cornerRoute();
+  EXPECT_NEAR(taughtTurnBetweenDeg(route, 5.5, 7.0), 45.0, 1e-9);
+  EXPECT_NEAR(taughtTurnBetweenDeg(route, 7.0, 5.5), -45.0, 1e-9);
+  EXPECT_NEAR(taughtTurnBetweenDeg(route, 4.0, 5.25), 7.5, 1e-9);   // the straight adds nothing
+  EXPECT_NEAR(taughtTurnBetweenDeg(route, 1.0, 4.6), 0.0, 1e-12);
+  EXPECT_NEAR(taughtTurnBetweenDeg(route, 6.2, 6.2), 0.0, 1e-12);
+  EXPECT_NEAR(taughtTurnBetweenDeg(route, 7.5, 99.0), 15.0, 1e-9);  // clamped to the last keyframe
+  EXPECT_EQ(taughtTurnBetweenDeg(route, std::nan(""), 6.0), 0.0);
+}
+
 // The feed-forward is the taught turn ahead of the cell position, not of the tracked keyframe: on a
 // straight taught with a keyframe every 2 m, K_l+1 begins to win 1 m before it, and a feed-forward from
 // it started the corner 1 m early (campus path 2, 2026-12-23).

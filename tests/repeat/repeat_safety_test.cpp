@@ -555,6 +555,27 @@ TEST(KeyframeTrackerPrediction, AKeyframeThatWinsByAFewInliersDoesNotPullTheCell
   EXPECT_NEAR(clear.cell_position, 5.5, 1e-9);
 }
 
+// cell_reach_m: where keyframes are a few centimetres apart (a corner taught slowly), a match says little
+// about where the robot is within 25 cm, and the odometry places it: views 3 cm apart, the robot 0.8
+// keyframes past K5 by odometry with K5's view, the cell position stays 5.8 instead of 5.5.
+TEST(KeyframeTrackerPrediction, WhereKeyframesAreCentimetresApartTheCellReachesTheConfiguredDistance) {
+  ffi::vision::OrbExtractor orb;
+  std::vector<cv::Mat> images = straightRouteViews();
+  MemoryKeyframes route(images, orb, 0.03);
+  const auto k5 = orb.detectAndCompute(images[5]);
+  const auto cellAfter = [&](double reach_m) {
+    TrackingConfig config;
+    config.cell_reach_m = reach_m;
+    KeyframeTracker tracker(route, {}, config, 5.0);
+    const TrackingResult r = tracker.update(k5, BodyMotion{0.024, 0.0, 0.0});
+    EXPECT_EQ(r.tracked, 5u);
+    return r.cell_position;
+  };
+  EXPECT_NEAR(cellAfter(0.0), 5.5, 1e-9);   // half an edge
+  EXPECT_NEAR(cellAfter(0.25), 5.8, 1e-9);  // 0.25 m is 8.3 keyframes: the odometry's place stands
+  EXPECT_NEAR(cellAfter(0.012), 5.5, 1e-9); // less than half an edge: half an edge still
+}
+
 // Standing still, the robot is where it was. Found by the campus path 2 soak (seed 115): stopped behind
 // a person for 7 s, the tracker walked 4 keyframes (2.4 m) on look-alike wins at the noise floor and
 // the last corner was turned 3 m early. Here the view changes to K7's while the odometry shows no move:

@@ -61,6 +61,20 @@ double signedTurnAheadDeg(const KeyframeSource& route, double position, double l
   return turn;
 }
 
+double taughtTurnBetweenDeg(const KeyframeSource& route, double from, double to) {
+  if (route.size() < 2 || !std::isfinite(from) || !std::isfinite(to)) return 0.0;
+  const double last = static_cast<double>(route.size() - 1);
+  const double lo = std::clamp(std::min(from, to), 0.0, last), hi = std::clamp(std::max(from, to), 0.0, last);
+  double turn = 0.0;
+  for (auto i = static_cast<std::size_t>(std::floor(lo)); i + 1 < route.size() && static_cast<double>(i) < hi; ++i) {
+    const double covered = std::min(hi, static_cast<double>(i + 1)) - std::max(lo, static_cast<double>(i));  // of edge i -> i+1
+    const TaughtPose a = route.taughtPose(i), b = route.taughtPose(i + 1);
+    if (covered <= 0.0 || a.segment_id != b.segment_id) continue;
+    turn += covered * msg::wrapAngle(b.theta - a.theta) * 180.0 / M_PI;
+  }
+  return to >= from ? turn : -turn;
+}
+
 double distanceToRouteEnd(const KeyframeSource& route, std::size_t from, double up_to_m) {
   double travelled = 0.0;
   for (std::size_t i = from; i + 1 < route.size() && travelled < up_to_m; ++i) {

@@ -11,11 +11,12 @@ double focalFromFov(int width_px, double hfov_deg) {
 
 SteeringResult steerTowardsRoute(const SteeringInputs& in, const SteeringConfig& c) {
   SteeringResult s;
-  double sum = 0.0, weights = 0.0;
+  double sum = 0.0, weights = 0.0, place = 0.0;
   for (std::size_t n = 0; n < in.flows.size(); ++n) {
     if (!in.flows[n] || !std::isfinite(*in.flows[n])) continue;
     const double w = std::exp(-static_cast<double>(n * n) / (2.0 * c.sigma_w * c.sigma_w));
     sum += w * *in.flows[n];
+    if (c.heading_at_place && n < in.turn_to_place_rad.size() && std::isfinite(in.turn_to_place_rad[n])) place += w * in.turn_to_place_rad[n];
     weights += w;
   }
   // The feed-forward follows the taught shape even on a frame without a valid flow.
@@ -24,7 +25,7 @@ SteeringResult steerTowardsRoute(const SteeringInputs& in, const SteeringConfig&
   if (weights > 0.0) {
     const bool known_fx = in.fx_px && std::isfinite(*in.fx_px) && *in.fx_px > 0.0;
     const double fx = known_fx ? *in.fx_px : focalFromFov(in.image_width_px, c.fallback_hfov_deg);
-    const double error = std::atan(sum / weights / fx) - in.turn_rate * std::max(0.0, in.latency_s);
+    const double error = std::atan(sum / weights / fx) + place / weights - in.turn_rate * std::max(0.0, in.latency_s);
     const double tau = std::max(0.0, in.latency_s) + 0.5 * std::max(0.0, in.period_s);
     s.valid = true;
     s.gain_per_s = tau > 0.0 ? std::min(c.gain_per_s, c.delay_margin / tau) : c.gain_per_s;

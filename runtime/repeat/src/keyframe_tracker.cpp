@@ -54,6 +54,26 @@ bool KeyframeTracker::turnTaughtOnTheSpot(std::size_t i) const {
   return std::hypot(e.forward_m, e.left_m) < kMinSpacingM && std::abs(e.turn_rad) * 180.0 / M_PI >= config_.turn_lookahead_deg;
 }
 
+double KeyframeTracker::cellReach(std::size_t k, bool ahead) const {
+  double reach = 0.0, travelled = 0.0;
+  for (std::size_t step = 0; step < 64; ++step) {  // a cell of 64 keyframes either way at most
+    if (ahead ? k + step + 1 >= route_.size() : step >= k) break;
+    const std::size_t i = ahead ? k + step : k - step - 1;  // the edge i -> i+1
+    const TaughtPose a = route_.taughtPose(i), b = route_.taughtPose(i + 1);
+    if (a.segment_id != b.segment_id) break;
+    const BodyMotion e = bodyMotion(a.x, a.y, a.theta, b.x, b.y, b.theta);
+    const double length = std::sqrt(e.forward_m * e.forward_m + e.left_m * e.left_m + std::pow(kTurnMetresPerRadian * e.turn_rad, 2));
+    if (step == 0 && 0.5 * length >= config_.cell_reach_m) return 0.5;
+    if (length <= 0.0 || travelled + length >= config_.cell_reach_m) {
+      reach += length > 0.0 ? (config_.cell_reach_m - travelled) / length : 1.0;
+      return std::max(0.5, reach);
+    }
+    travelled += length;
+    reach += 1.0;
+  }
+  return std::max(0.5, reach);
+}
+
 TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const BodyMotion& move) {
   const double last = static_cast<double>(route_.size() - 1);
   // Predict: the odometry move projected on the taught edge, in keyframes (odometry_travel.hpp).
@@ -81,6 +101,7 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
   // position fell 3 to 5 keyframes behind through such corners. There the window reaches K_l+2.
   if (config_.turn_lookahead_deg > 0 && next != l && next + 1 < route_.size() && turnTaughtOnTheSpot(next)) window.push_back(next + 1);
   matchAll(window);
+  r.flows_from = l;
   for (std::size_t k = 0; k < matches.size() && k < 2; ++k) {  // the flow window: K_l, K_l+1
     const auto& m = matches[k].second;
     r.flows.push_back(m.flow.valid ? std::optional<double>(m.value) : std::nullopt);
@@ -148,6 +169,7 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
       return m.flow.valid ? std::optional<double>(m.value) : std::nullopt;
     };
     r.flows = {flowOf(at)};
+    r.flows_from = at;
     if (after != at) r.flows.push_back(flowOf(after));
   };
 
@@ -207,6 +229,7 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
   // K_l+1 and K_l+2, not the one it has turned past.
   if (found && !r.relocalised && window.size() == 3 && matches[best].first == window[2]) {
     r.flows.clear();
+    r.flows_from = window[1];
     for (std::size_t k = 1; k < 3; ++k) {
       const auto& m = matches[k].second;
       r.flows.push_back(m.flow.valid ? std::optional<double>(m.value) : std::nullopt);
@@ -231,7 +254,9 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
         cell_hi = std::max(cell_hi, static_cast<double>(index));
       }
     }
-    cell_s_ = std::clamp(cell_s_, cell_lo - 0.5, cell_hi + 0.5);
+    const double reach_back = config_.cell_reach_m > 0.0 ? cellReach(static_cast<std::size_t>(cell_lo), false) : 0.5;
+    const double reach_ahead = config_.cell_reach_m > 0.0 ? cellReach(static_cast<std::size_t>(cell_hi), true) : 0.5;
+    cell_s_ = std::clamp(cell_s_, cell_lo - reach_back, cell_hi + reach_ahead);
     r.state = TrackingState::Tracking;
     r.tracked = matches[best].first;
     r.tracked_flow = matches[best].second;

@@ -17,6 +17,7 @@ TrackingResult Localisation::flowsAt(const vision::ImageFeatures& live, std::siz
   r.tracked = index;
   r.position = r.cell_position = position;  // the odometry's along-route position
   r.state = TrackingState::Searching;
+  r.flows_from = index;
   for (std::size_t k = index; k <= index + 1 && k < route_.size(); ++k) {
     const vision::PairFlow m = tracker_.matchKeyframe(live, k);
     r.flows.push_back(m.flow.valid ? std::optional<double>(m.value) : std::nullopt);

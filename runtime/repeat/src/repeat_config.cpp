@@ -42,6 +42,8 @@ const FieldTable<TrackingConfig> kTracking{
      "Kalman noise of a match with 100 inliers (scales with 100 / inliers)"},
     {"cell_tie_ratio", &TrackingConfig::cell_tie_ratio, "", 0.01, 1,
      "a neighbour of the best-matching keyframe with at least this x its inliers shares its cell (the cell position, for the taught turn ahead); 1: the best alone"},
+    {"cell_reach_m", &TrackingConfig::cell_reach_m, "m", 0, 100,
+     "a match places the robot no closer than this much taught travel to the keyframe (its cell reaches at least this far either side, and half an edge at least); the odometry places it within (the cell position, for the taught turn ahead and the heading at the robot's place); 0: half an edge"},
     {"turn_lookahead_deg", &TrackingConfig::turn_lookahead_deg, "deg", 0, 90,
      "where the taught edge after K_l+1 turns by at least this much within 5 cm of travel (a turn on the spot, keyframes a few degrees apart), K_l+2 is matched too, so that the position can keep up with a robot passing more than one keyframe per frame; 0: only K_l and K_l+1"},
     {"match_threads", &TrackingConfig::match_threads, "threads", 1, 16,
@@ -184,6 +186,8 @@ const FieldTable<SteeringConfig> kSteering{
     {"fallback_hfov_deg", &SteeringConfig::fallback_hfov_deg, "deg", 10, 170,
      "horizontal field of view taken for the flow-to-angle conversion when the camera reports no intrinsics"},
     {"sigma_w", &SteeringConfig::sigma_w, "keyframes", 0.1, 100, "weight spread over the flow window (the paper's sigma_w)"},
+    {"heading_at_place", &SteeringConfig::heading_at_place, "", 0, 0,
+     "true: each flow's heading error is taken against the taught heading at the robot's place between keyframes (the tracker's cell position; see tracking.cell_reach_m), K_l+n's plus the taught turn from K_l+n to there; false (default): against K_l+n's own (runtime/repeat/heading_controller.hpp; measured in docs/telemetry.md)"},
 };
 
 const FieldTable<DetourConfig> kDetour{

@@ -275,6 +275,11 @@ double RepeatLoop::goalAndSpeed(const Localised& l, const GuidanceResult& guidan
       steer_in.taught_turn_over_m = config_.candidates.turn_feedforward_lookahead_m;
       steer_in.speed = current_.v;
     }
+    if (config_.steering.heading_at_place && !by_odometry_) {  // the taught heading where the robot is, not at K_l+n
+      for (std::size_t n = 0; n < tracking.flows.size(); ++n) {
+        steer_in.turn_to_place_rad.push_back(taughtTurnBetweenDeg(route_, static_cast<double>(tracking.flows_from + n), tracking.cell_position) * M_PI / 180.0);
+      }
+    }
     if (const auto intrinsics = devices_.camera.intrinsics(); intrinsics && intrinsics->width > 0) {
       steer_in.fx_px = intrinsics->fx * frame.image.cols / intrinsics->width;  // the camera's own, at this image's width
     }

@@ -89,4 +89,11 @@ double upcomingSignedTurnDeg(const KeyframeSource& route, std::size_t from, doub
 // clamped to it; not finite: 0.
 double signedTurnAheadDeg(const KeyframeSource& route, double position, double lookahead_m);
 
+// The taught heading change from one position between keyframes to another (keyframes, as
+// TrackingResult::cell_position), the heading taken as turning evenly along each edge: the wrapped
+// heading steps of the edges between them, of a partly covered edge its part (degrees, left positive;
+// negative when `to` is behind `from`). An edge across a segment boundary counts nothing; positions are
+// clamped to the route; not finite: 0.
+double taughtTurnBetweenDeg(const KeyframeSource& route, double from, double to);
+
 }  // namespace ffi::repeat

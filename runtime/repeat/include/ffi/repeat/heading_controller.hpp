@@ -13,6 +13,8 @@
 // This law measures the heading error itself and turns at a rate proportional to it:
 //   f_w      = sum_n w_n f_n / sum_n w_n          (the window's flows, the paper's weights w_n)
 //   theta_e  = atan(f_w / fx)                     (fx from the camera's intrinsics, or from fallback_hfov_deg)
+//   theta_e  += sum_n w_n dtheta_n / sum_n w_n    (heading_at_place: dtheta_n the taught turn from K_l+n to
+//                                                 the robot's place between keyframes; see below)
 //   theta_e' = theta_e - omega * latency          (the turn made since the image was captured)
 //   K        = min(gain_per_s, delay_margin / tau)
 //   omega*   = K theta_e' + v dtheta_taught / L    (the feed-forward: the taught route's turn dtheta_taught
@@ -26,6 +28,17 @@
 // K tau <= delay_margin (0.6 by default; about 55 degrees of phase margin for an integrator with a
 // delay) keeps the loop stable whatever the computer's load, at the price of slower corrections on a
 // slow computer. The movement probability still sets the speed (p(straight)).
+//
+// heading_at_place (not in the paper; 2026-12-23): f_n measures the robot's heading against K_l+n's, but
+// the robot is not at K_l+n: between keyframes, or in a corner taught with a keyframe every few degrees
+// and centimetres, where the images place the robot by its heading and the keyframe they choose lags
+// its place. The heading the teach had at the robot's place (the tracker's cell position) is K_l+n's
+// plus the taught turn from K_l+n to there, dtheta_n, so that is added to each flow's error. Without it,
+// the error against the window said "turned too far" all through a corner's entry and took 0.15 to
+// 0.35 rad/s off the taught turn (docs/telemetry.md, 2026-12-23). Opt-in: with tracking.cell_reach_m
+// 0.15 (which lets the odometry place the robot within a corner) the seasonal repeat's tracking rose from
+// 90.1 to 93.3 % on average over 6 seeds, but not to 90 % in every run, and its end-point distance rose from
+// 0.069 to 0.177 m; with 0.25 m all three were worse.
 //
 // Pure: the flows, the camera's focal length, the last turn rate and the loop's delay in; the goal out.
 
@@ -41,6 +54,7 @@ struct SteeringConfig {
   double max_goal_deg = 45.0;     // deg: the goal's magnitude at most
   double fallback_hfov_deg = 60.0;  // deg: horizontal field of view when the camera gives no intrinsics
   double sigma_w = 2.0;           // keyframes: the window's weight spread (the paper's sigma_w)
+  bool heading_at_place = false;  // the error against the taught heading at the robot's place (see above; opt-in)
 };
 
 struct SteeringInputs {
@@ -56,6 +70,8 @@ struct SteeringInputs {
   double taught_turn_rad = 0.0;
   double taught_turn_over_m = 0.0;
   double speed = 0.0;
+  // heading_at_place: per flow, the taught turn from K_{l+n} to the robot's place (rad, left positive); empty: none.
+  std::vector<double> turn_to_place_rad{};
 };
 
 struct SteeringResult {

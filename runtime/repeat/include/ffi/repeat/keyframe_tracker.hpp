@@ -18,7 +18,11 @@
 // and the cell spans both, [min - 0.5, max + 0.5]. (Clamped into the winner's cell alone, a robot
 // between two keyframes that win in turn was pulled back half a keyframe each time the one behind won:
 // on the seasonal route's straight before the U, 0.5 m apart, the cell stayed 0.3 m behind the robot
-// and the taught turn ahead, counted from it, began a second late.)
+// and the taught turn ahead, counted from it, began a second late.) And a match places the robot no
+// closer than cell_reach_m of taught travel (the motion model's metric, odometry_travel.hpp) to the
+// keyframe: in a corner taught with a keyframe every 3 cm and 3 degrees, half an edge is 2 cm, while the
+// images there say where the robot looks rather than where it is; the cell then spans the keyframes
+// within cell_reach_m either side and the odometry places the robot among them.
 // At rest (setAtRest: the odometry shows no move and no speed) the robot is where it was, and whatever
 // changes in the images is the scene's doing: while tracking (not lost), K_l and K_l+1 are matched for
 // the flows and the state, but neither the position nor the tracked keyframe moves and nothing is
@@ -56,6 +60,7 @@ struct TrackingConfig {
   double process_noise = 0.3;      // Kalman: keyframes^2 per keyframe of odometry travel
   double measurement_noise = 0.25; // Kalman: keyframes^2 of a match with 100 inliers (scales 100 / inliers)
   double cell_tie_ratio = 0.9;     // keyframes matched with at least this x the best's inliers share its cell; 1: the best alone
+  double cell_reach_m = 0.0;       // m: a match's cell reaches at least this far either side of the keyframe (beyond half an edge); 0: half an edge
   int match_threads = 2;           // keyframes matched at once (K_l and K_l+1 side by side); 1: one after another
   // K_l+2 is matched too where the taught edge K_l+1 -> K_l+2 turns by at least this much (degrees) within
   // kMinSpacingM of travel (a turn on the spot: keyframes a few degrees apart); 0: never.
@@ -74,6 +79,7 @@ struct TrackingResult {
   // f(I_t | K_{l+n}), n = 0, 1: l is the keyframe predicted from odometry, or after a relocalisation the
   // keyframe found (steering never uses the flows of keyframes that failed to match).
   std::vector<std::optional<double>> flows;
+  std::size_t flows_from = 0;                 // flows[n] is of keyframe flows_from + n
   std::vector<int> inliers;                   // per matched keyframe
   std::vector<std::size_t> matched;           // which keyframes were matched this frame
   std::optional<vision::PairFlow> tracked_flow;  // the match with the tracked keyframe
@@ -101,6 +107,8 @@ class KeyframeTracker {
 
  private:
   bool turnTaughtOnTheSpot(std::size_t i) const;  // the taught edge i -> i+1 (config_.turn_lookahead_deg)
+  // How far (keyframes, >= 0.5 where there is an edge) the cell of keyframe k reaches towards `ahead` or back.
+  double cellReach(std::size_t k, bool ahead) const;
 
   KeyframeSource& route_;
   vision::FlowEstimator estimator_;
