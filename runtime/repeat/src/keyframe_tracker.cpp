@@ -8,6 +8,12 @@
 
 namespace ffi::repeat {
 
+namespace {
+
+std::size_t keyframeGap(std::size_t a, std::size_t b) { return a > b ? a - b : b - a; }
+
+}  // namespace
+
 const char* toString(TrackingState state) {
   switch (state) {
     case TrackingState::Tracking: return "tracking";
@@ -61,8 +67,7 @@ double KeyframeTracker::cellReach(std::size_t k, bool ahead) const {
     const std::size_t i = ahead ? k + step : k - step - 1;  // the edge i -> i+1
     const TaughtPose a = route_.taughtPose(i), b = route_.taughtPose(i + 1);
     if (a.segment_id != b.segment_id) break;
-    const BodyMotion e = bodyMotion(a.x, a.y, a.theta, b.x, b.y, b.theta);
-    const double length = std::sqrt(e.forward_m * e.forward_m + e.left_m * e.left_m + std::pow(kTurnMetresPerRadian * e.turn_rad, 2));
+    const double length = motionLength(bodyMotion(a.x, a.y, a.theta, b.x, b.y, b.theta));
     if (step == 0 && 0.5 * length >= config_.cell_reach_m) return 0.5;
     if (length <= 0.0 || travelled + length >= config_.cell_reach_m) {
       reach += length > 0.0 ? (config_.cell_reach_m - travelled) / length : 1.0;
@@ -144,8 +149,7 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
   const auto distinct = [&](std::size_t i) {
     std::vector<int> others;
     for (const auto& [index, m] : matches) {
-      const auto gap = index > matches[i].first ? index - matches[i].first : matches[i].first - index;
-      if (gap >= 2) others.push_back(m.flow.inliers);
+      if (keyframeGap(index, matches[i].first) >= 2) others.push_back(m.flow.inliers);
     }
     if (others.size() < 2) return true;
     std::nth_element(others.begin(), others.begin() + static_cast<std::ptrdiff_t>(others.size() / 2), others.end());
@@ -248,8 +252,7 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     double cell_lo = z, cell_hi = z;
     const double tie = config_.cell_tie_ratio * matches[best].second.flow.inliers;
     for (const auto& [index, m] : matches) {
-      const auto gap = index > matches[best].first ? index - matches[best].first : matches[best].first - index;
-      if (gap == 1 && good(m) && m.flow.inliers >= tie) {
+      if (keyframeGap(index, matches[best].first) == 1 && good(m) && m.flow.inliers >= tie) {
         cell_lo = std::min(cell_lo, static_cast<double>(index));
         cell_hi = std::max(cell_hi, static_cast<double>(index));
       }

@@ -20,6 +20,8 @@ double norm2(const BodyMotion& e) {
 
 }  // namespace
 
+double motionLength(const BodyMotion& d) { return std::sqrt(norm2(d)); }
+
 double routeProgress(const KeyframeSource& route, std::size_t i, const BodyMotion& move) {
   BodyMotion edge{kJunctionSpacingM, 0.0, 0.0};
   double keyframes = 1.0;  // how many keyframes the chord `edge` spans

@@ -65,21 +65,21 @@ std::vector<std::string> wrapChartLabel(const std::string& text, int max_width_p
     pieces.push_back(text.substr(at, end - at));
     at = end;
   }
+  const auto trimmed = [](std::string t) {
+    while (!t.empty() && t.back() == ' ') t.pop_back();
+    return t;
+  };
   std::vector<std::string> lines;
   std::string line;
   for (const auto& piece : pieces) {
-    std::string longer = line + piece;
-    while (!longer.empty() && longer.back() == ' ') longer.pop_back();
-    if (!line.empty() && labelWidth(longer) > max_width_px) {
-      while (!line.empty() && line.back() == ' ') line.pop_back();
-      lines.push_back(line);
+    if (!line.empty() && labelWidth(trimmed(line + piece)) > max_width_px) {
+      lines.push_back(trimmed(line));
       line = piece;
     } else {
       line += piece;
     }
   }
-  while (!line.empty() && line.back() == ' ') line.pop_back();
-  if (!line.empty()) lines.push_back(line);
+  if (const std::string last = trimmed(line); !last.empty()) lines.push_back(last);
   return lines;
 }
 

@@ -36,6 +36,8 @@ struct BodyMotion {
 
 // The move from pose a to pose b (odometry x, y, theta), in a's body frame.
 BodyMotion bodyMotion(double ax, double ay, double atheta, double bx, double by, double btheta);
+// |d| = sqrt(forward^2 + left^2 + (kTurnMetresPerRadian turn)^2): a move's length in the model's metres.
+double motionLength(const BodyMotion& d);
 // ds = (d . e) / (e . e): keyframes travelled along the edge from keyframe i to i + 1 (signed; a short
 // edge on the chord to the first keyframe kMinSpacingM away).
 double routeProgress(const KeyframeSource& route, std::size_t i, const BodyMotion& move);
