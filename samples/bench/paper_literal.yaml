@@ -13,6 +13,7 @@ repeat:
     corner_lookahead_m: 0
     corner_decel: 0
     turn_feedforward: false
+    full_speed_p_straight: 1   # v = slow + (fast - slow) p(straight), as before 2026-12-24
   steering:
     proportional: false
   bridge:

@@ -380,9 +380,13 @@ std::filesystem::path michiganSummerMap() {
 // differ), with the classic RANSAC 75 to 94 %, 53.6 % before the odometry bridge; the misses are the robot's wide arcs
 // through corners taught with a keyframe every 3 degrees (docs/telemetry.md). With the taught turn ahead
 // counted up to the look-ahead and from the cell position (2026-12-23) 84.4 to 97.2 % in 6 seeds on one
-// map, 89.5 to 91.1 % in 4 before on the same map. Issue 13's 95 % is the goal; this floor catches a
-// regression of that size.
+// map, 89.5 to 91.1 % in 4 before on the same map. With the heading at the robot's place, a cell of at
+// least 0.15 m and the taught speed on straights (2026-12-24) 88.4 to 98.9 % in 6 seeds and 97.5 % in
+// one more. Issue 13's 95 % is the goal; this floor catches a regression of that size.
 constexpr double kSeasonalTrackingFloor = 0.80;
+// A static route, held to issue 13's 1.2 times the teach: 1.08 to 1.13 in 7 runs since the taught speed
+// is driven on straights (2026-12-24); 1.21 to 1.26 before, at slow + (fast - slow) p(straight).
+constexpr double kSeasonalDurationRatio = 1.2;
 
 TEST(ClosedLoop, TaughtInSummerRepeatedInWinterArrivesAtTheEnd) {
   if (!ffi::test::haveXFeatModel()) GTEST_SKIP() << "the seasonal route needs XFeat (ORB does not match across the seasons)";
@@ -390,7 +394,7 @@ TEST(ClosedLoop, TaughtInSummerRepeatedInWinterArrivesAtTheEnd) {
   ffi::test::TempDir out;
   std::ofstream(out / "cap.yaml") << "repeat: {max_duration_s: 240}\n";
   const auto summary = repeatRun(map, worldFile("michigan_park"), "--scenario winter --config " + (out / "cap.yaml").string(), out);
-  expectArrived(summary, 0.5, std::nullopt, kSeasonalTrackingFloor);
+  expectArrived(summary, 0.5, kSeasonalDurationRatio, kSeasonalTrackingFloor);
   ASSERT_TRUE(summary.contains("arrival"));
   std::printf("[ info ] arrival by %s (%.2f m on odometry), end-point distance %.3f m (issue 13 asks 0.5 m)\n",
               summary["arrival"].get<std::string>().c_str(), summary.value("arrived_by_odometry_m", 0.0),

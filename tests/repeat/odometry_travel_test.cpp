@@ -272,6 +272,36 @@ TEST(TaughtRouteAhead, TheBrakingProfileStartsFarEnoughAheadForTheFastSpeed) {
   EXPECT_NEAR(g.wanted_speed, std::sqrt(0.01 + 0.6 * 1.2), 1e-9);
 }
 
+// guide(): the wanted speed is slow + (fast - slow) min(1, p(straight) / full_speed_p_straight). With
+// both flows f, p(straight) = exp(-f^2 / (2 * 20^2)) at 640 px; the default threshold exp(-1/2) is
+// p(straight) at f = sigma = 20 px. A straight 4 m long: no corner and no end within the look-ahead.
+TEST(TaughtRouteAhead, TheSpeedIsFullWhileTheFlowsAreWithinOneSigmaOfStraightAhead) {
+  std::vector<TaughtPose> poses;
+  for (int i = 0; i <= 40; ++i) poses.push_back({1, 0.1 * i, 0.0, 0.0});
+  const PoseOnlyKeyframes route(poses);
+  const MotionProbabilityConfig probability;
+  CandidateConfig c;  // slow_speed 0.1
+  c.follow_taught_speed = false;  // fast = speed = 0.4 m/s
+  const auto wanted = [&](double f) {
+    TrackingResult t = straightAheadAt(0);
+    t.flows = {f, f};
+    return guide(t, 640, route, probability, c).wanted_speed;
+  };
+  EXPECT_NEAR(wanted(0.0), 0.4, 1e-9);
+  EXPECT_NEAR(wanted(10.0), 0.4, 1e-9);    // p = exp(-1/8) = 0.8825, above the threshold
+  EXPECT_NEAR(wanted(-19.9), 0.4, 1e-9);   // p just above exp(-1/2)
+  // f = 30 px: p = exp(-1.125) = 0.32465, confidence 0.32465 / 0.60653 = 0.53526: 0.1 + 0.3 * 0.53526.
+  EXPECT_NEAR(wanted(30.0), 0.1 + 0.3 * std::exp(-1.125) / std::exp(-0.5), 1e-9);
+  EXPECT_NEAR(wanted(-30.0), 0.1 + 0.3 * std::exp(-1.125) / std::exp(-0.5), 1e-9);
+  // 1: linear in p(straight), as before (f = 10 px: 0.1 + 0.3 * 0.8825 = 0.3648).
+  c.full_speed_p_straight = 1.0;
+  EXPECT_NEAR(wanted(10.0), 0.1 + 0.3 * std::exp(-0.125), 1e-9);
+  // No valid decision (no flows): slow_speed.
+  TrackingResult none = straightAheadAt(0);
+  none.flows = {std::nullopt, std::nullopt};
+  EXPECT_NEAR(guide(none, 640, route, probability, c).wanted_speed, 0.1, 1e-9);
+}
+
 // guide(): where the teach turned on the spot (taught speed below half slow_speed, a taught turn ahead),
 // the repeat is told to turn on the spot too (turn_on_spot), towards the taught turn ahead.
 TEST(TaughtRouteAhead, ATurnTaughtOnTheSpotIsRepeatedOnTheSpot) {

@@ -508,8 +508,10 @@ TEST(KeyframeTrackerPrediction, TheCellPositionIsTheOdometrysWithinTheBestKeyfra
   std::vector<cv::Mat> images = straightRouteViews();
   MemoryKeyframes route(images, orb);  // straight, 0.2 m apart
   const auto k5 = orb.detectAndCompute(images[5]);
+  TrackingConfig half_edge;  // the cell of half an edge (cell_reach_m 0; keyframes 0.2 m apart are beyond its 0.15 default)
+  half_edge.cell_reach_m = 0.0;
   const auto after = [&](double forward_m) {
-    KeyframeTracker tracker(route, {}, {}, 4.0);
+    KeyframeTracker tracker(route, {}, half_edge, 4.0);
     return tracker.update(k5, BodyMotion{forward_m, 0.0, 0.0});
   };
   // Odometry says 4.6 and K5 matches best: the filter is pulled nearly to 5, the cell position stays 4.6.
@@ -537,6 +539,7 @@ TEST(KeyframeTrackerPrediction, AKeyframeThatWinsByAFewInliersDoesNotPullTheCell
   const auto after = [&](double forward_m, double tie_ratio) {
     TrackingConfig config;
     config.cell_tie_ratio = tie_ratio;
+    config.cell_reach_m = 0.0;  // cells of half an edge
     KeyframeTracker tracker(route, {}, config, 5.0);
     return tracker.update(halfway, BodyMotion{forward_m, 0.0, 0.0});
   };
@@ -548,7 +551,9 @@ TEST(KeyframeTrackerPrediction, AKeyframeThatWinsByAFewInliersDoesNotPullTheCell
   EXPECT_NEAR(tie.cell_position, 5.9, 1e-9);  // the cell spans K5's and K6's: odometry decides
   EXPECT_NEAR(after(0.18, 1.0).cell_position, 5.5, 1e-9);  // the winner's cell alone (before): pulled back
   // A clear winner still decides: the view at K5 itself, odometry 5.9.
-  KeyframeTracker tracker(route, {}, {}, 5.0);
+  TrackingConfig half_edge;
+  half_edge.cell_reach_m = 0.0;
+  KeyframeTracker tracker(route, {}, half_edge, 5.0);
   const TrackingResult clear = tracker.update(orb.detectAndCompute(images[5]), BodyMotion{0.18, 0.0, 0.0});
   ASSERT_EQ(clear.tracked, 5u);
   ASSERT_LT(clear.inliers[1], 0.9 * clear.inliers[0]);

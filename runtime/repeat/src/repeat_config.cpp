@@ -43,7 +43,7 @@ const FieldTable<TrackingConfig> kTracking{
     {"cell_tie_ratio", &TrackingConfig::cell_tie_ratio, "", 0.01, 1,
      "a neighbour of the best-matching keyframe with at least this x its inliers shares its cell (the cell position, for the taught turn ahead); 1: the best alone"},
     {"cell_reach_m", &TrackingConfig::cell_reach_m, "m", 0, 100,
-     "a match places the robot no closer than this much taught travel to the keyframe (its cell reaches at least this far either side, and half an edge at least); the odometry places it within (the cell position, for the taught turn ahead and the heading at the robot's place); 0: half an edge"},
+     "a match places the robot no closer than this much taught travel to the keyframe (its cell reaches at least this far either side, and half an edge at least); the odometry places it within (the cell position, for the taught turn ahead and the heading at the robot's place); default 0.15 (with steering.heading_at_place; 0.25 was worse); 0: half an edge"},
     {"turn_lookahead_deg", &TrackingConfig::turn_lookahead_deg, "deg", 0, 90,
      "where the taught edge after K_l+1 turns by at least this much within 5 cm of travel (a turn on the spot, keyframes a few degrees apart), K_l+2 is matched too, so that the position can keep up with a robot passing more than one keyframe per frame; 0: only K_l and K_l+1"},
     {"match_threads", &TrackingConfig::match_threads, "threads", 1, 16,
@@ -120,7 +120,10 @@ const FieldTable<CandidateConfig> kCandidates{
     {"max_speed", &CandidateConfig::max_speed, "m/s", 0.01, 10,
      "following the teach: never faster (the driver's robot max_speed caps it); to repeat slower than the teach lower this or taught_speed_gain (`speed` shapes only the fixed sets)"},
     {"slow_speed", &CandidateConfig::slow_speed, "m/s", 0.01, 5,
-     "slowest set; the commanded speed goes from slow to fast with p(straight)"},
+     "slowest set; the commanded speed goes from slow to fast with p(straight) (full_speed_p_straight)"},
+    {"full_speed_p_straight", &CandidateConfig::full_speed_p_straight, "", 0.01, 1,
+     "the wanted speed is slow + (fast - slow) min(1, p(straight) / this): at and above it the fast (taught) speed; default exp(-1/2) = 0.607, "
+     "p(straight) of flows one sigma_px off centre; 1: v = slow + (fast - slow) p(straight), as until 2026-12-24"},
     {"speed_levels", &CandidateConfig::speed_levels, "", 1, 20, "speed sets from speed down to slow_speed"},
     {"max_turn_rate", &CandidateConfig::max_turn_rate, "rad/s", 0.01, 10, "largest turn rate of a candidate"},
     {"turn_samples", &CandidateConfig::turn_samples, "", 1, 201, "turn rates per speed set, from -max to +max"},
@@ -187,7 +190,7 @@ const FieldTable<SteeringConfig> kSteering{
      "horizontal field of view taken for the flow-to-angle conversion when the camera reports no intrinsics"},
     {"sigma_w", &SteeringConfig::sigma_w, "keyframes", 0.1, 100, "weight spread over the flow window (the paper's sigma_w)"},
     {"heading_at_place", &SteeringConfig::heading_at_place, "", 0, 0,
-     "true: each flow's heading error is taken against the taught heading at the robot's place between keyframes (the tracker's cell position; see tracking.cell_reach_m), K_l+n's plus the taught turn from K_l+n to there; false (default): against K_l+n's own (runtime/repeat/heading_controller.hpp; measured in docs/telemetry.md)"},
+     "true: each flow's heading error is taken against the taught heading at the robot's place between keyframes (the tracker's cell position; see tracking.cell_reach_m), K_l+n's plus the taught turn from K_l+n to there (default since 2026-12-24: seasonal tracking 96.0 against 91.3 % in 6 seeds); false: against K_l+n's own (runtime/repeat/heading_controller.hpp; measured in docs/telemetry.md)"},
 };
 
 const FieldTable<DetourConfig> kDetour{

@@ -2,7 +2,9 @@
 // Guidance stage of the repeat loop (DESIGN.md section 8, steps 3-4): the flow window of the tracking
 // result -> movement probability -> goal direction, and the speed wanted: from slow_speed (turning or
 // unsure) to the fast speed (confident of going straight) with p(straight),
-//   v = slow + (fast - slow) * p_straight,
+//   v = slow + (fast - slow) * min(1, p_straight / full_speed_p_straight),
+// (full_speed_p_straight 1: linear in p_straight; the default exp(-1/2): full speed while the flows are
+// within one sigma of straight ahead),
 // where fast is the taught speed at the tracked keyframe times taught_speed_gain, within
 // [slow_speed, max_speed] (follow_taught_speed; `speed` where the map has no usable capture times or
 // following is off); and slow_speed where the taught odometry shows a corner, or the route's end, within

@@ -35,10 +35,11 @@
 // its place. The heading the teach had at the robot's place (the tracker's cell position) is K_l+n's
 // plus the taught turn from K_l+n to there, dtheta_n, so that is added to each flow's error. Without it,
 // the error against the window said "turned too far" all through a corner's entry and took 0.15 to
-// 0.35 rad/s off the taught turn (docs/telemetry.md, 2026-12-23). Opt-in: with tracking.cell_reach_m
-// 0.15 (which lets the odometry place the robot within a corner) the seasonal repeat's tracking rose from
-// 90.1 to 93.3 % on average over 6 seeds, but not to 90 % in every run, and its end-point distance rose from
-// 0.069 to 0.177 m; with 0.25 m all three were worse.
+// 0.35 rad/s off the taught turn (docs/telemetry.md, 2026-12-23). With tracking.cell_reach_m 0.15 (which
+// lets the odometry place the robot within a corner) and at the speed the straights were taught at
+// (candidates.full_speed_p_straight), the default since 2026-12-24: on the seasonal repeat, 6 seeds,
+// tracking 96.0 % on average (88.4 to 98.9) against 91.3 % without, lateral RMSE 0.118 against 0.187 m,
+// the end-point distance 0.26 against 0.13 m (the last 3.3 m are driven on odometry either way).
 //
 // Pure: the flows, the camera's focal length, the last turn rate and the loop's delay in; the goal out.
 
@@ -54,7 +55,7 @@ struct SteeringConfig {
   double max_goal_deg = 45.0;     // deg: the goal's magnitude at most
   double fallback_hfov_deg = 60.0;  // deg: horizontal field of view when the camera gives no intrinsics
   double sigma_w = 2.0;           // keyframes: the window's weight spread (the paper's sigma_w)
-  bool heading_at_place = false;  // the error against the taught heading at the robot's place (see above; opt-in)
+  bool heading_at_place = true;  // the error against the taught heading at the robot's place (see above)
 };
 
 struct SteeringInputs {

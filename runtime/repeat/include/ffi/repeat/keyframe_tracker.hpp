@@ -60,7 +60,7 @@ struct TrackingConfig {
   double process_noise = 0.3;      // Kalman: keyframes^2 per keyframe of odometry travel
   double measurement_noise = 0.25; // Kalman: keyframes^2 of a match with 100 inliers (scales 100 / inliers)
   double cell_tie_ratio = 0.9;     // keyframes matched with at least this x the best's inliers share its cell; 1: the best alone
-  double cell_reach_m = 0.0;       // m: a match's cell reaches at least this far either side of the keyframe (beyond half an edge); 0: half an edge
+  double cell_reach_m = 0.15;      // m: a match's cell reaches at least this far either side of the keyframe (beyond half an edge); 0: half an edge (until 2026-12-24)
   int match_threads = 2;           // keyframes matched at once (K_l and K_l+1 side by side); 1: one after another
   // K_l+2 is matched too where the taught edge K_l+1 -> K_l+2 turns by at least this much (degrees) within
   // kMinSpacingM of travel (a turn on the spot: keyframes a few degrees apart); 0: never.

@@ -32,6 +32,13 @@ struct CandidateConfig {
   double taught_speed_gain = 1.0;
   double max_speed = 1.0;        // m/s
   double slow_speed = 0.1;       // m/s of the slow set; sets in between are spread evenly
+  // The confidence that sets the wanted speed between slow_speed and the fast speed (guidance.hpp):
+  // min(1, p(straight) / full_speed_p_straight). 1: v = slow + (fast - slow) p(straight) (until
+  // 2026-12-24); the default exp(-1/2), p(straight) of flows one sigma_px off centre: within a flow's
+  // sigma the robot is on course and drives at the fast speed. On the winter repeat p(straight) on
+  // straights had a median of 0.88 with flows no larger than summer's steering allows, and the linear
+  // law kept the robot at 0.41 m/s on straights taught at 0.5 (docs/telemetry.md, 2026-12-24).
+  double full_speed_p_straight = 0.6065306597126334;
   int speed_levels = 3;          // number of speed sets from speed down to slow_speed
   double max_turn_rate = 0.8;    // rad/s
   int turn_samples = 21;         // omega values from -max to +max
