@@ -238,7 +238,7 @@ std::optional<BridgeGuidance> RepeatLoop::bridgeFor(const Localised& l, drivers:
     // no odometry: nothing to drive by
   } else if (l.decide && tracking.state == TrackingState::Tracking && tracking.tracked_flow && tracking.tracked_flow->flow.inliers >= bc.min_inliers &&
              l.fresh_odometry) {  // (published, between decisions: the held match is not a new anchor)
-    bridge_.anchor(route_, tracking.position, *odometry_);
+    bridge_.anchor(route_, tracking.cell_position, *odometry_);  // where the odometry places it within the match's cell (odometry_bridge.hpp)
   } else if (tracking.state != TrackingState::Tracking && static_cast<int>(l.features.size()) >= bc.min_features && l.fresh_odometry) {
     bridge = bridge_.guide(route_, odometry_);
     if (bridge && !bridging_ && hooks_.log) {

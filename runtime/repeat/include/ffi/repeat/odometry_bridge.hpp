@@ -7,8 +7,11 @@
 // stay on; a match found again ends the bridge; past max_distance_m the robot stops as lost.
 //
 // The geometry, in the taught odometry frame of the anchor's segment:
-//   anchor: at the last confident match the robot is taken to be at the taught pose A = pose(s_a) (the
-//           filtered along-route position s_a, interpolated between keyframes), its odometry then P_a;
+//   anchor: at the last confident match the robot is taken to be at the taught pose A = pose(s_a) (s_a
+//           the tracker's cell position, interpolated between keyframes: the odometry within the matched
+//           keyframe's cell; the filtered position, which each match pulls towards the keyframe's
+//           index, anchored the winter repeat's last 3.3 m a keyframe behind the robot in 2 of 6 runs,
+//           0.39 m past the end, 0.26 m mean against 0.16 m, docs/telemetry.md), its odometry then P_a;
 //   now:    the robot's estimate E = A (+) (P_a^-1 (+) P_now) (the odometry move since, composed on A);
 //   along:  E projected on the taught polyline from the anchor on: the along-route distance a(E), never
 //           more than 1 m behind the last projection (a route that passes one place twice is not
