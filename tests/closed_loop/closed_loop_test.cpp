@@ -384,7 +384,7 @@ std::filesystem::path michiganSummerMap() {
 // least 0.15 m and the taught speed on straights (2026-12-24) 88.4 to 98.9 % in 6 seeds and 97.5 % in
 // one more. Issue 13's 95 % is the goal; this floor catches a regression of that size.
 constexpr double kSeasonalTrackingFloor = 0.80;
-// A static route, held to issue 13's 1.2 times the teach: 1.08 to 1.13 in 7 runs since the taught speed
+// A static route (no people), held to issue 13's 1.2 times the teach: 1.08 to 1.13 in 7 runs since the taught speed
 // is driven on straights (2026-12-24); 1.21 to 1.26 before, at slow + (fast - slow) p(straight).
 constexpr double kSeasonalDurationRatio = 1.2;
 

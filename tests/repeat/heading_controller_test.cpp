@@ -54,7 +54,7 @@ TEST(HeadingController, OneFlowIsTheHeadingErrorTimesTheGainTimesHalfTheHorizon)
 // 0.2 rad on from K_l's and 0.1 rad short of K_l+1's, so 0.2 is added to f_0's error and -0.1 to f_1's.
 TEST(HeadingController, TheErrorIsAgainstTheTaughtHeadingAtTheRobotsPlace) {
   SteeringConfig c = unitGain();
-  c.heading_at_place = true;  // opt-in
+  c.heading_at_place = true;  // the default since 2026-12-24
   const double w1 = std::exp(-1.0 / 8.0);
   auto in = flows({50.0, -100.0});
   in.turn_to_place_rad = {0.2, -0.1};
@@ -63,7 +63,7 @@ TEST(HeadingController, TheErrorIsAgainstTheTaughtHeadingAtTheRobotsPlace) {
   // A missing flow drops its turn too.
   in.flows = {std::nullopt, -100.0};
   EXPECT_NEAR(steerTowardsRoute(in, c).heading_error_deg, (std::atan(-100.0 / 500.0) - 0.1) * kDeg, 1e-9);
-  // Off (the default): the flows alone.
+  // Off (the default until 2026-12-24): the flows alone.
   c.heading_at_place = false;
   EXPECT_NEAR(steerTowardsRoute(in, c).heading_error_deg, std::atan(-100.0 / 500.0) * kDeg, 1e-9);
 }

@@ -106,6 +106,20 @@ TEST(OdometryBridge, EndsAtAJunctionAndWithoutOdometryAndWhenDisabled) {
   EXPECT_FALSE(disabled.guide(route, odomAt(1.1, 0.0, 0.0)));
 }
 
+// The tracker's cell position reaches half an edge back across a junction: a robot placed at 7.6,
+// nearer the next segment's first keyframe (8) than the old segment's last (7), is anchored at 8, in
+// the segment it is in; at 7.4 at 7, where the bridge ends (the junction is there).
+TEST(OdometryBridge, APlaceBetweenSegmentsNearerTheNextIsAnchoredInTheNext) {
+  const auto junction = straightRoute(2);  // keyframes 0..7 in segment 1, keyframe 8 in segment 2
+  OdometryBridge bridge;
+  bridge.anchor(junction, 7.6, odomAt(3.8, 0.0, 0.0));
+  const auto g = bridge.guide(junction, odomAt(3.8, 0.0, 0.0));
+  ASSERT_TRUE(g);
+  EXPECT_EQ(g->anchor_keyframe, 8u);
+  bridge.anchor(junction, 7.4, odomAt(3.7, 0.0, 0.0));
+  EXPECT_FALSE(bridge.guide(junction, odomAt(3.7, 0.0, 0.0)));
+}
+
 TEST(OdometryBridge, APlacePassedTwiceIsProjectedOnThePassUnderWay) {
   // Out along x to 2 m, back along y = 0.3: from the anchor at the start, a robot 0.5 m out lies 0.3 m
   // from the way back too, but that pass is beyond the reach of the distance driven.

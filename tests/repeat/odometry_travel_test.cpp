@@ -296,6 +296,8 @@ TEST(TaughtRouteAhead, TheSpeedIsFullWhileTheFlowsAreWithinOneSigmaOfStraightAhe
   // 1: linear in p(straight), as before (f = 10 px: 0.1 + 0.3 * 0.8825 = 0.3648).
   c.full_speed_p_straight = 1.0;
   EXPECT_NEAR(wanted(10.0), 0.1 + 0.3 * std::exp(-0.125), 1e-9);
+  // A NaN flow makes a NaN speed, for the loop's guard to stop on (min(1, NaN) would have been full speed).
+  EXPECT_FALSE(std::isfinite(wanted(std::nan(""))));
   // No valid decision (no flows): slow_speed.
   TrackingResult none = straightAheadAt(0);
   none.flows = {std::nullopt, std::nullopt};

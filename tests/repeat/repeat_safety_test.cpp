@@ -508,7 +508,7 @@ TEST(KeyframeTrackerPrediction, TheCellPositionIsTheOdometrysWithinTheBestKeyfra
   std::vector<cv::Mat> images = straightRouteViews();
   MemoryKeyframes route(images, orb);  // straight, 0.2 m apart
   const auto k5 = orb.detectAndCompute(images[5]);
-  TrackingConfig half_edge;  // the cell of half an edge (cell_reach_m 0; keyframes 0.2 m apart are beyond its 0.15 default)
+  TrackingConfig half_edge;  // the cell of half an edge, 0.1 m here (cell_reach_m 0; the 0.15 m default would widen it)
   half_edge.cell_reach_m = 0.0;
   const auto after = [&](double forward_m) {
     KeyframeTracker tracker(route, {}, half_edge, 4.0);

@@ -128,7 +128,7 @@ GuidanceResult guide(const TrackingResult& tracking, int image_width_px, const K
   if (c.follow_taught_speed) {
     if (g.taught_speed) fast = std::clamp(*g.taught_speed * c.taught_speed_gain, c.slow_speed, std::max(c.slow_speed, c.max_speed));
   }
-  const double confidence = std::min(1.0, straight / c.full_speed_p_straight);
+  const double confidence = std::min(straight / c.full_speed_p_straight, 1.0);  // (this order passes a NaN on to the loop's guard)
   g.wanted_speed = cornerAndEndLimitedSpeed(route, tracking.tracked, c.slow_speed + (fast - c.slow_speed) * confidence, fast, c);
   g.upcoming_turn_deg = upcomingTurnDeg(route, tracking.tracked, c.corner_lookahead_m);
   return g;

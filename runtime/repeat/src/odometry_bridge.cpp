@@ -32,7 +32,15 @@ void OdometryBridge::anchor(const KeyframeSource& route, double position, const 
   Anchor a;
   a.keyframe = static_cast<std::size_t>(std::floor(p));
   a.fraction = p - static_cast<double>(a.keyframe);
-  a.taught = taughtPoseAt(route, p);
+  // Past the last keyframe of a segment, nearer the next segment's first (a match's cell reaches half an
+  // edge back across a junction): anchored there, in the segment the robot is in, not at the old
+  // segment's end, where the bridge would end at once.
+  if (a.fraction >= 0.5 && a.keyframe + 1 < route.size() &&
+      route.taughtPose(a.keyframe + 1).segment_id != route.taughtPose(a.keyframe).segment_id) {
+    ++a.keyframe;
+    a.fraction = 0.0;
+  }
+  a.taught = taughtPoseAt(route, static_cast<double>(a.keyframe) + a.fraction);
   a.odometry = odometry;
   anchor_ = a;
   last_odometry_ = odometry;

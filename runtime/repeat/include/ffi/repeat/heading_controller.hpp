@@ -39,7 +39,8 @@
 // lets the odometry place the robot within a corner) and at the speed the straights were taught at
 // (candidates.full_speed_p_straight), the default since 2026-12-24: on the seasonal repeat, 6 seeds,
 // tracking 96.0 % on average (88.4 to 98.9) against 91.3 % without, lateral RMSE 0.118 against 0.187 m,
-// the end-point distance 0.26 against 0.13 m (the last 3.3 m are driven on odometry either way).
+// the end-point distance 0.26 against 0.13 m (the last 3.3 m are driven on odometry either way; 0.16 m
+// once the bridge was anchored at the cell position, odometry_bridge.hpp).
 //
 // Pure: the flows, the camera's focal length, the last turn rate and the loop's delay in; the goal out.
 
