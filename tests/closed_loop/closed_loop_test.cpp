@@ -382,8 +382,10 @@ std::filesystem::path michiganSummerMap() {
 // counted up to the look-ahead and from the cell position (2026-12-23) 84.4 to 97.2 % in 6 seeds on one
 // map, 89.5 to 91.1 % in 4 before on the same map. With the heading at the robot's place, a cell of at
 // least 0.15 m and the taught speed on straights (2026-12-24) 88.4 to 98.9 % in 6 seeds and 97.5 % in
-// one more. Issue 13's 95 % is the goal; this floor catches a regression of that size.
-constexpr double kSeasonalTrackingFloor = 0.80;
+// one more. With the bridge's own position reported while it steers (the last 3.3 m; before, the lost
+// tracker's filter, 3 keyframes behind for about 100 frames in some runs) 94.8 to 99.5 % in 6 seeds
+// (2026-12-24). Issue 13's 95 % is the goal; this floor catches a regression of that size.
+constexpr double kSeasonalTrackingFloor = 0.85;
 // A static route (no people), held to issue 13's 1.2 times the teach: 1.08 to 1.13 in 7 runs since the taught speed
 // is driven on straights (2026-12-24); 1.21 to 1.26 before, at slow + (fast - slow) p(straight).
 constexpr double kSeasonalDurationRatio = 1.2;

@@ -41,6 +41,9 @@ CycleRecord sample() {
   r.goal_gain = 0.6;
   r.heading_error_deg = -2.5;
   r.steering_gain_per_s = 1.5;
+  r.bridge_m = 1.25;
+  r.bridge_position = 41.5;
+  r.cell_position = 40.75;
   return r;
 }
 
@@ -69,11 +72,17 @@ TEST(CycleRecord, RoundTripsThroughItsSerialiser) {
   EXPECT_DOUBLE_EQ(back.goal_gain, 0.6);
   EXPECT_DOUBLE_EQ(back.heading_error_deg.value_or(0.0), -2.5);
   EXPECT_DOUBLE_EQ(back.steering_gain_per_s.value_or(0.0), 1.5);
+  EXPECT_DOUBLE_EQ(back.bridge_position.value_or(0.0), 41.5);
+  EXPECT_DOUBLE_EQ(back.cell_position.value_or(0.0), 40.75);
   // Written before the back-off and the damper existed (same version): read as "not backing off", gain 1.
   auto older = j;
   older.erase("backing_off");
   older.erase("goal_gain");
   older.erase("steering");
+  older.erase("bridge_position");
+  older.erase("cell_position");
+  EXPECT_FALSE(cycleRecordFromJson(older).cell_position.has_value());
+  EXPECT_FALSE(cycleRecordFromJson(older).bridge_position.has_value());
   EXPECT_FALSE(cycleRecordFromJson(older).heading_error_deg.has_value());
   EXPECT_FALSE(cycleRecordFromJson(older).backing_off);
   EXPECT_DOUBLE_EQ(cycleRecordFromJson(older).goal_gain, 1.0);

@@ -1154,6 +1154,12 @@ TEST(RepeatLoopStep, ImagesThatStopMatchingAreBridgedByOdometryForAtMostItsDista
         EXPECT_EQ(r.decision, Decision::Drive) << k << " " << r.stop_detail;
         EXPECT_LE(*r.bridge_m, c.bridge.max_distance_m + 1e-9);
         EXPECT_LE(r.wanted_speed, c.bridge.max_speed + 1e-9);
+        // Where the bridge has the robot, and the keyframe reported: anchored at keyframe 0, 0.2 m apart.
+        ASSERT_TRUE(r.bridge_position) << k;
+        EXPECT_NEAR(*r.bridge_position, x / 0.2, 0.3) << k;
+        EXPECT_EQ(r.tracked, static_cast<std::size_t>(std::lround(*r.bridge_position))) << k;
+      } else {
+        EXPECT_FALSE(r.bridge_position) << k;
       }
     }
     EXPECT_EQ(r.state, TrackingState::Lost) << variant;

@@ -90,6 +90,7 @@ json toJson(const CycleRecord& r) {
   j["state"] = r.state ? json(toString(*r.state)) : json(nullptr);
   j["tracked"] = r.tracked;
   j["position"] = r.position;
+  j["cell_position"] = optionalJson(r.cell_position);
   j["relocalised"] = r.relocalised;
   json matched = json::array();
   for (const auto& m : r.matched) matched.push_back({{"keyframe", m.keyframe}, {"inliers", m.inliers}});
@@ -117,6 +118,7 @@ json toJson(const CycleRecord& r) {
   j["goal_gain"] = r.goal_gain;
   j["steering"] = {{"heading_error_deg", optionalJson(r.heading_error_deg)}, {"gain_per_s", optionalJson(r.steering_gain_per_s)}};
   j["bridge_m"] = optionalJson(r.bridge_m);
+  j["bridge_position"] = optionalJson(r.bridge_position);
   j["decision"] = toString(r.decision);
   j["stop_reason"] = toString(r.stop_reason);
   j["stop_detail"] = r.stop_detail;
@@ -146,6 +148,7 @@ CycleRecord cycleRecordFromJson(const json& j) {
   if (const auto state = in.optional<std::string>("state")) r.state = enumFrom(*state, kStates, "state");
   r.tracked = in.get<std::size_t>("tracked");
   r.position = in.get<double>("position");
+  r.cell_position = in.optional<double>("cell_position");  // added within version 2 (2026-12-24)
   r.relocalised = in.get<bool>("relocalised");
   for (const auto& m : in.at("matched")) {
     const Reader mi(m);
@@ -182,6 +185,7 @@ CycleRecord cycleRecordFromJson(const json& j) {
     r.steering_gain_per_s = st.optional<double>("gain_per_s");
   }
   r.bridge_m = in.optional<double>("bridge_m");  // added within version 2
+  r.bridge_position = in.optional<double>("bridge_position");  // added within version 2 (2026-12-24)
   r.decision = enumFrom(in.get<std::string>("decision"), kDecisions, "decision");
   r.stop_reason = enumFrom(in.get<std::string>("stop_reason"), kAllStopReasons, "stop_reason");
   r.stop_detail = in.get<std::string>("stop_detail");

@@ -257,9 +257,8 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
         cell_hi = std::max(cell_hi, static_cast<double>(index));
       }
     }
-    const double reach_back = config_.cell_reach_m > 0.0 ? cellReach(static_cast<std::size_t>(cell_lo), false) : 0.5;
-    const double reach_ahead = config_.cell_reach_m > 0.0 ? cellReach(static_cast<std::size_t>(cell_hi), true) : 0.5;
-    cell_s_ = std::clamp(cell_s_, cell_lo - reach_back, cell_hi + reach_ahead);
+    cell_s_ = std::clamp(cell_s_, cell_lo - cellReach(static_cast<std::size_t>(cell_lo), false),
+                         cell_hi + cellReach(static_cast<std::size_t>(cell_hi), true));
     r.state = TrackingState::Tracking;
     r.tracked = matches[best].first;
     r.tracked_flow = matches[best].second;

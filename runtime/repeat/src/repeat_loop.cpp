@@ -218,6 +218,7 @@ RepeatLoop::Localised RepeatLoop::localise(const drivers::TimedImage& frame, dri
   r.state = tracking.state;
   r.tracked = tracking.tracked;
   r.position = tracking.position;
+  if (r.frame) r.cell_position = tracking.cell_position;
   r.relocalised = tracking.relocalised;
   for (std::size_t k = 0; k < tracking.matched.size(); ++k) r.matched.push_back({tracking.matched[k], tracking.inliers[k]});
   r.flows = tracking.flows;
@@ -254,6 +255,12 @@ std::optional<BridgeGuidance> RepeatLoop::bridgeFor(const Localised& l, drivers:
   }
   bridging_ = bridge.has_value();
   if (bridge) r.bridge_m = bridge->travelled_m;
+  if (bridge && !l.along) {
+    // The bridge steers and arrives by its projection: that is where the loop has the robot, and the
+    // keyframe it reports, not the lost tracker's filter (which each weak last match pulled back).
+    r.bridge_position = bridge->position;
+    r.tracked = tracked_ = static_cast<std::size_t>(std::clamp(std::lround(bridge->position), 0L, static_cast<long>(route_.size()) - 1));
+  }
   return bridge;
 }
 

@@ -52,6 +52,7 @@ struct CycleRecord {
   std::optional<TrackingState> state;
   std::size_t tracked = 0;
   double position = 0.0;               // filtered along-route position (keyframes)
+  std::optional<double> cell_position;  // the tracker's cell position (keyframes; keyframe_tracker.hpp): the bridge's anchor
   bool relocalised = false;
   std::vector<KeyframeMatch> matched;
   std::vector<std::optional<double>> flows;  // px, the window used for steering
@@ -80,6 +81,9 @@ struct CycleRecord {
   // The odometry bridge (odometry_bridge.hpp) steered this cycle: odometry path length since the last
   // confident match; empty: not bridging.
   std::optional<double> bridge_m;
+  // ... and where it places the robot along the route (keyframes, fractional); while it steers, `tracked`
+  // is the keyframe nearest this, the one the loop steers and arrives by, not the lost tracker's.
+  std::optional<double> bridge_position;
 
   // Decision.
   Decision decision = Decision::Stop;
