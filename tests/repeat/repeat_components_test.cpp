@@ -241,6 +241,44 @@ TEST(KeyframeTracker, KeepsUpThroughATurnTaughtOnTheSpotWithTheLookahead) {
   EXPECT_LE(worstLag(2.0), 2);
 }
 
+// window_at_cell: where the odometry has carried the cell position past K_l+1 while the filter, pulled back
+// by a match, still has l behind it, the keyframe ahead of the cell is matched too and wins when the robot
+// is there (a corner's entry on the seasonal route: K_40 and K_41 tied while the robot had passed both).
+// Keyframes 0.2 m apart on a straight, views 30 px apart; the live image is K_3's, the filter at 1.74.
+TEST(KeyframeTracker, TheWindowReachesTheKeyframeAheadOfTheCellPosition) {
+  ffi::test::TempDir dir;
+  const cv::Mat scene = ffi::test::texturedScene({640 + 8 * 30 + 40, 500}, 31);
+  ffi::vision::OrbExtractor orb;
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < 8; ++i) images.push_back(ffi::test::window(scene, 30 * i));
+  writeRouteMap(dir / "straight.ffimap", images, orb);
+  const auto map = ffi::mapformat::MapStore::open(dir / "straight.ffimap");
+  const auto trackedAtThree = [&](bool window_at_cell) {
+    RouteKeyframes route(map, "");
+    TrackingConfig config;
+    config.window_at_cell = window_at_cell;
+    KeyframeTracker tracker(route, {}, config, 1.0);
+    // K_1's view with the odometry at 1.4: the filter stays near 1, the cell keeps the odometry's 1.4.
+    const auto first = tracker.update(orb.detectAndCompute(images[1]), BodyMotion{0.08, 0.0, 0.0});
+    EXPECT_EQ(first.tracked, 1u);
+    EXPECT_NEAR(first.cell_position, 1.4, 0.05);
+    EXPECT_LT(first.position, 1.3);
+    // 0.7 keyframes more by odometry (cell 2.1, filter about 1.75: l = 1); the robot is at K_3.
+    const auto r = tracker.update(orb.detectAndCompute(images[3]), BodyMotion{0.14, 0.0, 0.0});
+    EXPECT_EQ(r.state, TrackingState::Tracking);
+    if (window_at_cell) {
+      EXPECT_EQ(r.matched.size(), 3u) << "K_1, K_2 and K_3, the keyframe ahead of the cell";
+      EXPECT_EQ(r.flows_from, 2u) << "the flows of the winner and the keyframe before it steer";
+      EXPECT_EQ(r.flows.size(), 2u);
+    } else {
+      EXPECT_EQ(r.matched.size(), 2u);
+    }
+    return r.tracked;
+  };
+  EXPECT_EQ(trackedAtThree(false), 2u) << "K_1 and K_2 alone: the robot at K_3 is tracked one behind";
+  EXPECT_EQ(trackedAtThree(true), 3u);
+}
+
 // Matching keyframes side by side changes the time, nothing else: the same walk along a route, with
 // jumps that make the tracker search a window, gives the same matches, inliers, flows and positions on
 // one thread as on three.

@@ -105,6 +105,16 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
   // one per frame; with K_l and K_l+1 alone the measurement can never be ahead of l + 1 and the
   // position fell 3 to 5 keyframes behind through such corners. There the window reaches K_l+2.
   if (config_.turn_lookahead_deg > 0 && next != l && next + 1 < route_.size() && turnTaughtOnTheSpot(next)) window.push_back(next + 1);
+  // window_at_cell: where the odometry has carried the cell position past K_l+1 (a corner's entry, where
+  // K_l and K_l+1 tie while the robot has passed both), the keyframes up to the first one ahead of it are
+  // matched too, kMaxLookaheadKeyframes at most.
+  if (config_.window_at_cell) {
+    const auto ahead_of_cell = static_cast<std::size_t>(std::clamp(std::floor(cell_s_) + 1.0, 0.0, last));
+    for (std::size_t k = next + 1; k <= ahead_of_cell && window.size() < 2 + kMaxLookaheadKeyframes; ++k) {
+      if (route_.taughtPose(k).segment_id != route_.taughtPose(next).segment_id) break;
+      if (std::find(window.begin(), window.end(), k) == window.end()) window.push_back(k);
+    }
+  }
   matchAll(window);
   r.flows_from = l;
   for (std::size_t k = 0; k < matches.size() && k < 2; ++k) {  // the flow window: K_l, K_l+1
@@ -229,14 +239,14 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     }
   }
 
-  // K_l+2 (a turn on the spot) matched best: steering follows the keyframes the robot is between now,
-  // K_l+1 and K_l+2, not the one it has turned past.
-  if (found && !r.relocalised && window.size() == 3 && matches[best].first == window[2]) {
+  // A keyframe beyond K_l+1 (the turn lookahead, the cell's) matched best: steering follows the keyframes
+  // the robot is between now, the winner and the one before it, not those it has passed.
+  if (found && !r.relocalised && best >= 2 && best < window.size()) {
     r.flows.clear();
-    r.flows_from = window[1];
-    for (std::size_t k = 1; k < 3; ++k) {
-      const auto& m = matches[k].second;
-      r.flows.push_back(m.flow.valid ? std::optional<double>(m.value) : std::nullopt);
+    r.flows_from = window[best] - 1;
+    for (const std::size_t k : {window[best] - 1, window[best]}) {
+      const auto m = std::find_if(matches.begin(), matches.end(), [k](const auto& x) { return x.first == k; });
+      r.flows.push_back(m != matches.end() && m->second.flow.valid ? std::optional<double>(m->second.value) : std::nullopt);
     }
   }
   if (found) {

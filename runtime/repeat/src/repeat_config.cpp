@@ -46,6 +46,8 @@ const FieldTable<TrackingConfig> kTracking{
      "a match places the robot no closer than this much taught travel to the keyframe (its cell reaches at least this far either side, and half an edge at least); the odometry places it within (the cell position, for the taught turn ahead and the heading at the robot's place); default 0.15 (with steering.heading_at_place; 0.25 was worse); 0: half an edge"},
     {"turn_lookahead_deg", &TrackingConfig::turn_lookahead_deg, "deg", 0, 90,
      "where the taught edge after K_l+1 turns by at least this much within 5 cm of travel (a turn on the spot, keyframes a few degrees apart), K_l+2 is matched too, so that the position can keep up with a robot passing more than one keyframe per frame; 0: only K_l and K_l+1"},
+    {"window_at_cell", &TrackingConfig::window_at_cell, "", 0, 0,
+     "true: where the cell position (the odometry within the last match's cell) is past K_l+1, the keyframes up to the first one ahead of it are matched too (3 more at most), so that where K_l and K_l+1 tie while the odometry has carried the robot past both (a corner's entry) the keyframes it is at can win; false (default): K_l and K_l+1"},
     {"match_threads", &TrackingConfig::match_threads, "threads", 1, 16,
      "keyframes matched and verified at once (K_l and K_l+1 side by side, the search window spread over them); the results do not depend on it, only the cycle's time does; 1: one after another"},
 };

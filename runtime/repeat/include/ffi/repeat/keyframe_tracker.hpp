@@ -65,7 +65,12 @@ struct TrackingConfig {
   // K_l+2 is matched too where the taught edge K_l+1 -> K_l+2 turns by at least this much (degrees) within
   // kMinSpacingM of travel (a turn on the spot: keyframes a few degrees apart); 0: never.
   double turn_lookahead_deg = 0.0;
+  // Where the cell position is past K_l+1, the keyframes up to the first one ahead of it are matched too
+  // (kMaxLookaheadKeyframes at most): the odometry says the robot may be there.
+  bool window_at_cell = false;
 };
+
+inline constexpr std::size_t kMaxLookaheadKeyframes = 3;  // matched beyond K_l+1 (TrackingConfig::window_at_cell)
 
 enum class TrackingState { Tracking, Searching, Lost };
 const char* toString(TrackingState state);
