@@ -166,6 +166,7 @@ ffi_add_gtest(repeat_tests
           repeat/stuck_recovery_test.cpp
           repeat/heading_damper_test.cpp
           repeat/heading_controller_test.cpp
+          repeat/heading_place_test.cpp
           repeat/moving_obstacles_test.cpp
           repeat/passive_safety_test.cpp
   LIBS ffi::repeat ffi::vision)

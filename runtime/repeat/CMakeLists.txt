@@ -15,6 +15,7 @@ ffi_library(repeat SOURCES
   src/turn_in_place.cpp
   src/odometry_travel.cpp
   src/route_keyframes.cpp
+  src/heading_place.cpp
   src/keyframe_tracker.cpp
   src/localisation.cpp
   src/guidance.cpp

@@ -44,6 +44,7 @@ CycleRecord sample() {
   r.bridge_m = 1.25;
   r.bridge_position = 41.5;
   r.cell_position = 40.75;
+  r.heading_place = 43.9;
   return r;
 }
 
@@ -74,6 +75,7 @@ TEST(CycleRecord, RoundTripsThroughItsSerialiser) {
   EXPECT_DOUBLE_EQ(back.steering_gain_per_s.value_or(0.0), 1.5);
   EXPECT_DOUBLE_EQ(back.bridge_position.value_or(0.0), 41.5);
   EXPECT_DOUBLE_EQ(back.cell_position.value_or(0.0), 40.75);
+  EXPECT_DOUBLE_EQ(back.heading_place.value_or(0.0), 43.9);
   // Written before the back-off and the damper existed (same version): read as "not backing off", gain 1.
   auto older = j;
   older.erase("backing_off");
@@ -81,7 +83,9 @@ TEST(CycleRecord, RoundTripsThroughItsSerialiser) {
   older.erase("steering");
   older.erase("bridge_position");
   older.erase("cell_position");
+  older.erase("heading_place");
   EXPECT_FALSE(cycleRecordFromJson(older).cell_position.has_value());
+  EXPECT_FALSE(cycleRecordFromJson(older).heading_place.has_value());
   EXPECT_FALSE(cycleRecordFromJson(older).bridge_position.has_value());
   EXPECT_FALSE(cycleRecordFromJson(older).heading_error_deg.has_value());
   EXPECT_FALSE(cycleRecordFromJson(older).backing_off);

@@ -279,6 +279,37 @@ TEST(KeyframeTracker, TheWindowReachesTheKeyframeAheadOfTheCellPosition) {
   EXPECT_EQ(trackedAtThree(true), 3u);
 }
 
+// cell_by_scale: on a straight the winner by inliers can be the keyframe behind a robot that has passed it
+// (in winter K_k kept winning 0.1 to 0.5 m past it), and the cell, which ends half an edge after the
+// winner, held the robot back; the scale ratios say which keyframes the robot is between. Keyframes
+// 0.4 m apart are zooms of one scene by 1 + 0.1 i (driving towards it); K_3's view is half covered, so
+// that K_2 wins; the robot is at 2.8 (zoom 1.28: 1.07 x K_2's view, 0.98 x K_3's), its odometry too.
+TEST(KeyframeTracker, OnAStraightTheScaleRatiosKeepTheCellBetweenTheKeyframesTheRobotIsBetween) {
+  ffi::test::TempDir dir;
+  const cv::Mat scene = ffi::test::texturedScene({640, 480}, 43);
+  ffi::vision::OrbExtractor orb;
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < 6; ++i) images.push_back(ffi::test::zoom(scene, 1.0 + 0.1 * i));
+  cv::rectangle(images[3], cv::Rect(0, 0, 640, 300), cv::Scalar(128, 128, 128), cv::FILLED);
+  writeRouteMap(dir / "straight.ffimap", images, orb, {0.4, 0.0, 0.0});
+  const auto map = ffi::mapformat::MapStore::open(dir / "straight.ffimap");
+  const auto cellAt = [&](bool cell_by_scale) {
+    RouteKeyframes route(map, "");
+    TrackingConfig config;
+    config.cell_by_scale = cell_by_scale;
+    KeyframeTracker tracker(route, {}, config, 2.0);
+    const auto first = tracker.update(orb.detectAndCompute(images[2]), BodyMotion{});
+    EXPECT_EQ(first.tracked, 2u);
+    const auto r = tracker.update(orb.detectAndCompute(ffi::test::zoom(scene, 1.28)), BodyMotion{0.32, 0.0, 0.0});
+    EXPECT_EQ(r.state, TrackingState::Tracking);
+    EXPECT_EQ(r.tracked, 2u) << "K_3 half covered: K_2 must win, or the test shows nothing";
+    EXPECT_EQ(r.matched.size(), 2u);
+    return r.cell_position;
+  };
+  EXPECT_NEAR(cellAt(false), 2.5, 1e-9) << "the winner's cell ends half an edge after it";
+  EXPECT_NEAR(cellAt(true), 2.8, 0.02) << "past K_2 and before K_3: the odometry's 2.8 stands";
+}
+
 // Matching keyframes side by side changes the time, nothing else: the same walk along a route, with
 // jumps that make the tracker search a window, gives the same matches, inliers, flows and positions on
 // one thread as on three.

@@ -91,6 +91,7 @@ json toJson(const CycleRecord& r) {
   j["tracked"] = r.tracked;
   j["position"] = r.position;
   j["cell_position"] = optionalJson(r.cell_position);
+  j["heading_place"] = optionalJson(r.heading_place);
   j["relocalised"] = r.relocalised;
   json matched = json::array();
   for (const auto& m : r.matched) matched.push_back({{"keyframe", m.keyframe}, {"inliers", m.inliers}});
@@ -149,6 +150,7 @@ CycleRecord cycleRecordFromJson(const json& j) {
   r.tracked = in.get<std::size_t>("tracked");
   r.position = in.get<double>("position");
   r.cell_position = in.optional<double>("cell_position");  // added within version 2 (2026-12-24)
+  r.heading_place = in.optional<double>("heading_place");  // added within version 2 (2026-12-24)
   r.relocalised = in.get<bool>("relocalised");
   for (const auto& m : in.at("matched")) {
     const Reader mi(m);

@@ -4,6 +4,7 @@
 #include <cmath>
 #include <future>
 
+#include "ffi/repeat/heading_place.hpp"
 #include "ffi/repeat/odometry_travel.hpp"
 
 namespace ffi::repeat {
@@ -77,6 +78,18 @@ double KeyframeTracker::cellReach(std::size_t k, bool ahead) const {
     reach += 1.0;
   }
   return std::max(0.5, reach);
+}
+
+bool KeyframeTracker::onAStraight(std::size_t j) const {
+  bool long_enough = false;
+  for (std::size_t i = j == 0 ? 0 : j - 1; i <= j && i + 1 < route_.size(); ++i) {  // the edges into and out of j
+    const TaughtPose a = route_.taughtPose(i), b = route_.taughtPose(i + 1);
+    if (a.segment_id != b.segment_id) continue;
+    const BodyMotion e = bodyMotion(a.x, a.y, a.theta, b.x, b.y, b.theta);
+    if (std::abs(e.turn_rad) * 180.0 / M_PI > config_.scale_max_turn_deg) return false;
+    long_enough = long_enough || std::hypot(e.forward_m, e.left_m) >= 0.1;
+  }
+  return long_enough;
 }
 
 TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const BodyMotion& move) {
@@ -253,7 +266,13 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     failures_ = 0;
     pending_.reset();  // a find waiting for confirmation must be confirmed by the frames right after it
     pending_frames_ = 0;
-    const auto z = static_cast<double>(matches[best].first);
+    // In a tight turn the winner's flow says where in the turn the robot is (heading_place.hpp).
+    const vision::PairFlow& win = matches[best].second;
+    if (config_.place_by_heading && fx_px_ > 0.0 && !r.relocalised && win.flow.valid && std::isfinite(win.value)) {
+      r.heading_place = placeByHeading(route_, matches[best].first, headingOffsetFromFlow(win.value, fx_px_),
+                                       config_.heading_place_curvature, config_.heading_place_max_deg * M_PI / 180.0);
+    }
+    const double z = r.heading_place.value_or(static_cast<double>(matches[best].first));
     const double R = config_.measurement_noise * 100.0 / std::max(1, matches[best].second.flow.inliers);
     const double K = p_ / (p_ + R);
     s_ = std::clamp(s_ + K * (z - s_), 0.0, last);
@@ -262,13 +281,34 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     double cell_lo = z, cell_hi = z;
     const double tie = config_.cell_tie_ratio * matches[best].second.flow.inliers;
     for (const auto& [index, m] : matches) {
-      if (keyframeGap(index, matches[best].first) == 1 && good(m) && m.flow.inliers >= tie) {
+      if (!r.heading_place && keyframeGap(index, matches[best].first) == 1 && good(m) && m.flow.inliers >= tie) {
         cell_lo = std::min(cell_lo, static_cast<double>(index));
         cell_hi = std::max(cell_hi, static_cast<double>(index));
       }
     }
-    cell_s_ = std::clamp(cell_s_, cell_lo - cellReach(static_cast<std::size_t>(cell_lo), false),
-                         cell_hi + cellReach(static_cast<std::size_t>(cell_hi), true));
+    // (From a fractional place, the reach of the keyframe behind it back and of the one ahead of it on: at least cell_reach_m.)
+    double lo = cell_lo - cellReach(static_cast<std::size_t>(std::floor(cell_lo)), false);
+    double hi = cell_hi + cellReach(static_cast<std::size_t>(std::ceil(cell_hi)), true);
+    if (config_.cell_by_scale && !r.heading_place) {
+      // On a straight the scale ratios of the winner and its neighbours say which keyframes the robot is between.
+      std::optional<std::size_t> passed, ahead;
+      for (const auto& [index, m] : matches) {
+        if (keyframeGap(index, matches[best].first) > 1 || !good(m) || !onAStraight(index)) continue;
+        if (m.flow.scale_ratio > 1.0 + config_.scale_margin) passed = std::max(passed.value_or(index), index);
+        if (m.flow.scale_ratio < 1.0 - config_.scale_margin) ahead = std::min(ahead.value_or(index), index);
+      }
+      if (passed && ahead && *passed < *ahead) {
+        lo = static_cast<double>(*passed);
+        hi = static_cast<double>(*ahead);
+      } else if (passed && !ahead) {
+        lo = static_cast<double>(*passed);
+        hi = std::min(last, lo + 1.0);
+      } else if (ahead && !passed) {
+        hi = static_cast<double>(*ahead);
+        lo = std::max(0.0, hi - 1.0);
+      }
+    }
+    cell_s_ = std::clamp(cell_s_, lo, hi);
     r.state = TrackingState::Tracking;
     r.tracked = matches[best].first;
     r.tracked_flow = matches[best].second;

@@ -169,6 +169,12 @@ CycleRecord RepeatLoop::step(const drivers::TimedImage& frame, drivers::Nanoseco
   return r;
 }
 
+std::optional<double> RepeatLoop::cameraFocalPx(int image_width_px) const {
+  const auto intrinsics = devices_.camera.intrinsics();
+  if (!intrinsics || intrinsics->width <= 0) return std::nullopt;
+  return intrinsics->fx * image_width_px / intrinsics->width;  // the camera's own, at this image's width
+}
+
 // Localisation: the frame's features, the odometry, and where on the route the robot is (by keyframe
 // tracking; by odometry for the baselines; held between the published behaviour's decisions).
 RepeatLoop::Localised RepeatLoop::localise(const drivers::TimedImage& frame, drivers::Nanoseconds now, CycleRecord& r) {
@@ -202,6 +208,7 @@ RepeatLoop::Localised RepeatLoop::localise(const drivers::TimedImage& frame, dri
     tracking = *held_tracking_;  // published, between decisions: what the last decision saw
   } else {
     localisation_.setDetouring(detour_.active());  // going round an obstacle: the odometry's position, not a look-alike's
+    localisation_.setFocalLength(cameraFocalPx(frame.image.cols).value_or(focalFromFov(frame.image.cols, config_.steering.fallback_hfov_deg)));
     tracking = localisation_.track(l.features, odometry);
     if (published_) {
       held_tracking_ = tracking;
@@ -219,6 +226,7 @@ RepeatLoop::Localised RepeatLoop::localise(const drivers::TimedImage& frame, dri
   r.tracked = tracking.tracked;
   r.position = tracking.position;
   if (r.frame) r.cell_position = tracking.cell_position;
+  r.heading_place = tracking.heading_place;
   r.relocalised = tracking.relocalised;
   for (std::size_t k = 0; k < tracking.matched.size(); ++k) r.matched.push_back({tracking.matched[k], tracking.inliers[k]});
   r.flows = tracking.flows;
@@ -287,9 +295,7 @@ double RepeatLoop::goalAndSpeed(const Localised& l, const GuidanceResult& guidan
         steer_in.turn_to_place_rad.push_back(taughtTurnBetweenDeg(route_, static_cast<double>(tracking.flows_from + n), tracking.cell_position) * M_PI / 180.0);
       }
     }
-    if (const auto intrinsics = devices_.camera.intrinsics(); intrinsics && intrinsics->width > 0) {
-      steer_in.fx_px = intrinsics->fx * frame.image.cols / intrinsics->width;  // the camera's own, at this image's width
-    }
+    steer_in.fx_px = cameraFocalPx(frame.image.cols);
     const SteeringResult steer = steerTowardsRoute(steer_in, config_.steering);
     if (!std::isfinite(steer.goal_deg)) throw std::runtime_error("the steering gave a non-finite goal direction (a NaN turn rate or speed?)");
     goal_deg = steer.goal_deg;

@@ -39,6 +39,22 @@
 // (found by the campus path 2 soak with the detour on, seed 101: three one-frame finds at 34 to 41
 // inliers walked the tracker back from keyframe 242 to 236 in 0.8 s while the robot drove on; it
 // came back 5 keyframes, 3 m, behind and turned the last corner 3 m late).
+// place_by_heading (opt-in): in a tight turn the winner's flow, not its index, places the robot
+// (heading_place.hpp): the measurement z is the place where the taught heading equals the robot's as
+// the flow measures it, and the cell is centred there (a tie's neighbour does not widen it). The
+// steering's flows stay those of K_l and K_l+1; with steering.heading_at_place their heading error is
+// then the taught turn from the heading's place to the cell position (where the odometry has the robot
+// within the cell): a turn made too early or too late against the odometry's travel, within the cell.
+// cell_by_scale (opt-in): on a straight, which keyframe has the most inliers is a biased witness of
+// where the robot is (in winter on the seasonal route's last straight K_k kept winning with the robot
+// 0.1 to 0.5 m past it, and the cell, which ends half an edge after K_k, lagged the robot by up to a
+// keyframe), while the scale ratio of a match (the spread of the live image's inliers over the
+// keyframe's; FeatureFlow::scale_ratio) grows steadily as the robot passes the keyframe: about 0.12
+// per metre there, 0.993 at the keyframe, p10 to p90 within 0.012 (12 runs, ground truth; evaluation
+// only). A good match of the winner or a neighbour with a ratio above 1 + scale_margin says the robot
+// is past that keyframe, below 1 - scale_margin before it; the cell is then the keyframes between the
+// furthest passed and the nearest ahead ([j, j + 1] when one side alone is known), instead of the
+// winner's, where the taught edges there turn by at most scale_max_turn_deg.
 
 #include <optional>
 #include <vector>
@@ -68,6 +84,17 @@ struct TrackingConfig {
   // Where the cell position is past K_l+1, the keyframes up to the first one ahead of it are matched too
   // (kMaxLookaheadKeyframes at most): the odometry says the robot may be there.
   bool window_at_cell = false;
+  // In a tight turn a match places the robot where the taught heading is the one its flow measures
+  // (heading_place.hpp), not at the keyframe: the filter's measurement and the centre of the match's cell.
+  // Needs the camera's focal length (setFocalLength).
+  bool place_by_heading = false;
+  double heading_place_curvature = 0.3;  // rad/m: a stretch turning at least this much per metre of taught travel is a turn
+  double heading_place_max_deg = 45.0;   // deg: a match whose flow turns the robot further from its keyframe places nothing
+  // On a straight, the matches' scale ratios bound the cell (see above): a robot past K_j sees its view
+  // larger (ratio above 1 + scale_margin), one before it smaller (below 1 - scale_margin).
+  bool cell_by_scale = false;
+  double scale_margin = 0.01;         // the ratio's band around 1 that says nothing
+  double scale_max_turn_deg = 5.0;    // deg: a keyframe whose taught edges turn more than this is not on a straight
 };
 
 inline constexpr std::size_t kMaxLookaheadKeyframes = 3;  // matched beyond K_l+1 (TrackingConfig::window_at_cell)
@@ -88,6 +115,7 @@ struct TrackingResult {
   std::vector<int> inliers;                   // per matched keyframe
   std::vector<std::size_t> matched;           // which keyframes were matched this frame
   std::optional<vision::PairFlow> tracked_flow;  // the match with the tracked keyframe
+  std::optional<double> heading_place;        // place_by_heading: where the winner's flow places the robot (keyframes)
   bool relocalised = false;
   double match_ms = 0.0;   // descriptor matching, all matched keyframes
   double verify_ms = 0.0;  // geometric verification (RANSAC), all matched keyframes
@@ -103,6 +131,9 @@ class KeyframeTracker {
   void setDetouring(bool detouring) { detouring_ = detouring; }
   // The robot stands still (odometry): hold the position and the tracked keyframe (see above).
   void setAtRest(bool at_rest) { at_rest_ = at_rest; }
+  // The live camera's focal length at the live image's width (px; 0 or less: unknown, and
+  // place_by_heading places nothing).
+  void setFocalLength(double fx_px) { fx_px_ = fx_px; }
   double position() const { return s_; }
   // f(live | K_index) with the tracker's estimator, nothing else changed (the Bearnav-style baseline).
   vision::PairFlow matchKeyframe(const vision::ImageFeatures& live, std::size_t index);
@@ -114,6 +145,8 @@ class KeyframeTracker {
   bool turnTaughtOnTheSpot(std::size_t i) const;  // the taught edge i -> i+1 (config_.turn_lookahead_deg)
   // How far (keyframes, >= 0.5 where there is an edge) the cell of keyframe k reaches towards `ahead` or back.
   double cellReach(std::size_t k, bool ahead) const;
+  // cell_by_scale: the taught edges into and out of keyframe j turn by at most scale_max_turn_deg and one is 0.1 m or more.
+  bool onAStraight(std::size_t j) const;
 
   KeyframeSource& route_;
   vision::FlowEstimator estimator_;
@@ -127,6 +160,7 @@ class KeyframeTracker {
   int pending_frames_ = 0;              // frames in a row that found it
   bool detouring_ = false;              // going round an obstacle: finds need confirming (setDetouring)
   bool at_rest_ = false;                // standing still: the position is held (setAtRest)
+  double fx_px_ = 0.0;                  // the camera's focal length, px (setFocalLength)
   std::optional<std::size_t> tracked_;  // the keyframe tracked at the last confident match
 };
 

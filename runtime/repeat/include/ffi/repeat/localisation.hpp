@@ -21,6 +21,8 @@ class Localisation {
   TrackingResult track(const vision::ImageFeatures& live, const std::optional<msg::Odometry>& odometry);
   // Going round an obstacle: the tracker takes a place found by search only when confirmed (keyframe_tracker.hpp).
   void setDetouring(bool detouring) { tracker_.setDetouring(detouring); }
+  // The camera's focal length at the live image's width, px (tracking.place_by_heading).
+  void setFocalLength(double fx_px) { tracker_.setFocalLength(fx_px); }
   // f(live | K_index) alone (repeat.method: published, its K_g+3).
   vision::PairFlow flowAgainst(const vision::ImageFeatures& live, std::size_t index) { return tracker_.matchKeyframe(live, index); }
   // The flows against K_index and K_index+1 only, with no tracking (repeat.method: bearnav, which picks

@@ -105,6 +105,8 @@ class RepeatLoop {
   // step()'s stages, in the order it runs them (each writes its part of the cycle's record).
   struct Localised;
   Localised localise(const drivers::TimedImage& frame, drivers::Nanoseconds now, CycleRecord& r);
+  // The camera's focal length at this image width (px), from its intrinsics; none when it gives none.
+  std::optional<double> cameraFocalPx(int image_width_px) const;
   std::optional<BridgeGuidance> bridgeFor(const Localised& here, drivers::Nanoseconds now, CycleRecord& r);
   double goalAndSpeed(const Localised& here, const GuidanceResult& guidance, const std::optional<BridgeGuidance>& bridge,
                       const drivers::TimedImage& frame, double decision_period_s, CycleRecord& r);

@@ -1,0 +1,208 @@
+// The place in a turn a match's flow points to (heading_place.hpp), against hand computation on taught
+// poses, and the tracker with place_by_heading through a turn taught on the spot.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <limits>
+#include <vector>
+
+#include "ffi/repeat/heading_place.hpp"
+#include "ffi/repeat/keyframe_tracker.hpp"
+#include "ffi/repeat/route_keyframes.hpp"
+#include "ffi/vision/feature_set_codec.hpp"
+#include "ffi/vision/orb_extractor.hpp"
+#include "fixtures.hpp"
+#include "pose_only_keyframes.hpp"
+#include "synthetic_images.hpp"
+#include "temp_dir.hpp"
+
+using namespace ffi::repeat;
+using ffi::test::PoseOnlyKeyframes;
+
+namespace {
+
+constexpr double kDeg = M_PI / 180.0;
+constexpr double kCurvature = 0.5;  // rad/m (the default is 0.3)
+constexpr double kMax = 45.0 * kDeg;
+
+// Keyframes 0 to 4 on a straight 0.2 m apart along x; 5 to 15 a turn on the spot at x = 0.8 m, 3 degrees
+// left per keyframe and 1 cm forward; 16 and 17 on the straight after it (heading 30 degrees).
+PoseOnlyKeyframes straightThenTurnOnTheSpot() {
+  std::vector<TaughtPose> poses;
+  for (int i = 0; i <= 4; ++i) poses.push_back({1, 0.2 * i, 0.0, 0.0, 0});
+  for (int i = 5; i <= 15; ++i) {
+    const double theta = 3.0 * kDeg * (i - 5);
+    poses.push_back({1, 0.8 + 0.01 * (i - 4) * std::cos(theta), 0.01 * (i - 4) * std::sin(theta), theta, 0});
+  }
+  const TaughtPose end = poses.back();
+  for (int i = 1; i <= 2; ++i) poses.push_back({1, end.x + 0.3 * i * std::cos(end.theta), end.y + 0.3 * i * std::sin(end.theta), end.theta, 0});
+  return PoseOnlyKeyframes(poses);
+}
+
+}  // namespace
+
+TEST(HeadingPlace, TheFlowGivesTheHeadingFromTheKeyframe) {
+  // The seasonal route's U corner: -95.7 px against K41 with fx 512 px: the robot 10.6 degrees left of K41.
+  EXPECT_NEAR(headingOffsetFromFlow(-95.7, 512.0) / kDeg, std::atan(95.7 / 512.0) / kDeg, 1e-12);
+  EXPECT_NEAR(headingOffsetFromFlow(-95.7, 512.0) / kDeg, 10.59, 0.01);
+  EXPECT_NEAR(headingOffsetFromFlow(30.0, 572.4) / kDeg, -3.0, 0.01);
+}
+
+TEST(HeadingPlace, InATurnTheHeadingPlacesTheRobotBetweenTheKeyframes) {
+  const auto route = straightThenTurnOnTheSpot();
+  // From K5 (0 degrees), 10 degrees left: K8 is at 9, K9 at 12: a third of the edge 8 -> 9.
+  const auto ahead = placeByHeading(route, 5, 10.0 * kDeg, kCurvature, kMax);
+  ASSERT_TRUE(ahead.has_value());
+  EXPECT_NEAR(*ahead, 8.0 + 1.0 / 3.0, 1e-9);
+  // From K8 (9 degrees), 4 degrees right: back past K7 (6) to a third of the way from K7 to K6 (3).
+  const auto back = placeByHeading(route, 8, -4.0 * kDeg, kCurvature, kMax);
+  ASSERT_TRUE(back.has_value());
+  EXPECT_NEAR(*back, 7.0 - 1.0 / 3.0, 1e-9);
+  // No turn at all: the keyframe itself.
+  EXPECT_DOUBLE_EQ(placeByHeading(route, 9, 0.0, kCurvature, kMax).value_or(-1.0), 9.0);
+}
+
+TEST(HeadingPlace, OnAStraightOrAGentleCurveTheHeadingIsSteeringNotPlace) {
+  const auto route = straightThenTurnOnTheSpot();
+  // K2 on the straight, 5 degrees either way: no edge within reach turns (0.2 m of travel already
+  // needs 0.1 rad, more than 5 degrees, at 0.5 rad/m).
+  EXPECT_FALSE(placeByHeading(route, 2, 5.0 * kDeg, kCurvature, kMax).has_value());
+  EXPECT_FALSE(placeByHeading(route, 2, -5.0 * kDeg, kCurvature, kMax).has_value());
+  // Turned right of K10 (15 degrees) by 20 degrees: back through the turn to K5 (0 degrees), then along
+  // the straight before it, whose 0.66 m of travel with no turn bring the stretch's curvature under
+  // 0.5 rad/m before the heading is reached: nothing.
+  EXPECT_FALSE(placeByHeading(route, 10, -20.0 * kDeg, kCurvature, kMax).has_value());
+  // A curve of 10 m radius, keyframes 1 m apart (5.7 degrees each): 3 degrees is 0.52 m of travel, a
+  // curvature of 0.1 rad/m: steering, not place.
+  std::vector<TaughtPose> curve;
+  for (int i = 0; i < 8; ++i) {
+    const double a = 0.1 * i;
+    curve.push_back({1, 10.0 * std::sin(a), 10.0 * (1.0 - std::cos(a)), a, 0});
+  }
+  const PoseOnlyKeyframes gentle(curve);
+  EXPECT_FALSE(placeByHeading(gentle, 3, 3.0 * kDeg, kCurvature, kMax).has_value());
+  // The same at a curvature bound of 0.05 rad/m is a place: 3 / 5.73 of the edge 3 -> 4.
+  const auto loose = placeByHeading(gentle, 3, 3.0 * kDeg, 0.05, kMax);
+  ASSERT_TRUE(loose.has_value());
+  EXPECT_NEAR(*loose, 3.0 + 3.0 * kDeg / 0.1, 1e-9);
+}
+
+TEST(HeadingPlace, ATurnThatTurnsBackASegmentsEndOrAnImplausibleFlowPlaceNothing) {
+  // Left 3 degrees per keyframe on the spot for three edges, then right: 12 degrees from K0 is not in this turn.
+  std::vector<TaughtPose> s_bend;
+  const double thetas[] = {0, 3, 6, 9, 6, 3};
+  for (int i = 0; i < 6; ++i) s_bend.push_back({1, 0.01 * i, 0.0, thetas[i] * kDeg, 0});
+  const PoseOnlyKeyframes bend(s_bend);
+  EXPECT_FALSE(placeByHeading(bend, 0, 12.0 * kDeg, kCurvature, kMax).has_value());
+  EXPECT_NEAR(placeByHeading(bend, 0, 7.5 * kDeg, kCurvature, kMax).value_or(-1.0), 2.5, 1e-9);
+  // The turn runs into another segment (another odometry frame): the walk stops there.
+  // (Pose 2 goes on turning, so that only the segment stops the walk: in one segment 5 degrees would be 1.667.)
+  std::vector<TaughtPose> two = {{1, 0.0, 0.0, 0.0, 0}, {1, 0.01, 0.0, 3 * kDeg, 0}, {2, 0.02, 0.0, 6 * kDeg, 0}, {2, 0.03, 0.0, 9 * kDeg, 0}};
+  EXPECT_FALSE(placeByHeading(PoseOnlyKeyframes(two), 0, 5.0 * kDeg, kCurvature, kMax).has_value());
+  two[2].segment_id = 1;
+  EXPECT_NEAR(placeByHeading(PoseOnlyKeyframes(two), 0, 5.0 * kDeg, kCurvature, kMax).value_or(-1.0), 1.0 + 2.0 / 3.0, 1e-9);
+  // A jitter of 0.1 degrees back within a turn (a pause in the teach) does not end it.
+  const PoseOnlyKeyframes jitter({{1, 0.0, 0.0, 0.0, 0}, {1, 0.01, 0.0, 3 * kDeg, 0}, {1, 0.02, 0.0, 2.9 * kDeg, 0}, {1, 0.03, 0.0, 5.9 * kDeg, 0}});
+  EXPECT_NEAR(placeByHeading(jitter, 0, 4.4 * kDeg, kCurvature, kMax).value_or(-1.0), 2.5, 1e-9);
+  // Beyond the largest offset, NaN, infinity, or a keyframe not on the route: nothing.
+  const auto route = straightThenTurnOnTheSpot();
+  EXPECT_NEAR(placeByHeading(route, 5, 20.0 * kDeg, kCurvature, kMax).value_or(-1.0), 11.0 + 2.0 / 3.0, 1e-9);
+  EXPECT_FALSE(placeByHeading(route, 5, 20.0 * kDeg, kCurvature, 15.0 * kDeg).has_value());
+  EXPECT_FALSE(placeByHeading(route, 5, std::numeric_limits<double>::quiet_NaN(), kCurvature, kMax).has_value());
+  EXPECT_FALSE(placeByHeading(route, 5, std::numeric_limits<double>::infinity(), kCurvature, kMax).has_value());
+  EXPECT_FALSE(placeByHeading(route, 99, 5.0 * kDeg, kCurvature, kMax).has_value());
+}
+
+namespace {
+
+// A one-segment map of the given images with keyframe i's taught odometry i x `step` (x m, y m, theta rad).
+void writeRouteMap(const std::filesystem::path& file, const std::vector<cv::Mat>& images, ffi::vision::FeatureExtractor& extractor,
+                   cv::Vec3d step) {
+  auto map = ffi::mapformat::MapStore::create(file, ffi::test::sampleMapInfo());
+  const auto seg = map.addSegment({0, "s", "", ""});
+  for (std::size_t i = 0; i < images.size(); ++i) {
+    ffi::mapformat::Keyframe kf;
+    kf.header.segment_id = seg;
+    kf.header.seq = static_cast<int>(i);
+    kf.header.image_width = 640;
+    kf.header.image_height = 480;
+    const double n = static_cast<double>(i);
+    kf.header.odom = {step[0] * n, step[1] * n, step[2] * n};
+    kf.features = ffi::vision::toFeatureSet(extractor.detectAndCompute(images[i]));
+    map.addKeyframe(kf);
+  }
+}
+
+}  // namespace
+
+// A turn taught on the spot to the right, 3 degrees per keyframe; the views are windows of one scene
+// 30 px apart, as a camera with fx = 30 / tan(3 deg) = 572 px sees them. The robot turns 1.5 keyframes
+// per frame while its odometry reports half of that: with K_l and K_l+1 matched and the winner's index
+// as the measurement, the position falls behind by more than 2 keyframes; with the winner's flow placing
+// the robot in the turn it keeps within 2, and the place is the robot's heading's.
+TEST(HeadingPlace, TheTrackerKeepsUpThroughATurnOnTheSpotWhenTheFlowPlacesTheRobot) {
+  ffi::test::TempDir dir;
+  const cv::Mat scene = ffi::test::texturedScene({640 + 16 * 30 + 40, 500}, 37);
+  ffi::vision::OrbExtractor orb;
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < 16; ++i) images.push_back(ffi::test::window(scene, 30 * i));
+  const double step = -3.0 * kDeg;  // the view moves right: the camera turns right
+  writeRouteMap(dir / "turn.ffimap", images, orb, {0.0, 0.0, step});
+  const auto map = ffi::mapformat::MapStore::open(dir / "turn.ffimap");
+  const double fx = 30.0 / std::tan(3.0 * kDeg);
+  const auto worstLag = [&](bool place_by_heading) {
+    RouteKeyframes route(map, "");
+    TrackingConfig config;
+    config.place_by_heading = place_by_heading;
+    KeyframeTracker tracker(route, {}, config);
+    tracker.setFocalLength(fx);
+    int worst = 0, placed = 0;
+    for (int t = 0; t <= 9; ++t) {
+      const double truth = 1.5 * t;  // keyframes
+      const auto r = tracker.update(orb.detectAndCompute(ffi::test::window(scene, static_cast<int>(30 * truth))),
+                                    BodyMotion{0.0, 0.0, t ? 0.75 * step : 0.0});  // odometry: half the turn
+      EXPECT_EQ(r.state, TrackingState::Tracking) << t;
+      worst = std::max(worst, static_cast<int>(std::lround(std::abs(truth - static_cast<double>(r.tracked)))));
+      if (!place_by_heading) {
+        EXPECT_FALSE(r.heading_place.has_value()) << t;
+      }
+      if (r.heading_place) {
+        ++placed;
+        EXPECT_NEAR(*r.heading_place, truth, 0.25) << "frame " << t << ": the place is where the taught heading is the robot's";
+      }
+    }
+    if (place_by_heading) {
+      EXPECT_GE(placed, 8) << "of 10 frames (at the route's ends a flow may point off it)";
+    }
+    return worst;
+  };
+  EXPECT_GT(worstLag(false), 2) << "the winner's index kept up: the test shows nothing";
+  EXPECT_LE(worstLag(true), 2);
+}
+
+// Without the focal length (setFocalLength not called) the option places nothing; with it, the same frame
+// is placed between the keyframes.
+TEST(HeadingPlace, WithoutTheFocalLengthTheTrackerPlacesByTheKeyframe) {
+  ffi::test::TempDir dir;
+  const cv::Mat scene = ffi::test::texturedScene({640 + 6 * 30 + 40, 500}, 41);
+  ffi::vision::OrbExtractor orb;
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < 6; ++i) images.push_back(ffi::test::window(scene, 30 * i));
+  writeRouteMap(dir / "turn.ffimap", images, orb, {0.0, 0.0, -3.0 * kDeg});
+  const auto map = ffi::mapformat::MapStore::open(dir / "turn.ffimap");
+  TrackingConfig config;
+  config.place_by_heading = true;
+  const auto live = orb.detectAndCompute(ffi::test::window(scene, 15));  // half way from K0 to K1
+  RouteKeyframes route(map, "");
+  KeyframeTracker unknown(route, {}, config);
+  const auto r = unknown.update(live, BodyMotion{});
+  EXPECT_EQ(r.state, TrackingState::Tracking);
+  EXPECT_FALSE(r.heading_place.has_value());
+  RouteKeyframes route_known(map, "");
+  KeyframeTracker known(route_known, {}, config);
+  known.setFocalLength(30.0 / std::tan(3.0 * kDeg));
+  const auto placed = known.update(live, BodyMotion{});
+  ASSERT_TRUE(placed.heading_place.has_value());
+  EXPECT_NEAR(*placed.heading_place, 0.5, 0.2);
+}
