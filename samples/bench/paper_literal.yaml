@@ -1,12 +1,16 @@
 # ffi-vtr with the paper's literal choices (issue 12, method 2): the flow is the mean horizontal
 # displacement over the inliers (the paper's f(q|r)), the goal is the most probable event's direction,
 # no slow-down before corners or the end, and none of the additions that are not in the paper
-# (proportional steering, the taught-turn feed-forward, the odometry bridge). Everything else, the
-# local planner and the safety rules included, as ffi-vtr's defaults.
+# (proportional steering, the taught-turn feed-forward, the odometry bridge, and the tracker's places
+# by the flow's heading in turns and by the scale ratio on straights, 2026-12-24). Everything else, the
+# local planner, the safety rules and the rest of the tracker included, as ffi-vtr's defaults.
 vision:
   flow:
     statistic: mean
 repeat:
+  tracking:
+    place_by_heading: false
+    cell_by_scale: false
   probability:
     expected_direction: false
   candidates:

@@ -281,7 +281,7 @@ TEST(KeyframeTracker, TheWindowReachesTheKeyframeAheadOfTheCellPosition) {
 
 // cell_by_scale: on a straight the winner by inliers can be the keyframe behind a robot that has passed it
 // (in winter K_k kept winning 0.1 to 0.5 m past it), and the cell, which ends half an edge after the
-// winner, held the robot back; the scale ratios say which keyframes the robot is between. Keyframes
+// winner, held the robot back; a scale ratio above 1 says the robot has passed the keyframe. Keyframes
 // 0.4 m apart are zooms of one scene by 1 + 0.1 i (driving towards it); K_3's view is half covered, so
 // that K_2 wins; the robot is at 2.8 (zoom 1.28: 1.07 x K_2's view, 0.98 x K_3's), its odometry too.
 TEST(KeyframeTracker, OnAStraightTheScaleRatiosKeepTheCellBetweenTheKeyframesTheRobotIsBetween) {
@@ -307,7 +307,7 @@ TEST(KeyframeTracker, OnAStraightTheScaleRatiosKeepTheCellBetweenTheKeyframesThe
     return r.cell_position;
   };
   EXPECT_NEAR(cellAt(false), 2.5, 1e-9) << "the winner's cell ends half an edge after it";
-  EXPECT_NEAR(cellAt(true), 2.8, 0.02) << "past K_2 and before K_3: the odometry's 2.8 stands";
+  EXPECT_NEAR(cellAt(true), 2.8, 0.02) << "past K_2 (its ratio 1.07): the cell is [2, 3] and the odometry's 2.8 stands";
 }
 
 // Matching keyframes side by side changes the time, nothing else: the same walk along a route, with

@@ -290,22 +290,15 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     double lo = cell_lo - cellReach(static_cast<std::size_t>(std::floor(cell_lo)), false);
     double hi = cell_hi + cellReach(static_cast<std::size_t>(std::ceil(cell_hi)), true);
     if (config_.cell_by_scale && !r.heading_place) {
-      // On a straight the scale ratios of the winner and its neighbours say which keyframes the robot is between.
-      std::optional<std::size_t> passed, ahead;
+      // On a straight a scale ratio above 1 says the robot has passed that keyframe (the winner, or the one after it).
+      std::optional<std::size_t> passed;
       for (const auto& [index, m] : matches) {
-        if (keyframeGap(index, matches[best].first) > 1 || !good(m) || !onAStraight(index)) continue;
+        if (index < matches[best].first || index > matches[best].first + 1 || !good(m) || !onAStraight(index)) continue;
         if (m.flow.scale_ratio > 1.0 + config_.scale_margin) passed = std::max(passed.value_or(index), index);
-        if (m.flow.scale_ratio < 1.0 - config_.scale_margin) ahead = std::min(ahead.value_or(index), index);
       }
-      if (passed && ahead && *passed < *ahead) {
-        lo = static_cast<double>(*passed);
-        hi = static_cast<double>(*ahead);
-      } else if (passed && !ahead) {
+      if (passed) {
         lo = static_cast<double>(*passed);
         hi = std::min(last, lo + 1.0);
-      } else if (ahead && !passed) {
-        hi = static_cast<double>(*ahead);
-        lo = std::max(0.0, hi - 1.0);
       }
     }
     cell_s_ = std::clamp(cell_s_, lo, hi);

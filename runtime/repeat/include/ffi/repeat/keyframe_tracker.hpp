@@ -39,22 +39,24 @@
 // (found by the campus path 2 soak with the detour on, seed 101: three one-frame finds at 34 to 41
 // inliers walked the tracker back from keyframe 242 to 236 in 0.8 s while the robot drove on; it
 // came back 5 keyframes, 3 m, behind and turned the last corner 3 m late).
-// place_by_heading (opt-in): in a tight turn the winner's flow, not its index, places the robot
+// place_by_heading (the default since 2026-12-24): in a tight turn the winner's flow, not its index, places the robot
 // (heading_place.hpp): the measurement z is the place where the taught heading equals the robot's as
 // the flow measures it, and the cell is centred there (a tie's neighbour does not widen it). The
 // steering's flows stay those of K_l and K_l+1; with steering.heading_at_place their heading error is
 // then the taught turn from the heading's place to the cell position (where the odometry has the robot
 // within the cell): a turn made too early or too late against the odometry's travel, within the cell.
-// cell_by_scale (opt-in): on a straight, which keyframe has the most inliers is a biased witness of
+// cell_by_scale (the default since 2026-12-24): on a straight, which keyframe has the most inliers is a biased witness of
 // where the robot is (in winter on the seasonal route's last straight K_k kept winning with the robot
 // 0.1 to 0.5 m past it, and the cell, which ends half an edge after K_k, lagged the robot by up to a
 // keyframe), while the scale ratio of a match (the spread of the live image's inliers over the
 // keyframe's; FeatureFlow::scale_ratio) grows steadily as the robot passes the keyframe: about 0.12
 // per metre there, 0.993 at the keyframe, p10 to p90 within 0.012 (12 runs, ground truth; evaluation
-// only). A good match of the winner or a neighbour with a ratio above 1 + scale_margin says the robot
-// is past that keyframe, below 1 - scale_margin before it; the cell is then the keyframes between the
-// furthest passed and the nearest ahead ([j, j + 1] when one side alone is known), instead of the
-// winner's, where the taught edges there turn by at most scale_max_turn_deg.
+// only). A good match of the winner or the keyframe after it with a ratio above 1 + scale_margin says
+// the robot has passed that keyframe j; the cell is then [j, j + 1] instead of the winner's, where the
+// taught edges at j turn by at most scale_max_turn_deg. Only this way: a ratio below 1 is no proof of
+// being before a keyframe (at the U corner's entry K_41 matched at 0.94 with the robot at its place, a
+// bound there held the cell 0.6 keyframes behind and the turn began late: 12 seeds, tracking 94.9 %,
+// lateral RMSE 0.128 m, against 97.6 % and 0.076 m without cell_by_scale).
 
 #include <optional>
 #include <vector>
@@ -87,13 +89,13 @@ struct TrackingConfig {
   // In a tight turn a match places the robot where the taught heading is the one its flow measures
   // (heading_place.hpp), not at the keyframe: the filter's measurement and the centre of the match's cell.
   // Needs the camera's focal length (setFocalLength).
-  bool place_by_heading = false;
+  bool place_by_heading = true;
   double heading_place_curvature = 0.3;  // rad/m: a stretch turning at least this much per metre of taught travel is a turn
   double heading_place_max_deg = 45.0;   // deg: a match whose flow turns the robot further from its keyframe places nothing
-  // On a straight, the matches' scale ratios bound the cell (see above): a robot past K_j sees its view
-  // larger (ratio above 1 + scale_margin), one before it smaller (below 1 - scale_margin).
-  bool cell_by_scale = false;
-  double scale_margin = 0.01;         // the ratio's band around 1 that says nothing
+  // On a straight, a match's scale ratio above 1 + scale_margin says the robot has passed that keyframe
+  // (its view is larger): the cell starts there (see above).
+  bool cell_by_scale = true;
+  double scale_margin = 0.01;         // a ratio up to 1 + this says nothing
   double scale_max_turn_deg = 5.0;    // deg: a keyframe whose taught edges turn more than this is not on a straight
 };
 
