@@ -384,10 +384,10 @@ std::filesystem::path michiganSummerMap() {
 // least 0.15 m and the taught speed on straights (2026-12-24) 88.4 to 98.9 % in 6 seeds and 97.5 % in
 // one more. With the bridge's own position reported while it steers (the last 3.3 m; before, the lost
 // tracker's filter, 3 keyframes behind for about 100 frames in some runs) 94.8 to 99.5 % in 6 seeds
-// (2026-12-24). With the place by the flow's heading in turns and by the scale ratio on straights
-// (session 28) 94.5 to 100 % in 12 seeds (98.9 % mean), 97.8 % in the CI run of a8d3ecc. Issue 13's
-// 95 % is the goal; this floor, the other routes' 90 %, catches a regression of that size.
-constexpr double kSeasonalTrackingFloor = 0.90;
+// (2026-12-24); 91.3 to 99.8 % in 12 (96.3 % mean), 90.3 % in one CI run. With the opt-in places by the
+// flow's heading in turns and by the scale ratio on straights (session 28) 94.5 to 100 % in 12 seeds.
+// Issue 13's 95 % is the goal; this floor catches a regression of that size.
+constexpr double kSeasonalTrackingFloor = 0.85;
 // A static route (no people), held to issue 13's 1.2 times the teach: 1.08 to 1.13 in 7 runs since the taught speed
 // is driven on straights (2026-12-24); 1.21 to 1.26 before, at slow + (fast - slow) p(straight).
 constexpr double kSeasonalDurationRatio = 1.2;

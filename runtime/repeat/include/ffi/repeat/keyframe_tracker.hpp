@@ -39,13 +39,13 @@
 // (found by the campus path 2 soak with the detour on, seed 101: three one-frame finds at 34 to 41
 // inliers walked the tracker back from keyframe 242 to 236 in 0.8 s while the robot drove on; it
 // came back 5 keyframes, 3 m, behind and turned the last corner 3 m late).
-// place_by_heading (the default since 2026-12-24): in a tight turn the winner's flow, not its index, places the robot
+// place_by_heading (opt-in; docs/telemetry.md, session 28): in a tight turn the winner's flow, not its index, places the robot
 // (heading_place.hpp): the measurement z is the place where the taught heading equals the robot's as
 // the flow measures it, and the cell is centred there (a tie's neighbour does not widen it). The
 // steering's flows stay those of K_l and K_l+1; with steering.heading_at_place their heading error is
 // then the taught turn from the heading's place to the cell position (where the odometry has the robot
 // within the cell): a turn made too early or too late against the odometry's travel, within the cell.
-// cell_by_scale (the default since 2026-12-24): on a straight, which keyframe has the most inliers is a biased witness of
+// cell_by_scale (opt-in): on a straight, which keyframe has the most inliers is a biased witness of
 // where the robot is (in winter on the seasonal route's last straight K_k kept winning with the robot
 // 0.1 to 0.5 m past it, and the cell, which ends half an edge after K_k, lagged the robot by up to a
 // keyframe), while the scale ratio of a match (the spread of the live image's inliers over the
@@ -89,12 +89,12 @@ struct TrackingConfig {
   // In a tight turn a match places the robot where the taught heading is the one its flow measures
   // (heading_place.hpp), not at the keyframe: the filter's measurement and the centre of the match's cell.
   // Needs the camera's focal length (setFocalLength).
-  bool place_by_heading = true;
+  bool place_by_heading = false;
   double heading_place_curvature = 0.3;  // rad/m: a stretch turning at least this much per metre of taught travel is a turn
   double heading_place_max_deg = 45.0;   // deg: a match whose flow turns the robot further from its keyframe places nothing
   // On a straight, a match's scale ratio above 1 + scale_margin says the robot has passed that keyframe
   // (its view is larger): the cell starts there (see above).
-  bool cell_by_scale = true;
+  bool cell_by_scale = false;
   double scale_margin = 0.01;         // a ratio up to 1 + this says nothing
   double scale_max_turn_deg = 5.0;    // deg: a keyframe whose taught edges turn more than this is not on a straight
 };
