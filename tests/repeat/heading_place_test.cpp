@@ -13,6 +13,7 @@
 #include "ffi/vision/feature_set_codec.hpp"
 #include "ffi/vision/orb_extractor.hpp"
 #include "fixtures.hpp"
+#include "synthetic_route_map.hpp"
 #include "pose_only_keyframes.hpp"
 #include "synthetic_images.hpp"
 #include "temp_dir.hpp"
@@ -114,27 +115,7 @@ TEST(HeadingPlace, ATurnThatTurnsBackASegmentsEndOrAnImplausibleFlowPlaceNothing
   EXPECT_FALSE(placeByHeading(route, 99, 5.0 * kDeg, kCurvature, kMax).has_value());
 }
 
-namespace {
-
-// A one-segment map of the given images with keyframe i's taught odometry i x `step` (x m, y m, theta rad).
-void writeRouteMap(const std::filesystem::path& file, const std::vector<cv::Mat>& images, ffi::vision::FeatureExtractor& extractor,
-                   cv::Vec3d step) {
-  auto map = ffi::mapformat::MapStore::create(file, ffi::test::sampleMapInfo());
-  const auto seg = map.addSegment({0, "s", "", ""});
-  for (std::size_t i = 0; i < images.size(); ++i) {
-    ffi::mapformat::Keyframe kf;
-    kf.header.segment_id = seg;
-    kf.header.seq = static_cast<int>(i);
-    kf.header.image_width = 640;
-    kf.header.image_height = 480;
-    const double n = static_cast<double>(i);
-    kf.header.odom = {step[0] * n, step[1] * n, step[2] * n};
-    kf.features = ffi::vision::toFeatureSet(extractor.detectAndCompute(images[i]));
-    map.addKeyframe(kf);
-  }
-}
-
-}  // namespace
+using ffi::test::writeRouteMap;
 
 // A turn taught on the spot to the right, 3 degrees per keyframe; the views are windows of one scene
 // 30 px apart, as a camera with fx = 30 / tan(3 deg) = 572 px sees them. The robot turns 1.5 keyframes

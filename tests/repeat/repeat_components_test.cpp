@@ -15,6 +15,7 @@
 #include "ffi/vision/feature_set_codec.hpp"
 #include "ffi/vision/orb_extractor.hpp"
 #include "fixtures.hpp"
+#include "synthetic_route_map.hpp"
 #include "laser_scans.hpp"
 #include "synthetic_images.hpp"
 #include "temp_dir.hpp"
@@ -177,28 +178,7 @@ TEST(ObstacleGrid, FiltersNaNSelfHitsAndIsolatedReturns) {
   EXPECT_EQ(g.occupied.at<uchar>(g.toCell(0.0, 3.0)), 0) << "the stray return survived outlier removal";
 }
 
-namespace {
-
-// A one-segment map whose keyframes are the given images, 0.2 m apart.
-// Keyframe i's taught odometry is i x `step` (x m, y m, theta rad): 0.2 m straight ahead by default.
-void writeRouteMap(const std::filesystem::path& file, const std::vector<cv::Mat>& images, ffi::vision::FeatureExtractor& extractor,
-                   cv::Vec3d step = {0.2, 0.0, 0.0}) {
-  auto map = ffi::mapformat::MapStore::create(file, ffi::test::sampleMapInfo());
-  const auto seg = map.addSegment({0, "s", "", ""});
-  for (std::size_t i = 0; i < images.size(); ++i) {
-    ffi::mapformat::Keyframe kf;
-    kf.header.segment_id = seg;
-    kf.header.seq = static_cast<int>(i);
-    kf.header.image_width = 640;
-    kf.header.image_height = 480;
-    const double n = static_cast<double>(i);
-    kf.header.odom = {step[0] * n, step[1] * n, step[2] * n};
-    kf.features = ffi::vision::toFeatureSet(extractor.detectAndCompute(images[i]));
-    map.addKeyframe(kf);
-  }
-}
-
-}  // namespace
+using ffi::test::writeRouteMap;
 
 // A turn taught on the spot: keyframes 3 degrees apart (views 30 px apart), the robot turning 1.5 keyframes
 // per frame while its odometry reports half of that. With K_l and K_l+1 alone the measurement can never be
