@@ -187,3 +187,84 @@ TEST(HeadingPlace, WithoutTheFocalLengthTheTrackerPlacesByTheKeyframe) {
   ASSERT_TRUE(placed.heading_place.has_value());
   EXPECT_NEAR(*placed.heading_place, 0.5, 0.2);
 }
+
+// turnEndBeyond on the straight-then-turn route: K5 to K15 turn 3 degrees each on the spot, the edges
+// before K5 and after K15 do not turn.
+TEST(HeadingPlace, AHeadingShortOfTheTurnsStartPlacesTheRobotAtTheStart) {
+  const auto route = straightThenTurnOnTheSpot();
+  // K8 (9 degrees), the robot 12 degrees right of it: back through K7, K6, K5 turns 9 degrees, and the
+  // edge K5 -> K4 does not turn: the robot is at K5 or before it.
+  EXPECT_EQ(turnEndBeyond(route, 8, -12.0 * kDeg, kCurvature, kMax).value_or(99), 5u);
+  // 8 degrees right of K8 is met within the turn (placeByHeading's case, 7 - 2/3): nothing beyond.
+  EXPECT_FALSE(turnEndBeyond(route, 8, -8.0 * kDeg, kCurvature, kMax).has_value());
+  EXPECT_NEAR(placeByHeading(route, 8, -8.0 * kDeg, kCurvature, kMax).value_or(-1.0), 5.0 + 1.0 / 3.0, 1e-9);
+  // K12 (21 degrees), the robot 12 degrees left of it: ahead K13, K14, K15 turn 9 degrees, then the
+  // straight: past the turn's end, at K15 or after it.
+  EXPECT_EQ(turnEndBeyond(route, 12, 12.0 * kDeg, kCurvature, kMax).value_or(99), 15u);
+}
+
+TEST(HeadingPlace, OnAStraightAtATurnsEndOrWithAnImplausibleFlowNoTurnEndIsPlaced) {
+  const auto route = straightThenTurnOnTheSpot();
+  // On the straight (K2) a heading error is steering: no edge either way is a turn.
+  EXPECT_FALSE(turnEndBeyond(route, 2, 5.0 * kDeg, kCurvature, kMax).has_value());
+  EXPECT_FALSE(turnEndBeyond(route, 2, -5.0 * kDeg, kCurvature, kMax).has_value());
+  // The winner is the turn's start itself: the match already says as much.
+  EXPECT_FALSE(turnEndBeyond(route, 5, -5.0 * kDeg, kCurvature, kMax).has_value());
+  // A heading error towards the turn's own direction at its start is met within it.
+  EXPECT_FALSE(turnEndBeyond(route, 5, 5.0 * kDeg, kCurvature, kMax).has_value());
+  // An S-bend: the turn turns back before the offset is reached.
+  const PoseOnlyKeyframes bend({{1, 0.0, 0.0, 0.0, 0}, {1, 0.01, 0.0, 3 * kDeg, 0}, {1, 0.02, 0.0, 6 * kDeg, 0}, {1, 0.03, 0.0, 3 * kDeg, 0}});
+  EXPECT_FALSE(turnEndBeyond(bend, 0, 10.0 * kDeg, kCurvature, kMax).has_value());
+  // A turn that runs to the segment's end has nothing beyond it.
+  const PoseOnlyKeyframes to_end({{1, 0.0, 0.0, 0.0, 0}, {1, 0.01, 0.0, 3 * kDeg, 0}, {1, 0.02, 0.0, 6 * kDeg, 0}});
+  EXPECT_FALSE(turnEndBeyond(to_end, 0, 10.0 * kDeg, kCurvature, kMax).has_value());
+  // A gentle curve (0.1 rad/m) is not a turn at 0.5 rad/m.
+  std::vector<TaughtPose> curve;
+  for (int i = 0; i < 8; ++i) curve.push_back({1, 10.0 * std::sin(0.1 * i), 10.0 * (1.0 - std::cos(0.1 * i)), 0.1 * i, 0});
+  EXPECT_FALSE(turnEndBeyond(PoseOnlyKeyframes(curve), 4, -30.0 * kDeg, kCurvature, kMax).has_value());
+  EXPECT_FALSE(turnEndBeyond(route, 8, -50.0 * kDeg, kCurvature, kMax).has_value());  // beyond 45 degrees
+  EXPECT_FALSE(turnEndBeyond(route, 8, std::numeric_limits<double>::quiet_NaN(), kCurvature, kMax).has_value());
+  EXPECT_FALSE(turnEndBeyond(route, 8, 0.0, kCurvature, kMax).has_value());
+  EXPECT_FALSE(turnEndBeyond(route, 99, -12.0 * kDeg, kCurvature, kMax).has_value());
+}
+
+// K0 and K1 on a straight 2 m apart (their views of another scene: they match the robot's image badly,
+// as far views on a straight do), then a turn on the spot to the right, 3 degrees and 2 cm per keyframe,
+// whose views are windows of one scene 30 px apart (fx = 572 px). The robot stands between K0 and K1
+// (the filter at 1.2) with its view 15 px left of K1's place in the scene: K2 wins, its flow says 4.5
+// degrees left of K2, more than the 3 degrees the turn has turned by K2. With turn_ends_by_heading the
+// match places the robot at K1, the turn's start (the filter moves back towards it); without, at K2.
+TEST(HeadingPlace, TheTrackerPlacesAWinnerInsideATurnAtItsStartWhenTheHeadingIsShortOfIt) {
+  ffi::test::TempDir dir;
+  const cv::Mat scene = ffi::test::texturedScene({640 + 10 * 30 + 80, 500}, 43);
+  const cv::Mat other = ffi::test::texturedScene({700, 500}, 44);
+  ffi::vision::OrbExtractor orb;
+  std::vector<cv::Mat> images{ffi::test::window(other, 0), ffi::test::window(other, 40)};
+  std::vector<cv::Vec3d> poses{{0.0, 0.0, 0.0}, {2.0, 0.0, 0.0}};
+  for (int i = 1; i <= 8; ++i) {
+    images.push_back(ffi::test::window(scene, 40 + 30 * i));
+    poses.push_back({2.0 + 0.02 * i, 0.0, -3.0 * kDeg * i});
+  }
+  ffi::test::writeRouteMapAt(dir / "corner.ffimap", images, orb, poses);
+  const auto map = ffi::mapformat::MapStore::open(dir / "corner.ffimap");
+  const auto live = orb.detectAndCompute(ffi::test::window(scene, 40 + 30 - 45));
+  const auto run = [&](bool turn_ends) {
+    RouteKeyframes route(map, "");
+    TrackingConfig config;
+    config.turn_ends_by_heading = turn_ends;
+    KeyframeTracker tracker(route, {}, config, 1.2);
+    tracker.setFocalLength(30.0 / std::tan(3.0 * kDeg));
+    return tracker.update(live, BodyMotion{});
+  };
+  const auto off = run(false);
+  ASSERT_EQ(off.state, TrackingState::Tracking);
+  EXPECT_EQ(off.tracked, 2u);
+  EXPECT_FALSE(off.heading_place.has_value());
+  EXPECT_GT(off.position, 1.2) << "the winner's index pulls the filter towards K2";
+  const auto on = run(true);
+  ASSERT_EQ(on.state, TrackingState::Tracking);
+  EXPECT_EQ(on.tracked, 2u) << "the tracked keyframe (the flows' window) is the winner's";
+  ASSERT_TRUE(on.heading_place.has_value());
+  EXPECT_DOUBLE_EQ(*on.heading_place, 1.0);
+  EXPECT_LT(on.position, 1.2) << "the turn's start pulls the filter back towards K1";
+}

@@ -272,6 +272,13 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
       r.heading_place = placeByHeading(route_, matches[best].first, headingOffsetFromFlow(win.value, fx_px_),
                                        config_.heading_place_curvature, config_.heading_place_max_deg * M_PI / 180.0);
     }
+    // ... and where it points outside the turn, the turn's start or end (turnEndBeyond).
+    if (config_.turn_ends_by_heading && !r.heading_place && fx_px_ > 0.0 && !r.relocalised && win.flow.valid && std::isfinite(win.value)) {
+      if (const auto end = turnEndBeyond(route_, matches[best].first, headingOffsetFromFlow(win.value, fx_px_), config_.heading_place_curvature,
+                                         config_.heading_place_max_deg * M_PI / 180.0)) {
+        r.heading_place = static_cast<double>(*end);
+      }
+    }
     const double z = r.heading_place.value_or(static_cast<double>(matches[best].first));
     const double R = config_.measurement_noise * 100.0 / std::max(1, matches[best].second.flow.inliers);
     const double K = p_ / (p_ + R);

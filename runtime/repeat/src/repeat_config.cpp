@@ -54,6 +54,8 @@ const FieldTable<TrackingConfig> kTracking{
      "place_by_heading: the stretch from the keyframe to the place must turn at least this much per metre of taught travel (a heading error of e then moves the place by at most e / this)"},
     {"heading_place_max_deg", &TrackingConfig::heading_place_max_deg, "deg", 1, 90,
      "place_by_heading: a match whose flow turns the robot further than this from its keyframe places nothing"},
+    {"turn_ends_by_heading", &TrackingConfig::turn_ends_by_heading, "", 0, 0,
+     "true: a best match inside a tight turn (heading_place_curvature per metre of each edge) whose flow says the robot's heading is short of the turn's start (or past its end) places the robot at that keyframe, not at the match's (its cell and the filter's measurement; heading_place.hpp, turnEndBeyond); false: at the match's keyframe"},
     {"cell_by_scale", &TrackingConfig::cell_by_scale, "", 0, 0,
      "true: on a straight (scale_max_turn_deg) a good match of the winner or the keyframe after it whose scale ratio (live inliers' spread over the keyframe's) is above 1 + scale_margin says the robot has passed that keyframe, and the cell position is kept between it and the next (keyframe_tracker.hpp); false: the winner's cell"},
     {"scale_margin", &TrackingConfig::scale_margin, "", 0.001, 0.5, "cell_by_scale: a scale ratio up to 1 + this says nothing"},

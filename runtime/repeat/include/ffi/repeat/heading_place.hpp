@@ -39,4 +39,23 @@ double headingOffsetFromFlow(double flow_px, double fx_px);
 std::optional<double> placeByHeading(const KeyframeSource& route, std::size_t k, double heading_offset_rad, double min_curvature_per_m,
                                      double max_offset_rad);
 
+// The end of the turn K_k lies in, when the heading offset points past it (not in the paper; 2026-12-24).
+// Walking the taught edges from k in the direction whose turn goes towards delta, a turn edge is one that
+// turns that way by at least min_curvature_per_m per metre of its own length (a turn on the spot: any
+// turn); the first edge that is not ends the turn at keyframe e. Where the edges from k to e turn by less
+// than |delta| in all, the robot's heading is not yet (or no longer) any the turn was taught with: it is
+// before the turn's start (or past its end), and the match says no more than that the robot is at e
+// or beyond it, away from k. Returns e; none where K_k is not in a turn (e == k), where the heading is met
+// within the turn (placeByHeading's case), where an edge turns back by more than 0.2 degrees, across a
+// segment's end, for |delta| above max_offset_rad, or beyond 64 edges.
+//
+// Why: on campus path 2 (seed 1, defaults) a 90-degree corner was taught as 30 keyframes 2 to 6 cm and
+// 3 degrees apart after a 2 m straight edge; 0.67 m before the corner's first keyframe K96 the robot's
+// view matched K97 best (it and K96 look alike; K96 was no longer matched), the cell jumped to 0.15 m
+// before K96, the taught turn ahead was counted from there and the corner was turned 0.67 m early and
+// cut by 0.55 m. K97's flow said the robot was 3.8 degrees less turned than K97 (K96 is 3 degrees less):
+// before the turn, at K96 or behind it.
+std::optional<std::size_t> turnEndBeyond(const KeyframeSource& route, std::size_t k, double heading_offset_rad, double min_curvature_per_m,
+                                         double max_offset_rad);
+
 }  // namespace ffi::repeat

@@ -45,6 +45,9 @@
 // steering's flows stay those of K_l and K_l+1; with steering.heading_at_place their heading error is
 // then the taught turn from the heading's place to the cell position (where the odometry has the robot
 // within the cell): a turn made too early or too late against the odometry's travel, within the cell.
+// turn_ends_by_heading (opt-in): the same flow where it points outside the turn: a winner in a dense
+// corner with the robot still on the straight before it (its heading short of the turn's start) places
+// the robot at the corner's first keyframe, not 0.15 m before the winner (heading_place.hpp, turnEndBeyond).
 // cell_by_scale (opt-in): on a straight, which keyframe has the most inliers is a biased witness of
 // where the robot is (in winter on the seasonal route's last straight K_k kept winning with the robot
 // 0.1 to 0.5 m past it, and the cell, which ends half an edge after K_k, lagged the robot by up to a
@@ -92,6 +95,11 @@ struct TrackingConfig {
   bool place_by_heading = false;
   double heading_place_curvature = 0.3;  // rad/m: a stretch turning at least this much per metre of taught travel is a turn
   double heading_place_max_deg = 45.0;   // deg: a match whose flow turns the robot further from its keyframe places nothing
+  // A winner inside a tight turn whose flow says the robot's heading is short of (or past) every heading
+  // the turn was taught with places the robot at the turn's start (or end) keyframe instead of at itself
+  // (heading_place.hpp, turnEndBeyond; heading_place_curvature says which edges are the turn's): the
+  // filter's measurement and the match's cell are that keyframe's. Independent of place_by_heading.
+  bool turn_ends_by_heading = false;
   // On a straight, a match's scale ratio above 1 + scale_margin says the robot has passed that keyframe
   // (its view is larger): the cell starts there (see above).
   bool cell_by_scale = false;
@@ -117,7 +125,7 @@ struct TrackingResult {
   std::vector<int> inliers;                   // per matched keyframe
   std::vector<std::size_t> matched;           // which keyframes were matched this frame
   std::optional<vision::PairFlow> tracked_flow;  // the match with the tracked keyframe
-  std::optional<double> heading_place;        // place_by_heading: where the winner's flow places the robot (keyframes)
+  std::optional<double> heading_place;        // place_by_heading, turn_ends_by_heading: where the winner's flow places the robot (keyframes)
   bool relocalised = false;
   double match_ms = 0.0;   // descriptor matching, all matched keyframes
   double verify_ms = 0.0;  // geometric verification (RANSAC), all matched keyframes
