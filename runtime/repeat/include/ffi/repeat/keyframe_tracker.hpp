@@ -39,13 +39,13 @@
 // (found by the campus path 2 soak with the detour on, seed 101: three one-frame finds at 34 to 41
 // inliers walked the tracker back from keyframe 242 to 236 in 0.8 s while the robot drove on; it
 // came back 5 keyframes, 3 m, behind and turned the last corner 3 m late).
-// place_by_heading (opt-in; docs/telemetry.md, session 28): in a tight turn the winner's flow, not its index, places the robot
+// place_by_heading (on by default with turn_ends_by_heading since session 29; docs/telemetry.md): in a tight turn the winner's flow, not its index, places the robot
 // (heading_place.hpp): the measurement z is the place where the taught heading equals the robot's as
 // the flow measures it, and the cell is centred there (a tie's neighbour does not widen it). The
 // steering's flows stay those of K_l and K_l+1; with steering.heading_at_place their heading error is
 // then the taught turn from the heading's place to the cell position (where the odometry has the robot
 // within the cell): a turn made too early or too late against the odometry's travel, within the cell.
-// turn_ends_by_heading (opt-in): the same flow where it points outside the turn: a winner in a dense
+// turn_ends_by_heading (default): the same flow where it points outside the turn: a winner in a dense
 // corner with the robot still on the straight before it (its heading short of the turn's start) places
 // the robot at the corner's first keyframe, not 0.15 m before the winner (heading_place.hpp, turnEndBeyond).
 // cell_by_scale (opt-in): on a straight, which keyframe has the most inliers is a biased witness of
@@ -59,7 +59,11 @@
 // taught edges at j turn by at most scale_max_turn_deg. Only this way: a ratio below 1 is no proof of
 // being before a keyframe (at the U corner's entry K_41 matched at 0.94 with the robot at its place, a
 // bound there held the cell 0.6 keyframes behind and the turn began late: 12 seeds, tracking 94.9 %,
-// lateral RMSE 0.128 m, against 97.6 % and 0.076 m without cell_by_scale).
+// lateral RMSE 0.128 m, against 97.6 % and 0.076 m without cell_by_scale). Not safe to turn on: on
+// campus path 2 (seed 1, with place_by_heading and turn_ends_by_heading) K96, the first keyframe of a
+// dense corner 2 m after K95, matched with a ratio above 1.01 while the robot was 2.3 m before it; the
+// cell jumped to [96, 97], the taught turn ahead was counted from there, the corner was turned 1.9 m
+// early and the robot drove 2.06 m from the taught path (lateral RMSE 0.456 m; docs/telemetry.md).
 
 #include <optional>
 #include <vector>
@@ -92,14 +96,14 @@ struct TrackingConfig {
   // In a tight turn a match places the robot where the taught heading is the one its flow measures
   // (heading_place.hpp), not at the keyframe: the filter's measurement and the centre of the match's cell.
   // Needs the camera's focal length (setFocalLength).
-  bool place_by_heading = false;
+  bool place_by_heading = true;
   double heading_place_curvature = 0.3;  // rad/m: a stretch turning at least this much per metre of taught travel is a turn
   double heading_place_max_deg = 45.0;   // deg: a match whose flow turns the robot further from its keyframe places nothing
   // A winner inside a tight turn whose flow says the robot's heading is short of (or past) every heading
   // the turn was taught with places the robot at the turn's start (or end) keyframe instead of at itself
   // (heading_place.hpp, turnEndBeyond; heading_place_curvature says which edges are the turn's): the
   // filter's measurement and the match's cell are that keyframe's. Independent of place_by_heading.
-  bool turn_ends_by_heading = false;
+  bool turn_ends_by_heading = true;
   // On a straight, a match's scale ratio above 1 + scale_margin says the robot has passed that keyframe
   // (its view is larger): the cell starts there (see above).
   bool cell_by_scale = false;
