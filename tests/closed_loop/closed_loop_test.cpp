@@ -386,6 +386,8 @@ std::filesystem::path michiganSummerMap() {
 // tracker's filter, 3 keyframes behind for about 100 frames in some runs) 94.8 to 99.5 % in 6 seeds
 // (2026-12-24); 91.3 to 99.8 % in 12 (96.3 % mean), 90.3 % in one CI run. With the opt-in places by the
 // flow's heading in turns and by the scale ratio on straights (session 28) 94.5 to 100 % in 12 seeds.
+// With the heading's place and the turn's ends by heading the defaults (session 29) 92.5 to 100 % in
+// 12 seeds (97.8 % mean, 10 of 12 at 95 % or more; the two misses in the U's entry).
 // Issue 13's 95 % is the goal; this floor catches a regression of that size.
 constexpr double kSeasonalTrackingFloor = 0.85;
 // A static route (no people), held to issue 13's 1.2 times the teach: 1.08 to 1.13 in 7 runs since the taught speed

@@ -195,7 +195,7 @@ TEST(HeadingPlace, AHeadingShortOfTheTurnsStartPlacesTheRobotAtTheStart) {
   // K8 (9 degrees), the robot 12 degrees right of it: back through K7, K6, K5 turns 9 degrees, and the
   // edge K5 -> K4 does not turn: the robot is at K5 or before it.
   EXPECT_EQ(turnEndBeyond(route, 8, -12.0 * kDeg, kCurvature, kMax).value_or(99), 5u);
-  // 8 degrees right of K8 is met within the turn (placeByHeading's case, 7 - 2/3): nothing beyond.
+  // 8 degrees right of K8 is met within the turn (placeByHeading's case, 6 - 2/3): nothing beyond.
   EXPECT_FALSE(turnEndBeyond(route, 8, -8.0 * kDeg, kCurvature, kMax).has_value());
   EXPECT_NEAR(placeByHeading(route, 8, -8.0 * kDeg, kCurvature, kMax).value_or(-1.0), 5.0 + 1.0 / 3.0, 1e-9);
   // K12 (21 degrees), the robot 12 degrees left of it: ahead K13, K14, K15 turn 9 degrees, then the
@@ -228,10 +228,26 @@ TEST(HeadingPlace, OnAStraightAtATurnsEndOrWithAnImplausibleFlowNoTurnEndIsPlace
   EXPECT_FALSE(turnEndBeyond(route, 99, -12.0 * kDeg, kCurvature, kMax).has_value());
 }
 
+TEST(HeadingPlace, AStraightsDriftEndsTheTurnAndAnInflectionPlacesNothing) {
+  // The straight before a right turn drifts 0.5 degrees to the right over its 2 m (odometry): walking
+  // back it turns away from a robot left of the turn, but gently: not a turn edge that turns back, the
+  // straight that ends the turn.
+  const PoseOnlyKeyframes drift({{1, 0.0, 0.0, -0.5 * kDeg, 0}, {1, 2.0, 0.0, 0.0, 0}, {1, 2.01, 0.0, -3 * kDeg, 0}, {1, 2.02, 0.0, -6 * kDeg, 0}});
+  // K3 (-6 degrees), the robot 8 degrees left of it: back over K2 and K1 6 degrees, then the straight: K1.
+  EXPECT_EQ(turnEndBeyond(drift, 3, 8.0 * kDeg, kCurvature, kMax).value_or(99), 1u);
+  // An inflection at K2: a left turn into it after a straight, a right turn after it. The robot 5 degrees
+  // right of K2: back, the left turn ends at K1 (3 degrees) short of it; ahead, the right turn meets it
+  // within two edges: a heading the route has, so nothing is beyond.
+  const PoseOnlyKeyframes inflection({{1, -1.99, 0.0, -3 * kDeg, 0}, {1, 0.01, 0.0, -3 * kDeg, 0}, {1, 0.02, 0.0, 0.0, 0},
+                                      {1, 0.03, 0.0, -3 * kDeg, 0}, {1, 0.04, 0.0, -6 * kDeg, 0}});
+  EXPECT_FALSE(turnEndBeyond(inflection, 2, -5.0 * kDeg, kCurvature, kMax).has_value());
+  EXPECT_NEAR(placeByHeading(inflection, 2, -5.0 * kDeg, kCurvature, kMax).value_or(-1.0), 3.0 + 2.0 / 3.0, 1e-9);
+}
+
 // K0 and K1 on a straight 2 m apart (their views of another scene: they match the robot's image badly,
 // as far views on a straight do), then a turn on the spot to the right, 3 degrees and 2 cm per keyframe,
-// whose views are windows of one scene 30 px apart (fx = 572 px). The robot stands between K0 and K1
-// (the filter at 1.2) with its view 15 px left of K1's place in the scene: K2 wins, its flow says 4.5
+// whose views are windows of one scene 30 px apart (fx = 572 px). The filter has the robot at 1.2,
+// between K1 and K2 (K1 and K2 are matched) with its view 15 px left of K1's place in the scene: K2 wins, its flow says 4.5
 // degrees left of K2, more than the 3 degrees the turn has turned by K2. With turn_ends_by_heading the
 // match places the robot at K1, the turn's start (the filter moves back towards it); without, at K2.
 TEST(HeadingPlace, TheTrackerPlacesAWinnerInsideATurnAtItsStartWhenTheHeadingIsShortOfIt) {

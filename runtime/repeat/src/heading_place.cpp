@@ -40,28 +40,34 @@ std::optional<double> walk(const KeyframeSource& route, std::size_t k, int direc
   return std::nullopt;
 }
 
-// Walk from k in `direction` over the turn edges (see turnEndBeyond): the keyframe ending the turn when
-// the edges walked turn by less than |delta|; none otherwise.
-std::optional<std::size_t> walkToTurnEnd(const KeyframeSource& route, std::size_t k, int direction, double delta, double min_curvature_per_m) {
+// What a walk from k over a turn's edges found (turnEndBeyond).
+struct TurnWalk {
+  enum class Found { Nothing, Met, Beyond } found = Found::Nothing;
+  std::size_t end = 0;  // Beyond: the keyframe ending the turn
+};
+
+// Walk from k in `direction` over the edges that turn towards delta by at least min_curvature_per_m per
+// metre of their own length (and more than kTurnBackRad): the heading met within them, or the keyframe
+// where a gentle edge (of either sign: a straight's drift) ends them; nothing where k is not in such a
+// turn this way, where a tight edge turns back (an S-bend), or at a segment's or the route's end.
+TurnWalk walkToTurnEnd(const KeyframeSource& route, std::size_t k, int direction, double delta, double min_curvature_per_m) {
   const double want = std::abs(delta), sign = delta > 0.0 ? 1.0 : -1.0;
   double turned = 0.0;
   std::size_t at = k;
   for (std::size_t step = 0; step < kMaxEdges; ++step) {
-    const bool last = direction > 0 ? at + 1 >= route.size() : at == 0;
-    const std::size_t next = last ? at : direction > 0 ? at + 1 : at - 1;
+    if (direction > 0 ? at + 1 >= route.size() : at == 0) return {};  // the turn runs to the route's end
+    const std::size_t next = direction > 0 ? at + 1 : at - 1;
     const TaughtPose a = route.taughtPose(at), b = route.taughtPose(next);
-    const double turn = last ? 0.0 : sign * msg::wrapAngle(b.theta - a.theta);
-    if (turn < -kTurnBackRad) return std::nullopt;  // the route turns back: not one turn
-    const bool turn_edge = !last && a.segment_id == b.segment_id && turn > 0.0 && turn >= min_curvature_per_m * std::hypot(b.x - a.x, b.y - a.y);
-    if (!turn_edge) {
-      if (last || a.segment_id != b.segment_id) return std::nullopt;  // the turn runs to the segment's end: nothing beyond it to be at
-      return at != k ? std::optional<std::size_t>(at) : std::nullopt;
-    }
-    if (turned + turn >= want) return std::nullopt;  // the heading is met within the turn
+    if (a.segment_id != b.segment_id) return {};  // ... or to its segment's: nothing beyond it to be at
+    const double turn = sign * msg::wrapAngle(b.theta - a.theta);  // towards delta when positive
+    const bool tight = std::abs(turn) > kTurnBackRad && std::abs(turn) >= min_curvature_per_m * std::hypot(b.x - a.x, b.y - a.y);
+    if (!tight) return at != k ? TurnWalk{TurnWalk::Found::Beyond, at} : TurnWalk{};
+    if (turn < 0.0) return {};  // the route turns back: not one turn
+    if (turned + turn >= want) return {TurnWalk::Found::Met, 0};
     turned += turn;
     at = next;
   }
-  return std::nullopt;
+  return {};
 }
 
 }  // namespace
@@ -83,10 +89,14 @@ std::optional<std::size_t> turnEndBeyond(const KeyframeSource& route, std::size_
   if (k >= route.size() || !std::isfinite(heading_offset_rad) || heading_offset_rad == 0.0 || std::abs(heading_offset_rad) > max_offset_rad) {
     return std::nullopt;
   }
-  const auto ahead = walkToTurnEnd(route, k, +1, heading_offset_rad, min_curvature_per_m);
-  const auto back = walkToTurnEnd(route, k, -1, heading_offset_rad, min_curvature_per_m);
-  if (ahead && back) return std::nullopt;  // both ways turn towards delta: not one turn
-  return ahead ? ahead : back;
+  const TurnWalk ahead = walkToTurnEnd(route, k, +1, heading_offset_rad, min_curvature_per_m);
+  const TurnWalk back = walkToTurnEnd(route, k, -1, heading_offset_rad, min_curvature_per_m);
+  using Found = TurnWalk::Found;
+  if (ahead.found == Found::Met || back.found == Found::Met) return std::nullopt;  // the heading is one the turn has (at an inflection too)
+  if (ahead.found == Found::Beyond && back.found == Found::Beyond) return std::nullopt;  // both ways turn towards delta: not one turn
+  if (ahead.found == Found::Beyond) return ahead.end;
+  if (back.found == Found::Beyond) return back.end;
+  return std::nullopt;
 }
 
 }  // namespace ffi::repeat

@@ -53,7 +53,7 @@ struct CycleRecord {
   std::size_t tracked = 0;
   double position = 0.0;               // filtered along-route position (keyframes)
   std::optional<double> cell_position;  // the tracker's cell position (keyframes; keyframe_tracker.hpp): the bridge's anchor
-  std::optional<double> heading_place;  // tracking.place_by_heading: where the winner's flow placed the robot in a turn (keyframes)
+  std::optional<double> heading_place;  // tracking.place_by_heading, turn_ends_by_heading: where the winner's flow placed the robot in a turn (keyframes)
   bool relocalised = false;
   std::vector<KeyframeMatch> matched;
   std::vector<std::optional<double>> flows;  // px, the window used for steering

@@ -41,13 +41,17 @@ std::optional<double> placeByHeading(const KeyframeSource& route, std::size_t k,
 
 // The end of the turn K_k lies in, when the heading offset points past it (not in the paper; 2026-12-24).
 // Walking the taught edges from k in the direction whose turn goes towards delta, a turn edge is one that
-// turns that way by at least min_curvature_per_m per metre of its own length (a turn on the spot: any
-// turn); the first edge that is not ends the turn at keyframe e. Where the edges from k to e turn by less
-// than |delta| in all, the robot's heading is not yet (or no longer) any the turn was taught with: it is
-// before the turn's start (or past its end), and the match says no more than that the robot is at e
-// or beyond it, away from k. Returns e; none where K_k is not in a turn (e == k), where the heading is met
-// within the turn (placeByHeading's case), where an edge turns back by more than 0.2 degrees, across a
-// segment's end, for |delta| above max_offset_rad, or beyond 64 edges.
+// turns by more than 0.2 degrees and by at least min_curvature_per_m per metre of its own length (a turn
+// on the spot: any turn above 0.2 degrees); the first edge that is not (a straight's edge, whichever way
+// it drifts, or a pause in the turn) ends the turn at keyframe e. Where the edges from k to e turn by
+// less than |delta| in all, the robot's heading is not yet (or no longer) any the turn was taught with:
+// it is before the turn's start (or past its end), at e or beyond it, away from k. Returns e (the tracker
+// then takes the match as one of K_e: its measurement and its cell; the odometry places the robot within
+// the cell); none where K_k is not in a turn (e == k), where the heading is met within the turn either
+// way (placeByHeading's case; at an inflection too), where both ways turn towards delta, where a turn
+// edge turns back, across a segment's or the route's end, for |delta| above max_offset_rad, or beyond 64
+// edges. A pause inside a corner ends it there: e is then a keyframe inside the turn, still between the
+// winner and the robot's heading.
 //
 // Why: on campus path 2 (seed 1, defaults) a 90-degree corner was taught as 30 keyframes 2 to 6 cm and
 // 3 degrees apart after a 2 m straight edge; 0.67 m before the corner's first keyframe K96 the robot's
