@@ -290,6 +290,67 @@ TEST(KeyframeTracker, OnAStraightTheScaleRatiosKeepTheCellBetweenTheKeyframesThe
   EXPECT_NEAR(cellAt(true), 2.8, 0.02) << "past K_2 (its ratio 1.07): the cell is [2, 3] and the odometry's 2.8 stands";
 }
 
+// cell_by_scale at a corner's entry: a keyframe whose taught edge on is a tight turn's
+// (heading_place_curvature) is no straight's, and its scale ratio says nothing. On campus path 2 K_96, the
+// first keyframe of a corner taught 8 cm and 3.6 degrees per edge after a 2 m straight edge, matched with
+// a ratio above 1.01 with the robot before it, and the cell jumped onto the corner. Zooms of one scene
+// 0.4 m apart, K_4 half covered; the live view is a zoom of 1.35 (1.04 x K_3's: "passed K_3") with the
+// odometry at 2.6. Where the edge K_3 -> K_4 is straight the cell is pulled to K_3; where it turns 4 degrees
+// in 0.1 m (0.7 rad/m) the odometry's 2.6 stands.
+TEST(KeyframeTracker, AtACornersFirstKeyframeTheScaleRatioSaysNothing) {
+  ffi::test::TempDir dir;
+  const cv::Mat scene = ffi::test::texturedScene({640, 480}, 43);
+  ffi::vision::OrbExtractor orb;
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < 6; ++i) images.push_back(ffi::test::zoom(scene, 1.0 + 0.1 * i));
+  cv::rectangle(images[4], cv::Rect(0, 0, 640, 300), cv::Scalar(128, 128, 128), cv::FILLED);
+  const double turn = 4.0 * M_PI / 180.0;
+  const std::vector<cv::Vec3d> straight{{0, 0, 0}, {0.4, 0, 0}, {0.8, 0, 0}, {1.2, 0, 0}, {1.6, 0, 0}, {2.0, 0, 0}};
+  const std::vector<cv::Vec3d> corner{{0, 0, 0}, {0.4, 0, 0}, {0.8, 0, 0}, {1.2, 0, 0}, {1.3, 0, turn}, {1.4, 0.007, 2 * turn}};
+  const auto cellAt = [&](const std::vector<cv::Vec3d>& poses, const std::string& name) {
+    ffi::test::writeRouteMapAt(dir / name, images, orb, poses);
+    const auto map = ffi::mapformat::MapStore::open(dir / name);
+    RouteKeyframes route(map, "");
+    TrackingConfig config;
+    config.cell_by_scale = true;
+    KeyframeTracker tracker(route, {}, config, 2.0);
+    EXPECT_EQ(tracker.update(orb.detectAndCompute(images[2]), BodyMotion{}).tracked, 2u);
+    const auto r = tracker.update(orb.detectAndCompute(ffi::test::zoom(scene, 1.35)), BodyMotion{0.24, 0.0, 0.0});
+    EXPECT_EQ(r.state, TrackingState::Tracking);
+    EXPECT_EQ(r.matched.size(), 2u) << "K_2 and K_3";
+    return r.cell_position;
+  };
+  EXPECT_NEAR(cellAt(straight, "straight.ffimap"), 3.0, 1e-9) << "on a straight the ratio says passed K_3: the test shows something";
+  EXPECT_NEAR(cellAt(corner, "corner.ffimap"), 2.6, 0.02) << "K_3 begins a tight turn: the odometry's place stands";
+}
+
+// cell_by_scale bounded by the odometry: the ratio grows about 0.12 per metre past a keyframe and scatters
+// by 0.03, so it cannot say the robot passed a keyframe metres ahead of where the odometry has it. Zooms
+// 2 m apart on a straight; the live view is a zoom of 1.33 ("passed K_3") with the odometry at 2.2, 1.6 m
+// before K_3: beyond scale_max_pull_m (1 m) the cell stays the winner's; with a bound of 100 m it jumps.
+TEST(KeyframeTracker, TheScaleRatioCannotPullTheCellFurtherAheadThanScaleMaxPull) {
+  ffi::test::TempDir dir;
+  const cv::Mat scene = ffi::test::texturedScene({640, 480}, 43);
+  ffi::vision::OrbExtractor orb;
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < 6; ++i) images.push_back(ffi::test::zoom(scene, 1.0 + 0.1 * i));
+  writeRouteMap(dir / "long.ffimap", images, orb, {2.0, 0.0, 0.0});
+  const auto map = ffi::mapformat::MapStore::open(dir / "long.ffimap");
+  const auto cellAt = [&](double max_pull_m) {
+    RouteKeyframes route(map, "");
+    TrackingConfig config;
+    config.cell_by_scale = true;
+    config.scale_max_pull_m = max_pull_m;
+    KeyframeTracker tracker(route, {}, config, 2.0);
+    EXPECT_EQ(tracker.update(orb.detectAndCompute(images[2]), BodyMotion{}).tracked, 2u);
+    const auto r = tracker.update(orb.detectAndCompute(ffi::test::zoom(scene, 1.33)), BodyMotion{0.4, 0.0, 0.0});
+    EXPECT_EQ(r.state, TrackingState::Tracking);
+    return r.cell_position;
+  };
+  EXPECT_NEAR(cellAt(100.0), 3.0, 1e-9) << "unbounded, the ratio pulls the cell 1.6 m ahead: the test shows something";
+  EXPECT_LT(cellAt(1.0), 2.6) << "K_3 is 1.6 m ahead of the odometry: the winner's cell holds";
+}
+
 // Matching keyframes side by side changes the time, nothing else: the same walk along a route, with
 // jumps that make the tracker search a window, gives the same matches, inliers, flows and positions on
 // one thread as on three.

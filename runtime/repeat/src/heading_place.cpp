@@ -60,8 +60,7 @@ TurnWalk walkToTurnEnd(const KeyframeSource& route, std::size_t k, int direction
     const TaughtPose a = route.taughtPose(at), b = route.taughtPose(next);
     if (a.segment_id != b.segment_id) return {};  // ... or to its segment's: nothing beyond it to be at
     const double turn = sign * msg::wrapAngle(b.theta - a.theta);  // towards delta when positive
-    const bool tight = std::abs(turn) > kTurnBackRad && std::abs(turn) >= min_curvature_per_m * std::hypot(b.x - a.x, b.y - a.y);
-    if (!tight) return at != k ? TurnWalk{TurnWalk::Found::Beyond, at} : TurnWalk{};
+    if (!isTightTurnEdge(a, b, min_curvature_per_m)) return at != k ? TurnWalk{TurnWalk::Found::Beyond, at} : TurnWalk{};
     if (turn < 0.0) return {};  // the route turns back: not one turn
     if (turned + turn >= want) return {TurnWalk::Found::Met, 0};
     turned += turn;
@@ -73,6 +72,11 @@ TurnWalk walkToTurnEnd(const KeyframeSource& route, std::size_t k, int direction
 }  // namespace
 
 double headingOffsetFromFlow(double flow_px, double fx_px) { return -std::atan(flow_px / fx_px); }
+
+bool isTightTurnEdge(const TaughtPose& a, const TaughtPose& b, double min_curvature_per_m) {
+  const double turn = std::abs(msg::wrapAngle(b.theta - a.theta));
+  return turn > kTurnBackRad && turn >= min_curvature_per_m * std::hypot(b.x - a.x, b.y - a.y);
+}
 
 std::optional<double> placeByHeading(const KeyframeSource& route, std::size_t k, double heading_offset_rad, double min_curvature_per_m,
                                      double max_offset_rad) {

@@ -87,9 +87,21 @@ bool KeyframeTracker::onAStraight(std::size_t j) const {
     if (a.segment_id != b.segment_id) continue;
     const BodyMotion e = bodyMotion(a.x, a.y, a.theta, b.x, b.y, b.theta);
     if (std::abs(e.turn_rad) * 180.0 / M_PI > config_.scale_max_turn_deg) return false;
+    if (isTightTurnEdge(a, b, config_.heading_place_curvature)) return false;  // a corner's first or last keyframe
     long_enough = long_enough || std::hypot(e.forward_m, e.left_m) >= 0.1;
   }
   return long_enough;
+}
+
+double KeyframeTracker::taughtTravel(double from, std::size_t to) const {
+  double travel = 0.0;
+  const double last = static_cast<double>(route_.size() - 1);
+  for (auto i = static_cast<std::size_t>(std::clamp(std::floor(from), 0.0, last)); i < to && i + 1 < route_.size(); ++i) {
+    const TaughtPose a = route_.taughtPose(i), b = route_.taughtPose(i + 1);
+    const double length = std::hypot(b.x - a.x, b.y - a.y);
+    travel += length * (static_cast<double>(i) < from ? std::min(1.0, static_cast<double>(i + 1) - from) : 1.0);
+  }
+  return travel;
 }
 
 TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const BodyMotion& move) {
@@ -303,6 +315,8 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
         if (index < matches[best].first || index > matches[best].first + 1 || !good(m) || !onAStraight(index)) continue;
         if (m.flow.scale_ratio > 1.0 + config_.scale_margin) passed = std::max(passed.value_or(index), index);
       }
+      // ... unless that keyframe is further ahead of the odometry's place in the cell than the ratio can say.
+      if (passed && taughtTravel(cell_s_, *passed) > config_.scale_max_pull_m) passed.reset();
       if (passed) {
         lo = static_cast<double>(*passed);
         hi = std::min(last, lo + 1.0);

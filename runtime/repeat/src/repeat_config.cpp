@@ -60,7 +60,9 @@ const FieldTable<TrackingConfig> kTracking{
      "true: on a straight (scale_max_turn_deg) a good match of the winner or the keyframe after it whose scale ratio (live inliers' spread over the keyframe's) is above 1 + scale_margin says the robot has passed that keyframe, and the cell position is kept between it and the next (keyframe_tracker.hpp); false: the winner's cell"},
     {"scale_margin", &TrackingConfig::scale_margin, "", 0.001, 0.5, "cell_by_scale: a scale ratio up to 1 + this says nothing"},
     {"scale_max_turn_deg", &TrackingConfig::scale_max_turn_deg, "deg", 0, 90,
-     "cell_by_scale: a keyframe whose taught edges turn by more than this (or are both shorter than 0.1 m) is not on a straight and its scale ratio is not used"},
+     "cell_by_scale: a keyframe whose taught edges turn by more than this (or are both shorter than 0.1 m, or one is a tight turn's by heading_place_curvature) is not on a straight and its scale ratio is not used"},
+    {"scale_max_pull_m", &TrackingConfig::scale_max_pull_m, "m", 0, 100,
+     "cell_by_scale: a keyframe that the scale ratio says was passed, but that lies more than this much taught travel ahead of the cell position (the odometry within the last cell), says nothing (the ratio is no measure of a distance of metres)"},
     {"match_threads", &TrackingConfig::match_threads, "threads", 1, 16,
      "keyframes matched and verified at once (K_l and K_l+1 side by side, the search window spread over them); the results do not depend on it, only the cycle's time does; 1: one after another"},
 };

@@ -34,6 +34,10 @@ namespace ffi::repeat {
 // delta = -atan(flow_px / fx_px): the robot's heading from the keyframe's (rad, left positive).
 double headingOffsetFromFlow(double flow_px, double fx_px);
 
+// A tight turn's edge a -> b: it turns by more than 0.2 degrees (less: odometry jitter) and by at least
+// min_curvature_per_m per metre of its own length (a turn on the spot: any turn above 0.2 degrees).
+bool isTightTurnEdge(const TaughtPose& a, const TaughtPose& b, double min_curvature_per_m);
+
 // The fractional keyframe index s near k where the taught heading is K_k's + heading_offset_rad, in a
 // turn (see above); none where the stretch is not a turn; k itself for an offset of 0.
 std::optional<double> placeByHeading(const KeyframeSource& route, std::size_t k, double heading_offset_rad, double min_curvature_per_m,

@@ -109,6 +109,8 @@ struct TrackingConfig {
   bool cell_by_scale = false;
   double scale_margin = 0.01;         // a ratio up to 1 + this says nothing
   double scale_max_turn_deg = 5.0;    // deg: a keyframe whose taught edges turn more than this is not on a straight
+  // (nor is one with an edge of a tight turn, heading_place_curvature: a corner's first or last keyframe)
+  double scale_max_pull_m = 1.0;      // m: a keyframe "passed" more than this taught travel ahead of the cell position says nothing
 };
 
 inline constexpr std::size_t kMaxLookaheadKeyframes = 3;  // matched beyond K_l+1 (TrackingConfig::window_at_cell)
@@ -159,8 +161,11 @@ class KeyframeTracker {
   bool turnTaughtOnTheSpot(std::size_t i) const;  // the taught edge i -> i+1 (config_.turn_lookahead_deg)
   // How far (keyframes, >= 0.5 where there is an edge) the cell of keyframe k reaches towards `ahead` or back.
   double cellReach(std::size_t k, bool ahead) const;
-  // cell_by_scale: the taught edges into and out of keyframe j turn by at most scale_max_turn_deg and one is 0.1 m or more.
+  // cell_by_scale: the taught edges into and out of keyframe j turn by at most scale_max_turn_deg, neither is a
+  // tight turn's (heading_place.hpp, isTightTurnEdge) and one is 0.1 m or more.
   bool onAStraight(std::size_t j) const;
+  // The taught travel (m) from the fractional place `from` ahead to keyframe `to`; 0 where `to` is not ahead.
+  double taughtTravel(double from, std::size_t to) const;
 
   KeyframeSource& route_;
   vision::FlowEstimator estimator_;
