@@ -294,7 +294,7 @@ TEST(KeyframeTracker, OnAStraightTheScaleRatiosKeepTheCellBetweenTheKeyframesThe
 // (heading_place_curvature) is no straight's, and its scale ratio says nothing. On campus path 2 K_96, the
 // first keyframe of a corner taught 8 cm and 3.6 degrees per edge after a 2 m straight edge, matched with
 // a ratio above 1.01 with the robot before it, and the cell jumped onto the corner. Zooms of one scene
-// 0.4 m apart, K_4 half covered; the live view is a zoom of 1.35 (1.04 x K_3's: "passed K_3") with the
+// 0.4 m apart, K_4 half covered; the live view is a zoom of 1.4 (1.08 x K_3's: "passed K_3") with the
 // odometry at 2.6. Where the edge K_3 -> K_4 is straight the cell is pulled to K_3; where it turns 4 degrees
 // in 0.1 m (0.7 rad/m) the odometry's 2.6 stands.
 TEST(KeyframeTracker, AtACornersFirstKeyframeTheScaleRatioSaysNothing) {
@@ -315,7 +315,7 @@ TEST(KeyframeTracker, AtACornersFirstKeyframeTheScaleRatioSaysNothing) {
     config.cell_by_scale = true;
     KeyframeTracker tracker(route, {}, config, 2.0);
     EXPECT_EQ(tracker.update(orb.detectAndCompute(images[2]), BodyMotion{}).tracked, 2u);
-    const auto r = tracker.update(orb.detectAndCompute(ffi::test::zoom(scene, 1.35)), BodyMotion{0.24, 0.0, 0.0});
+    const auto r = tracker.update(orb.detectAndCompute(ffi::test::zoom(scene, 1.4)), BodyMotion{0.24, 0.0, 0.0});
     EXPECT_EQ(r.state, TrackingState::Tracking);
     EXPECT_EQ(r.matched.size(), 2u) << "K_2 and K_3";
     return r.cell_position;
@@ -326,7 +326,7 @@ TEST(KeyframeTracker, AtACornersFirstKeyframeTheScaleRatioSaysNothing) {
 
 // cell_by_scale bounded by the odometry: the ratio grows about 0.12 per metre past a keyframe and scatters
 // by 0.03, so it cannot say the robot passed a keyframe metres ahead of where the odometry has it. Zooms
-// 2 m apart on a straight; the live view is a zoom of 1.33 ("passed K_3") with the odometry at 2.2, 1.6 m
+// 2 m apart on a straight; the live view is a zoom of 1.38 ("passed K_3") with the odometry at 2.2, 1.6 m
 // before K_3: beyond scale_max_pull_m (1 m) the cell stays the winner's; with a bound of 100 m it jumps.
 TEST(KeyframeTracker, TheScaleRatioCannotPullTheCellFurtherAheadThanScaleMaxPull) {
   ffi::test::TempDir dir;
@@ -343,7 +343,7 @@ TEST(KeyframeTracker, TheScaleRatioCannotPullTheCellFurtherAheadThanScaleMaxPull
     config.scale_max_pull_m = max_pull_m;
     KeyframeTracker tracker(route, {}, config, 2.0);
     EXPECT_EQ(tracker.update(orb.detectAndCompute(images[2]), BodyMotion{}).tracked, 2u);
-    const auto r = tracker.update(orb.detectAndCompute(ffi::test::zoom(scene, 1.33)), BodyMotion{0.4, 0.0, 0.0});
+    const auto r = tracker.update(orb.detectAndCompute(ffi::test::zoom(scene, 1.38)), BodyMotion{0.4, 0.0, 0.0});
     EXPECT_EQ(r.state, TrackingState::Tracking);
     return r.cell_position;
   };

@@ -58,7 +58,7 @@ const FieldTable<TrackingConfig> kTracking{
      "true: a best match inside a tight turn (heading_place_curvature per metre of each edge) whose flow says the robot's heading is short of the turn's start (or past its end) places the robot at that keyframe, not at the match's (its cell and the filter's measurement; heading_place.hpp, turnEndBeyond); false: at the match's keyframe"},
     {"cell_by_scale", &TrackingConfig::cell_by_scale, "", 0, 0,
      "true: on a straight (scale_max_turn_deg) a good match of the winner or the keyframe after it whose scale ratio (live inliers' spread over the keyframe's) is above 1 + scale_margin says the robot has passed that keyframe, and the cell position is kept between it and the next (keyframe_tracker.hpp); false: the winner's cell"},
-    {"scale_margin", &TrackingConfig::scale_margin, "", 0.001, 0.5, "cell_by_scale: a scale ratio up to 1 + this says nothing"},
+    {"scale_margin", &TrackingConfig::scale_margin, "", 0.001, 0.5, "cell_by_scale: a scale ratio up to 1 + this says nothing; default 0.04, about twice the ratio's scatter (p90) at a keyframe on campus path 2 and the seasonal route (0.01 ran the cell ahead on campus path 2's straights)"},
     {"scale_max_turn_deg", &TrackingConfig::scale_max_turn_deg, "deg", 0, 90,
      "cell_by_scale: a keyframe whose taught edges turn by more than this (or are both shorter than 0.1 m, or one is a tight turn's by heading_place_curvature) is not on a straight and its scale ratio is not used"},
     {"scale_max_pull_m", &TrackingConfig::scale_max_pull_m, "m", 0, 100,

@@ -64,6 +64,12 @@
 // dense corner 2 m after K95, matched with a ratio above 1.01 while the robot was 2.3 m before it; the
 // cell jumped to [96, 97], the taught turn ahead was counted from there, the corner was turned 1.9 m
 // early and the robot drove 2.06 m from the taught path (lateral RMSE 0.456 m; docs/telemetry.md).
+// Since session 30 a keyframe with an edge of a tight turn (heading_place.hpp, isTightTurnEdge) is not a
+// straight's, and a keyframe "passed" more than scale_max_pull_m of taught travel ahead of the cell
+// position says nothing. Still not the default: on campus path 2 the cell then ran 0.4 to 0.6 m ahead of
+// the robot on the straights (a one-sided witness: each false "passed" pulls the cell on, the odometry
+// carries the offset, nothing pulls it back within the winner's cell), lateral RMSE 0.12 to 0.17 m
+// against the defaults' 0.08 to 0.09 (docs/telemetry.md, session 30).
 
 #include <optional>
 #include <vector>
@@ -107,7 +113,7 @@ struct TrackingConfig {
   // On a straight, a match's scale ratio above 1 + scale_margin says the robot has passed that keyframe
   // (its view is larger): the cell starts there (see above).
   bool cell_by_scale = false;
-  double scale_margin = 0.01;         // a ratio up to 1 + this says nothing
+  double scale_margin = 0.04;         // a ratio up to 1 + this says nothing (about twice its scatter at a keyframe)
   double scale_max_turn_deg = 5.0;    // deg: a keyframe whose taught edges turn more than this is not on a straight
   // (nor is one with an edge of a tight turn, heading_place_curvature: a corner's first or last keyframe)
   double scale_max_pull_m = 1.0;      // m: a keyframe "passed" more than this taught travel ahead of the cell position says nothing
