@@ -290,24 +290,26 @@ TEST(KeyframeTracker, OnAStraightTheScaleRatiosKeepTheCellBetweenTheKeyframesThe
   EXPECT_NEAR(cellAt(true), 2.8, 0.02) << "past K_2 (its ratio 1.07): the cell is [2, 3] and the odometry's 2.8 stands";
 }
 
-// cell_by_scale at a corner's entry: a keyframe whose taught edge on is a tight turn's
-// (heading_place_curvature) is no straight's, and its scale ratio says nothing. On campus path 2 K_96, the
+// cell_by_scale at a corner's ends: a keyframe with a taught edge of a tight turn (isTightTurnEdge,
+// heading_place_curvature) is no straight's, and its scale ratio says nothing. On campus path 2 K_96, the
 // first keyframe of a corner taught 8 cm and 3.6 degrees per edge after a 2 m straight edge, matched with
-// a ratio above 1.01 with the robot before it, and the cell jumped onto the corner. Zooms of one scene
-// 0.4 m apart, K_4 half covered; the live view is a zoom of 1.4 (1.08 x K_3's: "passed K_3") with the
-// odometry at 2.6. Where the edge K_3 -> K_4 is straight the cell is pulled to K_3; where it turns 4 degrees
-// in 0.1 m (0.7 rad/m) the odometry's 2.6 stands.
-TEST(KeyframeTracker, AtACornersFirstKeyframeTheScaleRatioSaysNothing) {
+// a ratio above 1.01 with the robot 2.3 m before it, and the cell jumped onto the corner. Zooms of one
+// scene; the live view is a zoom of 1.4 (1.08 x K_3's: "passed K_3"; K_4, whose zoom it is, half covered
+// in case the window reaches it) with the odometry at about 2.6. Where every edge is straight the cell is
+// pulled to K_3; where the edge after K_3 turns 4 degrees in 0.1 m (0.7 rad/m: K_3 begins a corner), or
+// the edge before it 4 degrees in 0.2 m (0.35 rad/m: K_3 ends one), the odometry's place stands.
+TEST(KeyframeTracker, AtACornersEndsTheScaleRatioSaysNothing) {
   ffi::test::TempDir dir;
   const cv::Mat scene = ffi::test::texturedScene({640, 480}, 43);
   ffi::vision::OrbExtractor orb;
   std::vector<cv::Mat> images;
   for (int i = 0; i < 6; ++i) images.push_back(ffi::test::zoom(scene, 1.0 + 0.1 * i));
   cv::rectangle(images[4], cv::Rect(0, 0, 640, 300), cv::Scalar(128, 128, 128), cv::FILLED);
-  const double turn = 4.0 * M_PI / 180.0;
+  const double turn = 4.0 * M_PI / 180.0, c = 0.4 * std::cos(turn), sn = 0.4 * std::sin(turn);
   const std::vector<cv::Vec3d> straight{{0, 0, 0}, {0.4, 0, 0}, {0.8, 0, 0}, {1.2, 0, 0}, {1.6, 0, 0}, {2.0, 0, 0}};
-  const std::vector<cv::Vec3d> corner{{0, 0, 0}, {0.4, 0, 0}, {0.8, 0, 0}, {1.2, 0, 0}, {1.3, 0, turn}, {1.4, 0.007, 2 * turn}};
-  const auto cellAt = [&](const std::vector<cv::Vec3d>& poses, const std::string& name) {
+  const std::vector<cv::Vec3d> begins{{0, 0, 0}, {0.4, 0, 0}, {0.8, 0, 0}, {1.2, 0, 0}, {1.3, 0, turn}, {1.4, 0.007, 2 * turn}};
+  const std::vector<cv::Vec3d> ends{{0, 0, 0}, {0.4, 0, 0}, {0.8, 0, 0}, {1.0, 0.007, turn}, {1.0 + c, 0.007 + sn, turn}, {1.0 + 2 * c, 0.007 + 2 * sn, turn}};
+  const auto cellAt = [&](const std::vector<cv::Vec3d>& poses, const std::string& name, double forward_m) {
     ffi::test::writeRouteMapAt(dir / name, images, orb, poses);
     const auto map = ffi::mapformat::MapStore::open(dir / name);
     RouteKeyframes route(map, "");
@@ -315,19 +317,52 @@ TEST(KeyframeTracker, AtACornersFirstKeyframeTheScaleRatioSaysNothing) {
     config.cell_by_scale = true;
     KeyframeTracker tracker(route, {}, config, 2.0);
     EXPECT_EQ(tracker.update(orb.detectAndCompute(images[2]), BodyMotion{}).tracked, 2u);
-    const auto r = tracker.update(orb.detectAndCompute(ffi::test::zoom(scene, 1.4)), BodyMotion{0.24, 0.0, 0.0});
+    const auto r = tracker.update(orb.detectAndCompute(ffi::test::zoom(scene, 1.4)), BodyMotion{forward_m, 0.0, 0.0});
     EXPECT_EQ(r.state, TrackingState::Tracking);
     EXPECT_EQ(r.matched.size(), 2u) << "K_2 and K_3";
     return r.cell_position;
   };
-  EXPECT_NEAR(cellAt(straight, "straight.ffimap"), 3.0, 1e-9) << "on a straight the ratio says passed K_3: the test shows something";
-  EXPECT_NEAR(cellAt(corner, "corner.ffimap"), 2.6, 0.02) << "K_3 begins a tight turn: the odometry's place stands";
+  EXPECT_NEAR(cellAt(straight, "straight.ffimap", 0.24), 3.0, 1e-9) << "on a straight the ratio says passed K_3: the test shows something";
+  EXPECT_NEAR(cellAt(begins, "begins.ffimap", 0.24), 2.6, 0.02) << "K_3 begins a tight turn: the odometry's place stands";
+  EXPECT_NEAR(cellAt(ends, "ends.ffimap", 0.12), 2.6, 0.05) << "K_3 ends a tight turn (and K_2 begins it): the odometry's place stands";
+}
+
+// scale_two_sided: the winner by inliers can also be the keyframe ahead of a robot that has not reached it
+// (on campus path 2 K_j+1 won 0.7 keyframes before it, its cell pulled the cell position on, and with the
+// passed side alone nothing pulled it back). A ratio below 1 - scale_margin says "not reached": the cell
+// is [j - 1, j]. Keyframes 0.4 m apart are zooms of one scene by 1 + 0.1 i, K_2's view half covered so
+// that K_3 wins; the robot is at 2.3 (zoom 1.23: 0.95 x K_3's view), its odometry too.
+TEST(KeyframeTracker, BothSidesOfTheScaleRatioKeepTheCellWhereTheOdometryHasTheRobot) {
+  ffi::test::TempDir dir;
+  const cv::Mat scene = ffi::test::texturedScene({640, 480}, 43);
+  ffi::vision::OrbExtractor orb;
+  std::vector<cv::Mat> images;
+  for (int i = 0; i < 6; ++i) images.push_back(ffi::test::zoom(scene, 1.0 + 0.1 * i));
+  cv::rectangle(images[2], cv::Rect(0, 0, 640, 300), cv::Scalar(128, 128, 128), cv::FILLED);
+  writeRouteMap(dir / "straight.ffimap", images, orb, {0.4, 0.0, 0.0});
+  const auto map = ffi::mapformat::MapStore::open(dir / "straight.ffimap");
+  const auto cellAt = [&](bool two_sided) {
+    RouteKeyframes route(map, "");
+    TrackingConfig config;
+    config.cell_by_scale = true;
+    config.scale_two_sided = two_sided;
+    KeyframeTracker tracker(route, {}, config, 2.0);
+    EXPECT_EQ(tracker.update(orb.detectAndCompute(images[2]), BodyMotion{}).tracked, 2u);
+    const auto r = tracker.update(orb.detectAndCompute(ffi::test::zoom(scene, 1.23)), BodyMotion{0.12, 0.0, 0.0});
+    EXPECT_EQ(r.state, TrackingState::Tracking);
+    EXPECT_EQ(r.tracked, 3u) << "K_2 half covered: K_3 must win, or the test shows nothing";
+    return r.cell_position;
+  };
+  EXPECT_NEAR(cellAt(false), 2.5, 1e-9) << "the winner's cell begins half an edge before it";
+  EXPECT_NEAR(cellAt(true), 2.3, 0.02) << "before K_3 (its ratio 0.95): the cell is [2, 3] and the odometry's 2.3 stands";
 }
 
 // cell_by_scale bounded by the odometry: the ratio grows about 0.12 per metre past a keyframe and scatters
-// by 0.03, so it cannot say the robot passed a keyframe metres ahead of where the odometry has it. Zooms
-// 2 m apart on a straight; the live view is a zoom of 1.38 ("passed K_3") with the odometry at 2.2, 1.6 m
-// before K_3: beyond scale_max_pull_m (1 m) the cell stays the winner's; with a bound of 100 m it jumps.
+// by 0.03 about its median, so it cannot say the robot passed a keyframe metres ahead of where the odometry
+// has it. Zooms 2 m apart on a straight; the live view is a zoom of 1.38 ("passed" K_2 and K_3) with the
+// odometry at 2.2, 1.6 m before K_3: beyond scale_max_pull_m (1 m) K_3 says nothing (the bound is per
+// keyframe: K_2, passed and behind the odometry, still does when it is the winner); with a bound of
+// 100 m the cell jumps to K_3.
 TEST(KeyframeTracker, TheScaleRatioCannotPullTheCellFurtherAheadThanScaleMaxPull) {
   ffi::test::TempDir dir;
   const cv::Mat scene = ffi::test::texturedScene({640, 480}, 43);
@@ -336,7 +371,7 @@ TEST(KeyframeTracker, TheScaleRatioCannotPullTheCellFurtherAheadThanScaleMaxPull
   for (int i = 0; i < 6; ++i) images.push_back(ffi::test::zoom(scene, 1.0 + 0.1 * i));
   writeRouteMap(dir / "long.ffimap", images, orb, {2.0, 0.0, 0.0});
   const auto map = ffi::mapformat::MapStore::open(dir / "long.ffimap");
-  const auto cellAt = [&](double max_pull_m) {
+  const auto repeat = [&](double max_pull_m) {
     RouteKeyframes route(map, "");
     TrackingConfig config;
     config.cell_by_scale = true;
@@ -345,10 +380,12 @@ TEST(KeyframeTracker, TheScaleRatioCannotPullTheCellFurtherAheadThanScaleMaxPull
     EXPECT_EQ(tracker.update(orb.detectAndCompute(images[2]), BodyMotion{}).tracked, 2u);
     const auto r = tracker.update(orb.detectAndCompute(ffi::test::zoom(scene, 1.38)), BodyMotion{0.4, 0.0, 0.0});
     EXPECT_EQ(r.state, TrackingState::Tracking);
-    return r.cell_position;
+    return r;
   };
-  EXPECT_NEAR(cellAt(100.0), 3.0, 1e-9) << "unbounded, the ratio pulls the cell 1.6 m ahead: the test shows something";
-  EXPECT_LT(cellAt(1.0), 2.6) << "K_3 is 1.6 m ahead of the odometry: the winner's cell holds";
+  EXPECT_NEAR(repeat(100.0).cell_position, 3.0, 1e-9) << "unbounded, the ratio pulls the cell 1.6 m ahead: the test shows something";
+  const auto bounded = repeat(1.0);
+  // K_2 won: passed and 0 m ahead, its [2, 3] keeps the odometry's 2.2; K_3 won: its cell's back end, 2.5.
+  EXPECT_NEAR(bounded.cell_position, bounded.tracked == 2u ? 2.2 : 2.5, 1e-6) << "tracked K_" << bounded.tracked;
 }
 
 // Matching keyframes side by side changes the time, nothing else: the same walk along a route, with

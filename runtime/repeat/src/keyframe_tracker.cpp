@@ -93,13 +93,17 @@ bool KeyframeTracker::onAStraight(std::size_t j) const {
   return long_enough;
 }
 
-double KeyframeTracker::taughtTravel(double from, std::size_t to) const {
+double KeyframeTracker::taughtTravel(double from, double to) const {
   double travel = 0.0;
   const double last = static_cast<double>(route_.size() - 1);
-  for (auto i = static_cast<std::size_t>(std::clamp(std::floor(from), 0.0, last)); i < to && i + 1 < route_.size(); ++i) {
+  from = std::clamp(from, 0.0, last);
+  to = std::clamp(to, 0.0, last);
+  for (auto i = static_cast<std::size_t>(std::floor(from)); static_cast<double>(i) < to && i + 1 < route_.size(); ++i) {
     const TaughtPose a = route_.taughtPose(i), b = route_.taughtPose(i + 1);
-    const double length = std::hypot(b.x - a.x, b.y - a.y);
-    travel += length * (static_cast<double>(i) < from ? std::min(1.0, static_cast<double>(i + 1) - from) : 1.0);
+    // Across a junction the two poses are in different odometry frames: a typical spacing, as routeProgress counts it.
+    const double length = a.segment_id == b.segment_id ? std::hypot(b.x - a.x, b.y - a.y) : kJunctionSpacingM;
+    const double part = std::min(to, static_cast<double>(i + 1)) - std::max(from, static_cast<double>(i));  // of the edge i -> i+1
+    travel += length * std::max(0.0, part);
   }
   return travel;
 }
@@ -309,17 +313,28 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     double lo = cell_lo - cellReach(static_cast<std::size_t>(std::floor(cell_lo)), false);
     double hi = cell_hi + cellReach(static_cast<std::size_t>(std::ceil(cell_hi)), true);
     if (config_.cell_by_scale && !r.heading_place) {
-      // On a straight a scale ratio above 1 says the robot has passed that keyframe (the winner, or the one after it).
-      std::optional<std::size_t> passed;
+      // On a straight a scale ratio above 1 says the robot has passed that keyframe (the winner, or the one
+      // after it); with scale_two_sided, one below 1 that it has not reached it yet (the winner, or the one
+      // before it). Neither from further than scale_max_pull_m (ahead of, or behind, the cell position: the
+      // odometry within the last cell); a keyframe on the cell position's other side may pull it back (or on).
+      const std::size_t w = matches[best].first;
+      const double k = cell_s_;
+      std::optional<std::size_t> passed, unreached;
       for (const auto& [index, m] : matches) {
-        if (index < matches[best].first || index > matches[best].first + 1 || !good(m) || !onAStraight(index)) continue;
-        if (m.flow.scale_ratio > 1.0 + config_.scale_margin) passed = std::max(passed.value_or(index), index);
+        if (!good(m) || !onAStraight(index)) continue;
+        const auto at = static_cast<double>(index);
+        if (index >= w && index <= w + 1 && m.flow.scale_ratio > 1.0 + config_.scale_margin && taughtTravel(k, at) <= config_.scale_max_pull_m) {
+          passed = std::max(passed.value_or(index), index);
+        }
+        if (config_.scale_two_sided && index + 1 >= w && index <= w && index > 0 && m.flow.scale_ratio < 1.0 - config_.scale_margin &&
+            taughtTravel(at, k) <= config_.scale_max_pull_m) {
+          unreached = std::min(unreached.value_or(index), index);
+        }
       }
-      // ... unless that keyframe is further ahead of the odometry's place in the cell than the ratio can say.
-      if (passed && taughtTravel(cell_s_, *passed) > config_.scale_max_pull_m) passed.reset();
-      if (passed) {
-        lo = static_cast<double>(*passed);
-        hi = std::min(last, lo + 1.0);
+      if (passed && unreached && *passed >= *unreached) passed = unreached = std::nullopt;  // they disagree: the winner's cell
+      if (passed || unreached) {
+        lo = passed ? static_cast<double>(*passed) : static_cast<double>(*unreached) - 1.0;
+        hi = unreached ? static_cast<double>(*unreached) : std::min(last, static_cast<double>(*passed) + 1.0);
       }
     }
     cell_s_ = std::clamp(cell_s_, lo, hi);

@@ -34,8 +34,9 @@ namespace ffi::repeat {
 // delta = -atan(flow_px / fx_px): the robot's heading from the keyframe's (rad, left positive).
 double headingOffsetFromFlow(double flow_px, double fx_px);
 
-// A tight turn's edge a -> b: it turns by more than 0.2 degrees (less: odometry jitter) and by at least
-// min_curvature_per_m per metre of its own length (a turn on the spot: any turn above 0.2 degrees).
+// A tight turn's edge a -> b (two poses of one segment): it turns by more than 0.2 degrees (less: odometry
+// jitter) and by at least min_curvature_per_m per metre of its own length (a turn on the spot: any turn
+// above 0.2 degrees). turnEndBeyond's turn edges and cell_by_scale's "not a straight" (keyframe_tracker.hpp).
 bool isTightTurnEdge(const TaughtPose& a, const TaughtPose& b, double min_curvature_per_m);
 
 // The fractional keyframe index s near k where the taught heading is K_k's + heading_offset_rad, in a
@@ -44,9 +45,8 @@ std::optional<double> placeByHeading(const KeyframeSource& route, std::size_t k,
                                      double max_offset_rad);
 
 // The end of the turn K_k lies in, when the heading offset points past it (not in the paper; 2026-12-24).
-// Walking the taught edges from k in the direction whose turn goes towards delta, a turn edge is one that
-// turns by more than 0.2 degrees and by at least min_curvature_per_m per metre of its own length (a turn
-// on the spot: any turn above 0.2 degrees); the first edge that is not (a straight's edge, whichever way
+// Walking the taught edges from k in the direction whose turn goes towards delta, a turn edge is a tight
+// turn's (isTightTurnEdge); the first edge that is not (a straight's edge, whichever way
 // it drifts, or a pause in the turn) ends the turn at keyframe e. Where the edges from k to e turn by
 // less than |delta| in all, the robot's heading is not yet (or no longer) any the turn was taught with:
 // it is before the turn's start (or past its end), at e or beyond it, away from k. Returns e (the tracker

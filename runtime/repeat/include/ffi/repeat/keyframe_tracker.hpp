@@ -53,10 +53,11 @@
 // 0.1 to 0.5 m past it, and the cell, which ends half an edge after K_k, lagged the robot by up to a
 // keyframe), while the scale ratio of a match (the spread of the live image's inliers over the
 // keyframe's; FeatureFlow::scale_ratio) grows steadily as the robot passes the keyframe: about 0.12
-// per metre there, 0.993 at the keyframe, p10 to p90 within 0.012 (12 runs, ground truth; evaluation
-// only). A good match of the winner or the keyframe after it with a ratio above 1 + scale_margin says
-// the robot has passed that keyframe j; the cell is then [j, j + 1] instead of the winner's, where the
-// taught edges at j turn by at most scale_max_turn_deg. Only this way: a ratio below 1 is no proof of
+// per metre there, 0.993 at the keyframe, p10 and p90 within 0.03 of the median (12 runs, ground truth;
+// evaluation only). A good match of the winner or the keyframe after it with a ratio above 1 + scale_margin says
+// the robot has passed that keyframe j; the cell is then [j, j + 1] instead of the winner's, where j is on
+// a straight (onAStraight: its taught edges turn by at most scale_max_turn_deg and neither is a tight
+// turn's) and no more than scale_max_pull_m ahead of the cell position. Only this way: a ratio below 1 is no proof of
 // being before a keyframe (at the U corner's entry K_41 matched at 0.94 with the robot at its place, a
 // bound there held the cell 0.6 keyframes behind and the turn began late: 12 seeds, tracking 94.9 %,
 // lateral RMSE 0.128 m, against 97.6 % and 0.076 m without cell_by_scale). Not safe to turn on: on
@@ -113,10 +114,13 @@ struct TrackingConfig {
   // On a straight, a match's scale ratio above 1 + scale_margin says the robot has passed that keyframe
   // (its view is larger): the cell starts there (see above).
   bool cell_by_scale = false;
-  double scale_margin = 0.04;         // a ratio up to 1 + this says nothing (about twice its scatter at a keyframe)
+  double scale_margin = 0.04;         // a ratio up to 1 + this says nothing (above its p90 at a keyframe: 1.013 to about 1.02)
   double scale_max_turn_deg = 5.0;    // deg: a keyframe whose taught edges turn more than this is not on a straight
   // (nor is one with an edge of a tight turn, heading_place_curvature: a corner's first or last keyframe)
   double scale_max_pull_m = 1.0;      // m: a keyframe "passed" more than this taught travel ahead of the cell position says nothing
+  // Also the other way: a good match on a straight, the winner or the keyframe before it, whose scale ratio
+  // is below 1 - scale_margin says the robot has not reached that keyframe j; the cell is then [j - 1, j].
+  bool scale_two_sided = false;
 };
 
 inline constexpr std::size_t kMaxLookaheadKeyframes = 3;  // matched beyond K_l+1 (TrackingConfig::window_at_cell)
@@ -170,8 +174,9 @@ class KeyframeTracker {
   // cell_by_scale: the taught edges into and out of keyframe j turn by at most scale_max_turn_deg, neither is a
   // tight turn's (heading_place.hpp, isTightTurnEdge) and one is 0.1 m or more.
   bool onAStraight(std::size_t j) const;
-  // The taught travel (m) from the fractional place `from` ahead to keyframe `to`; 0 where `to` is not ahead.
-  double taughtTravel(double from, std::size_t to) const;
+  // The taught path length (m; positions only, turns not counted, unlike cellReach's motion metric) from the
+  // fractional place `from` ahead to the fractional place `to`; 0 where `to` is not ahead; a junction counts kJunctionSpacingM.
+  double taughtTravel(double from, double to) const;
 
   KeyframeSource& route_;
   vision::FlowEstimator estimator_;
