@@ -18,7 +18,7 @@ CycleRecord sample() {
   r.state = TrackingState::Searching;
   r.tracked = 17;
   r.position = 17.4;
-  r.matched = {{17, 44}, {18, 12}};
+  r.matched = {{17, 44, 0.98}, {18, 12, std::nullopt}};
   r.flows = {4.5, std::nullopt};
   r.scale_ratio = 0.97;
   r.probability = {0.7, 0.2, 0.1};
@@ -76,6 +76,8 @@ TEST(CycleRecord, RoundTripsThroughItsSerialiser) {
   EXPECT_DOUBLE_EQ(back.bridge_position.value_or(0.0), 41.5);
   EXPECT_DOUBLE_EQ(back.cell_position.value_or(0.0), 40.75);
   EXPECT_DOUBLE_EQ(back.heading_place.value_or(0.0), 43.9);
+  EXPECT_DOUBLE_EQ(back.matched[0].scale_ratio.value_or(0.0), 0.98);
+  EXPECT_FALSE(back.matched[1].scale_ratio.has_value());
   // Written before the back-off and the damper existed (same version): read as "not backing off", gain 1.
   auto older = j;
   older.erase("backing_off");
@@ -84,8 +86,10 @@ TEST(CycleRecord, RoundTripsThroughItsSerialiser) {
   older.erase("bridge_position");
   older.erase("cell_position");
   older.erase("heading_place");
+  for (auto& m : older["matched"]) m.erase("scale_ratio");
   EXPECT_FALSE(cycleRecordFromJson(older).cell_position.has_value());
   EXPECT_FALSE(cycleRecordFromJson(older).heading_place.has_value());
+  EXPECT_FALSE(cycleRecordFromJson(older).matched[0].scale_ratio.has_value());
   EXPECT_FALSE(cycleRecordFromJson(older).bridge_position.has_value());
   EXPECT_FALSE(cycleRecordFromJson(older).heading_error_deg.has_value());
   EXPECT_FALSE(cycleRecordFromJson(older).backing_off);

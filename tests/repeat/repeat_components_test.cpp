@@ -260,11 +260,15 @@ TEST(KeyframeTracker, TheWindowReachesTheKeyframeAheadOfTheCellPosition) {
 }
 
 // cell_by_scale: on a straight the winner by inliers can be the keyframe behind a robot that has passed it
-// (in winter K_k kept winning 0.1 to 0.5 m past it), and the cell, which ends half an edge after the
-// winner, held the robot back; a scale ratio above 1 says the robot has passed the keyframe. Keyframes
-// 0.4 m apart are zooms of one scene by 1 + 0.1 i (driving towards it); K_3's view is half covered, so
-// that K_2 wins; the robot is at 2.8 (zoom 1.28: 1.07 x K_2's view, 0.98 x K_3's), its odometry too.
-TEST(KeyframeTracker, OnAStraightTheScaleRatiosKeepTheCellBetweenTheKeyframesTheRobotIsBetween) {
+// (in winter K_k kept winning 0.1 to 0.5 m past it), and the cell, which begins half an edge before the
+// winner, let the odometry's lag stand; a scale ratio above 1 says the robot has passed the keyframe.
+// Keyframes 0.4 m apart are zooms of one scene by 1 + 0.1 i (driving towards it); K_3's view is half
+// covered, so that K_2 wins. Lagging: the cell at K_1, the odometry moves 0.3 keyframes and the robot is
+// at 2.6 (zoom 1.26: 1.05 x K_2's view): the cell is raised to K_2. Leading: the cell at K_2, the
+// odometry moves 0.8 keyframes and the robot is at 2.8 (1.07 x K_2's view): "passed" says nothing of how
+// far, the winner's cell still ends half an edge after it (session 31: releasing that end let a lead the
+// odometry carried stand on campus path 2's straights).
+TEST(KeyframeTracker, OnAStraightAScaleRatioAbove1RaisesTheCellToTheKeyframePassed) {
   ffi::test::TempDir dir;
   const cv::Mat scene = ffi::test::texturedScene({640, 480}, 43);
   ffi::vision::OrbExtractor orb;
@@ -273,21 +277,22 @@ TEST(KeyframeTracker, OnAStraightTheScaleRatiosKeepTheCellBetweenTheKeyframesThe
   cv::rectangle(images[3], cv::Rect(0, 0, 640, 300), cv::Scalar(128, 128, 128), cv::FILLED);
   writeRouteMap(dir / "straight.ffimap", images, orb, {0.4, 0.0, 0.0});
   const auto map = ffi::mapformat::MapStore::open(dir / "straight.ffimap");
-  const auto cellAt = [&](bool cell_by_scale) {
+  const auto cellAt = [&](bool cell_by_scale, std::size_t from, double zoom, double forward_m) {
     RouteKeyframes route(map, "");
     TrackingConfig config;
     config.cell_by_scale = cell_by_scale;
-    KeyframeTracker tracker(route, {}, config, 2.0);
-    const auto first = tracker.update(orb.detectAndCompute(images[2]), BodyMotion{});
-    EXPECT_EQ(first.tracked, 2u);
-    const auto r = tracker.update(orb.detectAndCompute(ffi::test::zoom(scene, 1.28)), BodyMotion{0.32, 0.0, 0.0});
+    KeyframeTracker tracker(route, {}, config, static_cast<double>(from));
+    const auto first = tracker.update(orb.detectAndCompute(images[from]), BodyMotion{});
+    EXPECT_EQ(first.tracked, from);
+    const auto r = tracker.update(orb.detectAndCompute(ffi::test::zoom(scene, zoom)), BodyMotion{forward_m, 0.0, 0.0});
     EXPECT_EQ(r.state, TrackingState::Tracking);
-    EXPECT_EQ(r.tracked, 2u) << "K_3 half covered: K_2 must win, or the test shows nothing";
-    EXPECT_EQ(r.matched.size(), 2u);
+    EXPECT_EQ(r.tracked, 2u) << "K_2 must win, or the test shows nothing";
     return r.cell_position;
   };
-  EXPECT_NEAR(cellAt(false), 2.5, 1e-9) << "the winner's cell ends half an edge after it";
-  EXPECT_NEAR(cellAt(true), 2.8, 0.02) << "past K_2 (its ratio 1.07): the cell is [2, 3] and the odometry's 2.8 stands";
+  EXPECT_NEAR(cellAt(false, 1, 1.26, 0.12), 1.5, 1e-9) << "lagging: the winner's cell begins half an edge before it";
+  EXPECT_NEAR(cellAt(true, 1, 1.26, 0.12), 2.0, 1e-9) << "lagging: past K_2 (its ratio 1.05), the cell is raised to K_2";
+  EXPECT_NEAR(cellAt(false, 2, 1.28, 0.32), 2.5, 1e-9) << "leading: the winner's cell ends half an edge after it";
+  EXPECT_NEAR(cellAt(true, 2, 1.28, 0.32), 2.5, 1e-9) << "leading: passed K_2, but its cell's front end stays";
 }
 
 // cell_by_scale at a corner's ends: a keyframe with a taught edge of a tight turn (isTightTurnEdge,
@@ -328,17 +333,16 @@ TEST(KeyframeTracker, AtACornersEndsTheScaleRatioSaysNothing) {
 }
 
 // scale_two_sided: the winner by inliers can also be the keyframe ahead of a robot that has not reached it
-// (on campus path 2 K_j+1 won 0.7 keyframes before it, its cell pulled the cell position on, and with the
-// passed side alone nothing pulled it back). A ratio below 1 - scale_margin says "not reached": the cell
-// is [j - 1, j]. Keyframes 0.4 m apart are zooms of one scene by 1 + 0.1 i, K_2's view half covered so
-// that K_3 wins; the robot is at 2.3 (zoom 1.23: 0.95 x K_3's view), its odometry too.
-TEST(KeyframeTracker, BothSidesOfTheScaleRatioKeepTheCellWhereTheOdometryHasTheRobot) {
+// (on campus path 2 K_j+1 won 1.5 m before it while the odometry, from a cell already ahead, had the robot
+// past it). A ratio below 1 - scale_margin says "not reached": the cell ends at j. Keyframes 0.4 m apart
+// are zooms of one scene by 1 + 0.1 i; the robot is at 2.3 (zoom 1.23: 0.95 x K_3's view, K_3 wins over
+// K_4), the odometry has it at 3.3.
+TEST(KeyframeTracker, BothSidesOfTheScaleRatioEndTheCellAtAKeyframeNotReached) {
   ffi::test::TempDir dir;
   const cv::Mat scene = ffi::test::texturedScene({640, 480}, 43);
   ffi::vision::OrbExtractor orb;
   std::vector<cv::Mat> images;
   for (int i = 0; i < 6; ++i) images.push_back(ffi::test::zoom(scene, 1.0 + 0.1 * i));
-  cv::rectangle(images[2], cv::Rect(0, 0, 640, 300), cv::Scalar(128, 128, 128), cv::FILLED);
   writeRouteMap(dir / "straight.ffimap", images, orb, {0.4, 0.0, 0.0});
   const auto map = ffi::mapformat::MapStore::open(dir / "straight.ffimap");
   const auto cellAt = [&](bool two_sided) {
@@ -348,13 +352,13 @@ TEST(KeyframeTracker, BothSidesOfTheScaleRatioKeepTheCellWhereTheOdometryHasTheR
     config.scale_two_sided = two_sided;
     KeyframeTracker tracker(route, {}, config, 2.0);
     EXPECT_EQ(tracker.update(orb.detectAndCompute(images[2]), BodyMotion{}).tracked, 2u);
-    const auto r = tracker.update(orb.detectAndCompute(ffi::test::zoom(scene, 1.23)), BodyMotion{0.12, 0.0, 0.0});
+    const auto r = tracker.update(orb.detectAndCompute(ffi::test::zoom(scene, 1.23)), BodyMotion{0.52, 0.0, 0.0});
     EXPECT_EQ(r.state, TrackingState::Tracking);
-    EXPECT_EQ(r.tracked, 3u) << "K_2 half covered: K_3 must win, or the test shows nothing";
+    EXPECT_EQ(r.tracked, 3u) << "K_3 must win, or the test shows nothing";
     return r.cell_position;
   };
-  EXPECT_NEAR(cellAt(false), 2.5, 1e-9) << "the winner's cell begins half an edge before it";
-  EXPECT_NEAR(cellAt(true), 2.3, 0.02) << "before K_3 (its ratio 0.95): the cell is [2, 3] and the odometry's 2.3 stands";
+  EXPECT_NEAR(cellAt(false), 3.3, 0.02) << "the odometry's 3.3 is within K_3's cell";
+  EXPECT_NEAR(cellAt(true), 3.0, 1e-9) << "before K_3 (its ratio 0.95): the cell ends at K_3";
 }
 
 // cell_by_scale bounded by the odometry: the ratio grows about 0.12 per metre past a keyframe and scatters

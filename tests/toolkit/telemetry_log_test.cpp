@@ -28,7 +28,7 @@ std::string telemetryText(int frames) {
     r.frames_dropped = k / 4;
     r.tracked = static_cast<std::size_t>(k / 2);
     r.state = k == 5 || k == 6 ? ffi::repeat::TrackingState::Lost : ffi::repeat::TrackingState::Tracking;
-    r.matched = {{r.tracked, 100 + k}, {r.tracked + 1, 10}};
+    r.matched = {{r.tracked, 100 + k, 1.0}, {r.tracked + 1, 10, std::nullopt}};
     r.event = k % 3;
     r.timings_ms.extract = 1.0;
     r.timings_ms.total = k + 1.0;

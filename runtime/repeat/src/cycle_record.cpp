@@ -94,7 +94,7 @@ json toJson(const CycleRecord& r) {
   j["heading_place"] = optionalJson(r.heading_place);
   j["relocalised"] = r.relocalised;
   json matched = json::array();
-  for (const auto& m : r.matched) matched.push_back({{"keyframe", m.keyframe}, {"inliers", m.inliers}});
+  for (const auto& m : r.matched) matched.push_back({{"keyframe", m.keyframe}, {"inliers", m.inliers}, {"scale_ratio", optionalJson(m.scale_ratio)}});
   j["matched"] = matched;
   json flows = json::array();
   for (const auto& f : r.flows) flows.push_back(optionalJson(f));
@@ -154,7 +154,7 @@ CycleRecord cycleRecordFromJson(const json& j) {
   r.relocalised = in.get<bool>("relocalised");
   for (const auto& m : in.at("matched")) {
     const Reader mi(m);
-    r.matched.push_back({mi.get<std::size_t>("keyframe"), mi.get<int>("inliers")});
+    r.matched.push_back({mi.get<std::size_t>("keyframe"), mi.get<int>("inliers"), mi.optional<double>("scale_ratio")});  // scale_ratio added within version 2
   }
   for (const auto& f : in.at("flows")) {
     if (!f.is_null() && !f.is_number()) throw TelemetryFormatError("field \"flows\" holds a non-number: " + f.dump());

@@ -155,6 +155,7 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     for (const auto& [index, m] : matches) {
       r.matched.push_back(index);
       r.inliers.push_back(m.flow.inliers);
+      r.scale_ratios.push_back(m.flow.valid ? std::optional<double>(m.flow.scale_ratio) : std::nullopt);
       r.match_ms += m.match_ms;
       r.verify_ms += m.verify_ms;
     }
@@ -332,9 +333,22 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
         }
       }
       if (passed && unreached && *passed >= *unreached) passed = unreached = std::nullopt;  // they disagree: the winner's cell
-      if (passed || unreached) {
-        lo = passed ? static_cast<double>(*passed) : static_cast<double>(*unreached) - 1.0;
-        hi = unreached ? static_cast<double>(*unreached) : std::min(last, static_cast<double>(*passed) + 1.0);
+      const double winner_lo = lo, winner_hi = hi;
+      // "Passed j" says the robot is at or past j, not how far: it raises the cell's back end to j (and, for
+      // the keyframe after the winner, reaches that keyframe's half of its edge ahead); the winner's front
+      // end stays, so that a lead the odometry carries is still trimmed at the next keyframe. "Not reached
+      // j" lowers the front end to j the same way.
+      if (passed) {
+        lo = std::max(lo, static_cast<double>(*passed));
+        hi = std::max(hi, std::min(last, static_cast<double>(*passed) + cellReach(*passed, true)));
+      }
+      if (unreached) {
+        hi = std::min(hi, static_cast<double>(*unreached));
+        lo = std::min(lo, static_cast<double>(*unreached) - cellReach(*unreached, false));
+      }
+      if (lo > hi) {  // cannot happen with cells of half an edge or more: the winner's cell then
+        lo = winner_lo;
+        hi = winner_hi;
       }
     }
     cell_s_ = std::clamp(cell_s_, lo, hi);

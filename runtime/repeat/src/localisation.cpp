@@ -23,6 +23,7 @@ TrackingResult Localisation::flowsAt(const vision::ImageFeatures& live, std::siz
     r.flows.push_back(m.flow.valid ? std::optional<double>(m.value) : std::nullopt);
     r.matched.push_back(k);
     r.inliers.push_back(m.flow.inliers);
+    r.scale_ratios.push_back(m.flow.valid ? std::optional<double>(m.flow.scale_ratio) : std::nullopt);
     r.match_ms += m.match_ms;
     r.verify_ms += m.verify_ms;
     if (k == index) {

@@ -228,7 +228,7 @@ RepeatLoop::Localised RepeatLoop::localise(const drivers::TimedImage& frame, dri
   if (r.frame) r.cell_position = tracking.cell_position;
   r.heading_place = tracking.heading_place;
   r.relocalised = tracking.relocalised;
-  for (std::size_t k = 0; k < tracking.matched.size(); ++k) r.matched.push_back({tracking.matched[k], tracking.inliers[k]});
+  for (std::size_t k = 0; k < tracking.matched.size(); ++k) r.matched.push_back({tracking.matched[k], tracking.inliers[k], k < tracking.scale_ratios.size() ? tracking.scale_ratios[k] : std::nullopt});
   r.flows = tracking.flows;
   if (tracking.tracked_flow) r.scale_ratio = tracking.tracked_flow->flow.scale_ratio;
   return l;
@@ -316,7 +316,7 @@ double RepeatLoop::goalAndSpeed(const Localised& l, const GuidanceResult& guidan
       if (a < route_.size() && tracking.state != TrackingState::Lost) {
         const vision::PairFlow m = localisation_.flowAgainst(l.features, a);
         if (m.flow.valid) ahead = m.value;
-        r.matched.push_back({a, m.flow.inliers});
+        r.matched.push_back({a, m.flow.inliers, m.flow.valid ? std::optional<double>(m.flow.scale_ratio) : std::nullopt});
       }
       const auto& g = tracking.tracked_flow;  // K_g: the tracked keyframe's match
       held_goal_deg_ = published_->goalDeg(g && g->flow.valid ? std::optional<double>(g->value) : std::nullopt, ahead, frame.image.cols);

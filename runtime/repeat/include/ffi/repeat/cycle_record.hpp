@@ -28,6 +28,7 @@ const char* toString(Decision decision);
 struct KeyframeMatch {
   std::size_t keyframe = 0;
   int inliers = 0;
+  std::optional<double> scale_ratio;  // spread(live) / spread(keyframe) of this match; none where it failed (added within version 2)
 };
 
 struct StageTimings {  // milliseconds of wall time

@@ -48,29 +48,28 @@
 // turn_ends_by_heading (default): the same flow where it points outside the turn: a winner in a dense
 // corner with the robot still on the straight before it (its heading short of the turn's start) places
 // the robot at the corner's first keyframe, not 0.15 m before the winner (heading_place.hpp, turnEndBeyond).
-// cell_by_scale (opt-in): on a straight, which keyframe has the most inliers is a biased witness of
-// where the robot is (in winter on the seasonal route's last straight K_k kept winning with the robot
-// 0.1 to 0.5 m past it, and the cell, which ends half an edge after K_k, lagged the robot by up to a
-// keyframe), while the scale ratio of a match (the spread of the live image's inliers over the
-// keyframe's; FeatureFlow::scale_ratio) grows steadily as the robot passes the keyframe: about 0.12
-// per metre there, 0.993 at the keyframe, p10 and p90 within 0.03 of the median (12 runs, ground truth;
-// evaluation only). A good match of the winner or the keyframe after it with a ratio above 1 + scale_margin says
-// the robot has passed that keyframe j; the cell is then [j, j + 1] instead of the winner's, where j is on
-// a straight (onAStraight: its taught edges turn by at most scale_max_turn_deg and neither is a tight
-// turn's) and no more than scale_max_pull_m ahead of the cell position. Only this way: a ratio below 1 is no proof of
-// being before a keyframe (at the U corner's entry K_41 matched at 0.94 with the robot at its place, a
-// bound there held the cell 0.6 keyframes behind and the turn began late: 12 seeds, tracking 94.9 %,
-// lateral RMSE 0.128 m, against 97.6 % and 0.076 m without cell_by_scale). Not safe to turn on: on
-// campus path 2 (seed 1, with place_by_heading and turn_ends_by_heading) K96, the first keyframe of a
-// dense corner 2 m after K95, matched with a ratio above 1.01 while the robot was 2.3 m before it; the
-// cell jumped to [96, 97], the taught turn ahead was counted from there, the corner was turned 1.9 m
-// early and the robot drove 2.06 m from the taught path (lateral RMSE 0.456 m; docs/telemetry.md).
-// Since session 30 a keyframe with an edge of a tight turn (heading_place.hpp, isTightTurnEdge) is not a
-// straight's, and a keyframe "passed" more than scale_max_pull_m of taught travel ahead of the cell
-// position says nothing. Still not the default: on campus path 2 the cell then ran 0.4 to 0.6 m ahead of
-// the robot on the straights (a one-sided witness: each false "passed" pulls the cell on, the odometry
-// carries the offset, nothing pulls it back within the winner's cell), lateral RMSE 0.12 to 0.17 m
-// against the defaults' 0.08 to 0.09 (docs/telemetry.md, session 30).
+// cell_by_scale (on by default since session 31): on a straight, which keyframe has the most inliers is a
+// biased witness of where the robot is (in winter on the seasonal route's last straight K_k kept winning
+// with the robot 0.1 to 0.5 m past it, and the cell, which begins half an edge before K_k, let the
+// odometry's lag stand: the last metres were crossed on the odometry bridge from behind, and the robot
+// stopped up to 0.52 m short), while the scale ratio of a match (the spread of the live image's inliers
+// over the keyframe's; FeatureFlow::scale_ratio) crosses 1 at the keyframe and grows as the robot passes
+// it: about 0.12 per metre on the seasonal route, 0.06 in the first half metre on campus path 2, with
+// p10 and p90 within 0.03 of the median (ground truth; evaluation only). A good match of the winner or
+// the keyframe after it with a ratio above 1 + scale_margin says the robot has passed that keyframe j:
+// the cell's back end is raised to j (for the keyframe after the winner, the cell reaches j's half of
+// its edge ahead), where j is on a straight (onAStraight: its taught edges turn by at most
+// scale_max_turn_deg and neither is a tight turn's: at campus path 2's K_96, a corner's first keyframe,
+// the ratio read above 1.01 with the robot 2.3 m before it) and no more than scale_max_pull_m ahead of
+// the cell position. It says nothing of how far past: the winner's front end stays. (Sessions 28 to 30
+// made the cell [j, j + 1]; on campus path 2 that released the front end, a lead the odometry carried
+// was no longer trimmed at the next keyframe, the cell ran 0.2 to 0.6 m ahead of the robot on the
+// straights and the corners were turned early: lateral RMSE 0.12 to 0.13 m against 0.08 to 0.09.
+// Raising the back end alone, session 31: campus path 2 static 0.083 to 0.090 m, the seasonal route's
+// 12 seeds end 0.09 to 0.26 m from the taught end instead of 0.05 to 0.52; docs/telemetry.md.)
+// Only this way by default: a ratio below 1 is a weaker proof of being before a keyframe (at the U
+// corner's entry K_41 matched at 0.94 with the robot at its place); scale_two_sided (opt-in) lowers the
+// front end to j where the winner or the keyframe before it reads below 1 - scale_margin.
 
 #include <optional>
 #include <vector>
@@ -112,14 +111,14 @@ struct TrackingConfig {
   // filter's measurement and the match's cell are that keyframe's. Independent of place_by_heading.
   bool turn_ends_by_heading = true;
   // On a straight, a match's scale ratio above 1 + scale_margin says the robot has passed that keyframe
-  // (its view is larger): the cell starts there (see above).
-  bool cell_by_scale = false;
+  // (its view is larger): the cell begins there (see above).
+  bool cell_by_scale = true;
   double scale_margin = 0.04;         // a ratio up to 1 + this says nothing (above its p90 at a keyframe: 1.013 to about 1.02)
   double scale_max_turn_deg = 5.0;    // deg: a keyframe whose taught edges turn more than this is not on a straight
   // (nor is one with an edge of a tight turn, heading_place_curvature: a corner's first or last keyframe)
   double scale_max_pull_m = 1.0;      // m: a keyframe "passed" more than this taught travel ahead of the cell position says nothing
   // Also the other way: a good match on a straight, the winner or the keyframe before it, whose scale ratio
-  // is below 1 - scale_margin says the robot has not reached that keyframe j; the cell is then [j - 1, j].
+  // is below 1 - scale_margin says the robot has not reached that keyframe j: the cell ends there.
   bool scale_two_sided = false;
 };
 
@@ -139,6 +138,7 @@ struct TrackingResult {
   std::vector<std::optional<double>> flows;
   std::size_t flows_from = 0;                 // flows[n] is of keyframe flows_from + n
   std::vector<int> inliers;                   // per matched keyframe
+  std::vector<std::optional<double>> scale_ratios;  // per matched keyframe: FeatureFlow::scale_ratio (none where the flow is not valid)
   std::vector<std::size_t> matched;           // which keyframes were matched this frame
   std::optional<vision::PairFlow> tracked_flow;  // the match with the tracked keyframe
   std::optional<double> heading_place;        // place_by_heading, turn_ends_by_heading: where the winner's flow places the robot (keyframes)
