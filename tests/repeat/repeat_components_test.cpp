@@ -264,7 +264,7 @@ TEST(KeyframeTracker, TheWindowReachesTheKeyframeAheadOfTheCellPosition) {
 // winner, let the odometry's lag stand; a scale ratio above 1 says the robot has passed the keyframe.
 // Keyframes 0.4 m apart are zooms of one scene by 1 + 0.1 i (driving towards it); K_3's view is half
 // covered, so that K_2 wins. Lagging: the cell at K_1, the odometry moves 0.3 keyframes and the robot is
-// at 2.6 (zoom 1.26: 1.05 x K_2's view): the cell is raised to K_2. Leading: the cell at K_2, the
+// at 2.7 (zoom 1.27: 1.06 x K_2's view): the cell is raised to K_2. Leading: the cell at K_2, the
 // odometry moves 0.8 keyframes and the robot is at 2.8 (1.07 x K_2's view): "passed" says nothing of how
 // far, the winner's cell still ends half an edge after it (session 31: releasing that end let a lead the
 // odometry carried stand on campus path 2's straights).
@@ -289,8 +289,8 @@ TEST(KeyframeTracker, OnAStraightAScaleRatioAbove1RaisesTheCellToTheKeyframePass
     EXPECT_EQ(r.tracked, 2u) << "K_2 must win, or the test shows nothing";
     return r.cell_position;
   };
-  EXPECT_NEAR(cellAt(false, 1, 1.26, 0.12), 1.5, 1e-9) << "lagging: the winner's cell begins half an edge before it";
-  EXPECT_NEAR(cellAt(true, 1, 1.26, 0.12), 2.0, 1e-9) << "lagging: past K_2 (its ratio 1.05), the cell is raised to K_2";
+  EXPECT_NEAR(cellAt(false, 1, 1.27, 0.12), 1.5, 1e-9) << "lagging: the winner's cell begins half an edge before it";
+  EXPECT_NEAR(cellAt(true, 1, 1.27, 0.12), 2.0, 1e-9) << "lagging: past K_2 (its ratio 1.06), the cell is raised to K_2";
   EXPECT_NEAR(cellAt(false, 2, 1.28, 0.32), 2.5, 1e-9) << "leading: the winner's cell ends half an edge after it";
   EXPECT_NEAR(cellAt(true, 2, 1.28, 0.32), 2.5, 1e-9) << "leading: passed K_2, but its cell's front end stays";
 }
@@ -336,29 +336,35 @@ TEST(KeyframeTracker, AtACornersEndsTheScaleRatioSaysNothing) {
 // (on campus path 2 K_j+1 won 1.5 m before it while the odometry, from a cell already ahead, had the robot
 // past it). A ratio below 1 - scale_margin says "not reached": the cell ends at j. Keyframes 0.4 m apart
 // are zooms of one scene by 1 + 0.1 i; the robot is at 2.3 (zoom 1.23: 0.95 x K_3's view, K_3 wins over
-// K_4), the odometry has it at 3.3.
+// K_4), the odometry has it at 3.3. "Not reached" says nothing of how far before: with the odometry at
+// 2.3 (K_2's view half covered so that K_3 wins over it) the winner's back end, 2.5, stays.
 TEST(KeyframeTracker, BothSidesOfTheScaleRatioEndTheCellAtAKeyframeNotReached) {
   ffi::test::TempDir dir;
   const cv::Mat scene = ffi::test::texturedScene({640, 480}, 43);
   ffi::vision::OrbExtractor orb;
   std::vector<cv::Mat> images;
   for (int i = 0; i < 6; ++i) images.push_back(ffi::test::zoom(scene, 1.0 + 0.1 * i));
-  writeRouteMap(dir / "straight.ffimap", images, orb, {0.4, 0.0, 0.0});
-  const auto map = ffi::mapformat::MapStore::open(dir / "straight.ffimap");
-  const auto cellAt = [&](bool two_sided) {
+  std::vector<cv::Mat> covered = images;  // K_2's view half covered
+  covered[2] = images[2].clone();
+  cv::rectangle(covered[2], cv::Rect(0, 0, 640, 300), cv::Scalar(128, 128, 128), cv::FILLED);
+  writeRouteMap(dir / "plain.ffimap", images, orb, {0.4, 0.0, 0.0});
+  writeRouteMap(dir / "covered.ffimap", covered, orb, {0.4, 0.0, 0.0});
+  const auto cellAt = [&](const std::string& name, const std::vector<cv::Mat>& keyframes, bool two_sided, double forward_m) {
+    const auto map = ffi::mapformat::MapStore::open(dir / name);
     RouteKeyframes route(map, "");
     TrackingConfig config;
     config.cell_by_scale = true;
     config.scale_two_sided = two_sided;
     KeyframeTracker tracker(route, {}, config, 2.0);
-    EXPECT_EQ(tracker.update(orb.detectAndCompute(images[2]), BodyMotion{}).tracked, 2u);
-    const auto r = tracker.update(orb.detectAndCompute(ffi::test::zoom(scene, 1.23)), BodyMotion{0.52, 0.0, 0.0});
+    EXPECT_EQ(tracker.update(orb.detectAndCompute(keyframes[2]), BodyMotion{}).tracked, 2u);
+    const auto r = tracker.update(orb.detectAndCompute(ffi::test::zoom(scene, 1.23)), BodyMotion{forward_m, 0.0, 0.0});
     EXPECT_EQ(r.state, TrackingState::Tracking);
     EXPECT_EQ(r.tracked, 3u) << "K_3 must win, or the test shows nothing";
     return r.cell_position;
   };
-  EXPECT_NEAR(cellAt(false), 3.3, 0.02) << "the odometry's 3.3 is within K_3's cell";
-  EXPECT_NEAR(cellAt(true), 3.0, 1e-9) << "before K_3 (its ratio 0.95): the cell ends at K_3";
+  EXPECT_NEAR(cellAt("plain.ffimap", images, false, 0.52), 3.3, 0.02) << "the odometry's 3.3 is within K_3's cell";
+  EXPECT_NEAR(cellAt("plain.ffimap", images, true, 0.52), 3.0, 1e-9) << "before K_3 (its ratio 0.95): the cell ends at K_3";
+  EXPECT_NEAR(cellAt("covered.ffimap", covered, true, 0.12), 2.5, 1e-9) << "not reached K_3, but its cell's back end stays";
 }
 
 // cell_by_scale bounded by the odometry: the ratio grows about 0.12 per metre past a keyframe and scatters
@@ -388,7 +394,7 @@ TEST(KeyframeTracker, TheScaleRatioCannotPullTheCellFurtherAheadThanScaleMaxPull
   };
   EXPECT_NEAR(repeat(100.0).cell_position, 3.0, 1e-9) << "unbounded, the ratio pulls the cell 1.6 m ahead: the test shows something";
   const auto bounded = repeat(1.0);
-  // K_2 won: passed and 0 m ahead, its [2, 3] keeps the odometry's 2.2; K_3 won: its cell's back end, 2.5.
+  // K_2 won: passed and 0 m ahead, its cell raised to [2, 2.5] keeps the odometry's 2.2; K_3 won: its cell's back end, 2.5.
   EXPECT_NEAR(bounded.cell_position, bounded.tracked == 2u ? 2.2 : 2.5, 1e-6) << "tracked K_" << bounded.tracked;
 }
 

@@ -317,7 +317,7 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
       // On a straight a scale ratio above 1 says the robot has passed that keyframe (the winner, or the one
       // after it); with scale_two_sided, one below 1 that it has not reached it yet (the winner, or the one
       // before it). Neither from further than scale_max_pull_m (ahead of, or behind, the cell position: the
-      // odometry within the last cell); a keyframe on the cell position's other side may pull it back (or on).
+      // odometry within the last cell).
       const std::size_t w = matches[best].first;
       const double k = cell_s_;
       std::optional<std::size_t> passed, unreached;

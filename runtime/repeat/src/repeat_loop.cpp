@@ -214,6 +214,7 @@ RepeatLoop::Localised RepeatLoop::localise(const drivers::TimedImage& frame, dri
       held_tracking_ = tracking;
       held_tracking_->matched.clear();
       held_tracking_->inliers.clear();
+      held_tracking_->scale_ratios.clear();
       held_tracking_->match_ms = held_tracking_->verify_ms = 0.0;
     }
   }

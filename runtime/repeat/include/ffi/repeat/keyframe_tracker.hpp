@@ -57,8 +57,8 @@
 // it: about 0.12 per metre on the seasonal route, 0.06 in the first half metre on campus path 2, with
 // p10 and p90 within 0.03 of the median (ground truth; evaluation only). A good match of the winner or
 // the keyframe after it with a ratio above 1 + scale_margin says the robot has passed that keyframe j:
-// the cell's back end is raised to j (for the keyframe after the winner, the cell reaches j's half of
-// its edge ahead), where j is on a straight (onAStraight: its taught edges turn by at most
+// the cell's back end is raised to j (for the keyframe after the winner, the front end to j's cell's,
+// cellReach ahead of j), where j is on a straight (onAStraight: its taught edges turn by at most
 // scale_max_turn_deg and neither is a tight turn's: at campus path 2's K_96, a corner's first keyframe,
 // the ratio read above 1.01 with the robot 2.3 m before it) and no more than scale_max_pull_m ahead of
 // the cell position. It says nothing of how far past: the winner's front end stays. (Sessions 28 to 30
