@@ -61,6 +61,7 @@ RunResult run(const std::string& cell, const std::string& method, unsigned seed,
   r.safety_stops_by_reason = {{"blocked", 2}};
   r.taught_path = {{0, 0}, {1, 0}};
   r.trajectory = {{0, 0}, {1, 0.1}};
+  r.wall_s = 60.0 * seed;  // seed 1: one minute, seed 2: two
   return r;
 }
 
@@ -279,6 +280,10 @@ TEST(BenchTable, MeanAndSampleStandardDeviationOverSeedsInTheMatrixOrder) {
   // Safety stops summed by reason, the smallest clearance, and the run that did not arrive with its reason.
   EXPECT_NE(md.find("| ffi_vtr | blocked 4 | blocked 2 |"), std::string::npos) << md;
   EXPECT_NE(md.find("**Runs that did not arrive** (1 of 4)"), std::string::npos) << md;
+  // What the runs cost: minutes per cell, per method and for the table (a: 1 + 2 min, b: 1, replay: 1).
+  EXPECT_NEAR(s.wall_s, 180.0, 1e-9);
+  EXPECT_NE(md.find("| ffi_vtr | 3.0 | 1.0 |"), std::string::npos) << md;
+  EXPECT_NE(md.find("Run time per method (all cells): replay 1.0 min, ffi_vtr 4.0 min; all 4 runs: 5.0 min (0.08 h)."), std::string::npos) << md;
   EXPECT_NE(md.find("- a / replay / seed 1: no time left; stopped 3.00 m from the end"), std::string::npos) << md;
   // A declared arrival 3 m off is arrived, not reached.
   std::vector<RunResult> far{run("a", "m", 1, 3.0, 0.5, true)};

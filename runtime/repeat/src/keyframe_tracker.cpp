@@ -108,6 +108,83 @@ double KeyframeTracker::taughtTravel(double from, double to) const {
   return travel;
 }
 
+bool KeyframeTracker::isGood(const vision::PairFlow& m) const { return m.flow.valid && m.flow.inliers >= config_.min_inliers; }
+
+std::vector<std::size_t> KeyframeTracker::matchWindow(std::size_t l, std::size_t next) const {
+  std::vector<std::size_t> window{l};
+  if (next != l) window.push_back(next);
+  // In a turn taught on the spot the keyframes are a few degrees apart and the robot passes more than
+  // one per frame; with K_l and K_l+1 alone the measurement can never be ahead of l + 1 and the
+  // position fell 3 to 5 keyframes behind through such corners. There the window reaches K_l+2.
+  if (config_.turn_lookahead_deg > 0 && next != l && next + 1 < route_.size() && turnTaughtOnTheSpot(next)) window.push_back(next + 1);
+  // window_at_cell: where the odometry has carried the cell position past K_l+1 (a corner's entry, where
+  // K_l and K_l+1 tie while the robot has passed both), the keyframes up to the first one ahead of it are
+  // matched too, kMaxLookaheadKeyframes at most.
+  if (config_.window_at_cell) {
+    const double last = static_cast<double>(route_.size() - 1);
+    const auto ahead_of_cell = static_cast<std::size_t>(std::clamp(std::floor(cell_s_) + 1.0, 0.0, last));
+    for (std::size_t k = next + 1; k <= ahead_of_cell && window.size() < 2 + kMaxLookaheadKeyframes; ++k) {
+      if (route_.taughtPose(k).segment_id != route_.taughtPose(next).segment_id) break;
+      if (std::find(window.begin(), window.end(), k) == window.end()) window.push_back(k);
+    }
+  }
+  return window;
+}
+
+std::pair<double, double> KeyframeTracker::matchCell(const KeyframeMatches& matches, std::size_t best, double z, bool placed_by_heading) const {
+  // The winner's cell, widened to a neighbour that matched about as well (a tie).
+  double cell_lo = z, cell_hi = z;
+  const double tie = config_.cell_tie_ratio * matches[best].second.flow.inliers;
+  for (const auto& [index, m] : matches) {
+    if (!placed_by_heading && keyframeGap(index, matches[best].first) == 1 && isGood(m) && m.flow.inliers >= tie) {
+      cell_lo = std::min(cell_lo, static_cast<double>(index));
+      cell_hi = std::max(cell_hi, static_cast<double>(index));
+    }
+  }
+  // (From a fractional place, the reach of the keyframe behind it back and of the one ahead of it on: at least cell_reach_m.)
+  const double lo = cell_lo - cellReach(static_cast<std::size_t>(std::floor(cell_lo)), false);
+  const double hi = cell_hi + cellReach(static_cast<std::size_t>(std::ceil(cell_hi)), true);
+  if (!config_.cell_by_scale || placed_by_heading) return {lo, hi};
+  return cellByScale(matches, matches[best].first, lo, hi);
+}
+
+std::pair<double, double> KeyframeTracker::cellByScale(const KeyframeMatches& matches, std::size_t w, double lo, double hi) const {
+  // On a straight a scale ratio above 1 says the robot has passed that keyframe (the winner w, or the one
+  // after it); with scale_two_sided, one below 1 that it has not reached it yet (the winner, or the one
+  // before it). Neither from further than scale_max_pull_m (ahead of, or behind, the cell position: the
+  // odometry within the last cell).
+  const double last = static_cast<double>(route_.size() - 1);
+  const double k = cell_s_;
+  std::optional<std::size_t> passed, unreached;
+  for (const auto& [index, m] : matches) {
+    if (!isGood(m) || !onAStraight(index)) continue;
+    const auto at = static_cast<double>(index);
+    if (index >= w && index <= w + 1 && m.flow.scale_ratio > 1.0 + config_.scale_margin && taughtTravel(k, at) <= config_.scale_max_pull_m) {
+      passed = std::max(passed.value_or(index), index);
+    }
+    if (config_.scale_two_sided && index + 1 >= w && index <= w && index > 0 && m.flow.scale_ratio < 1.0 - config_.scale_margin &&
+        taughtTravel(at, k) <= config_.scale_max_pull_m) {
+      unreached = std::min(unreached.value_or(index), index);
+    }
+  }
+  if (passed && unreached && *passed >= *unreached) return {lo, hi};  // they disagree: the winner's cell
+  // "Passed j" says the robot is at or past j, not how far: it raises the cell's back end to j (and the
+  // front end at least to j's own reach ahead, cellReach, where j is the keyframe after the winner); the
+  // winner's front end stays, so that a lead the odometry carries is still trimmed at the next keyframe.
+  // "Not reached j" lowers the front end to j the same way.
+  double out_lo = lo, out_hi = hi;
+  if (passed) {
+    out_lo = std::max(out_lo, static_cast<double>(*passed));
+    out_hi = std::max(out_hi, std::min(last, static_cast<double>(*passed) + cellReach(*passed, true)));
+  }
+  if (unreached) {
+    out_hi = std::min(out_hi, static_cast<double>(*unreached));
+    out_lo = std::min(out_lo, static_cast<double>(*unreached) - cellReach(*unreached, false));
+  }
+  if (out_lo > out_hi) return {lo, hi};  // cannot happen with cells of half an edge or more: the winner's cell then
+  return {out_lo, out_hi};
+}
+
 TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const BodyMotion& move) {
   const double last = static_cast<double>(route_.size() - 1);
   // Predict: the odometry move projected on the taught edge, in keyframes (odometry_travel.hpp).
@@ -123,34 +200,18 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
   TrackingResult r;
   const auto l = static_cast<std::size_t>(std::clamp(std::floor(s_), 0.0, last));
   const std::size_t next = std::min<std::size_t>(l + 1, route_.size() - 1);
-  std::vector<std::pair<std::size_t, vision::PairFlow>> matches;
+  KeyframeMatches matches;
   const auto matchAll = [&](const std::vector<std::size_t>& indices) {
     std::vector<vision::PairFlow> flows = matchKeyframes(live, indices);
     for (std::size_t i = 0; i < indices.size(); ++i) matches.emplace_back(indices[i], std::move(flows[i]));
   };
-  std::vector<std::size_t> window{l};
-  if (next != l) window.push_back(next);
-  // In a turn taught on the spot the keyframes are a few degrees apart and the robot passes more than
-  // one per frame; with K_l and K_l+1 alone the measurement can never be ahead of l + 1 and the
-  // position fell 3 to 5 keyframes behind through such corners. There the window reaches K_l+2.
-  if (config_.turn_lookahead_deg > 0 && next != l && next + 1 < route_.size() && turnTaughtOnTheSpot(next)) window.push_back(next + 1);
-  // window_at_cell: where the odometry has carried the cell position past K_l+1 (a corner's entry, where
-  // K_l and K_l+1 tie while the robot has passed both), the keyframes up to the first one ahead of it are
-  // matched too, kMaxLookaheadKeyframes at most.
-  if (config_.window_at_cell) {
-    const auto ahead_of_cell = static_cast<std::size_t>(std::clamp(std::floor(cell_s_) + 1.0, 0.0, last));
-    for (std::size_t k = next + 1; k <= ahead_of_cell && window.size() < 2 + kMaxLookaheadKeyframes; ++k) {
-      if (route_.taughtPose(k).segment_id != route_.taughtPose(next).segment_id) break;
-      if (std::find(window.begin(), window.end(), k) == window.end()) window.push_back(k);
-    }
-  }
+  const std::vector<std::size_t> window = matchWindow(l, next);
   matchAll(window);
   r.flows_from = l;
   for (std::size_t k = 0; k < matches.size() && k < 2; ++k) {  // the flow window: K_l, K_l+1
     const auto& m = matches[k].second;
     r.flows.push_back(m.flow.valid ? std::optional<double>(m.value) : std::nullopt);
   }
-  const auto good = [&](const vision::PairFlow& m) { return m.flow.valid && m.flow.inliers >= config_.min_inliers; };
   const auto report = [&] {
     for (const auto& [index, m] : matches) {
       r.matched.push_back(index);
@@ -164,18 +225,18 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     r.variance = p_;
   };
   if (at_rest_ && tracked_ && failures_ < config_.lost_after_frames) {  // standing still: held (see the header)
-    const bool any = std::any_of(matches.begin(), matches.end(), [&](const auto& m) { return good(m.second); });
+    const bool any = std::any_of(matches.begin(), matches.end(), [&](const auto& m) { return isGood(m.second); });
     failures_ = any ? 0 : failures_ + 1;
     r.state = any ? TrackingState::Tracking : failures_ >= config_.lost_after_frames ? TrackingState::Lost : TrackingState::Searching;
     r.tracked = *tracked_;
     for (const auto& [index, m] : matches) {
-      if (index == *tracked_ && good(m)) r.tracked_flow = m;
+      if (index == *tracked_ && isGood(m)) r.tracked_flow = m;
     }
     report();
     return r;
   }
 
-  const auto bestOf = [&](const std::vector<std::pair<std::size_t, vision::PairFlow>>& ms) {
+  const auto bestOf = [&](const KeyframeMatches& ms) {
     std::size_t best = 0;
     for (std::size_t k = 1; k < ms.size(); ++k) {
       if (ms[k].second.flow.inliers > ms[best].second.flow.inliers) best = k;
@@ -195,7 +256,7 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     std::nth_element(others.begin(), others.begin() + static_cast<std::ptrdiff_t>(others.size() / 2), others.end());
     return matches[i].second.flow.inliers >= config_.relocalise_margin * others[others.size() / 2];
   };
-  bool found = good(matches[best].second);
+  bool found = isGood(matches[best].second);
 
   // Relocalise at matches[i]: the position jumps there and steering uses the keyframes found, not those
   // that failed (the flow window restarts at the match).
@@ -230,7 +291,7 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     }
     matchAll(search);
     best = bestOf(matches);
-    found = good(matches[best].second) && distinct(best);
+    found = isGood(matches[best].second) && distinct(best);
     if (failures_ >= config_.lost_after_frames || detouring_) {
       // Lost (or going round an obstacle): take the place only when consecutive frames find it (the same
       // keyframe or the next).
@@ -263,7 +324,7 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     }
     matchAll(ahead_of_next);
     const std::size_t ahead = bestOf(matches);
-    if (ahead >= before && good(matches[ahead].second) && distinct(ahead)) {
+    if (ahead >= before && isGood(matches[ahead].second) && distinct(ahead)) {
       best = ahead;
       relocaliseAt(best);
     }
@@ -301,56 +362,7 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     const double K = p_ / (p_ + R);
     s_ = std::clamp(s_ + K * (z - s_), 0.0, last);
     p_ = (1.0 - K) * p_;
-    // The cell: the winner's, widened to a neighbour that matched about as well (a tie).
-    double cell_lo = z, cell_hi = z;
-    const double tie = config_.cell_tie_ratio * matches[best].second.flow.inliers;
-    for (const auto& [index, m] : matches) {
-      if (!r.heading_place && keyframeGap(index, matches[best].first) == 1 && good(m) && m.flow.inliers >= tie) {
-        cell_lo = std::min(cell_lo, static_cast<double>(index));
-        cell_hi = std::max(cell_hi, static_cast<double>(index));
-      }
-    }
-    // (From a fractional place, the reach of the keyframe behind it back and of the one ahead of it on: at least cell_reach_m.)
-    double lo = cell_lo - cellReach(static_cast<std::size_t>(std::floor(cell_lo)), false);
-    double hi = cell_hi + cellReach(static_cast<std::size_t>(std::ceil(cell_hi)), true);
-    if (config_.cell_by_scale && !r.heading_place) {
-      // On a straight a scale ratio above 1 says the robot has passed that keyframe (the winner, or the one
-      // after it); with scale_two_sided, one below 1 that it has not reached it yet (the winner, or the one
-      // before it). Neither from further than scale_max_pull_m (ahead of, or behind, the cell position: the
-      // odometry within the last cell).
-      const std::size_t w = matches[best].first;
-      const double k = cell_s_;
-      std::optional<std::size_t> passed, unreached;
-      for (const auto& [index, m] : matches) {
-        if (!good(m) || !onAStraight(index)) continue;
-        const auto at = static_cast<double>(index);
-        if (index >= w && index <= w + 1 && m.flow.scale_ratio > 1.0 + config_.scale_margin && taughtTravel(k, at) <= config_.scale_max_pull_m) {
-          passed = std::max(passed.value_or(index), index);
-        }
-        if (config_.scale_two_sided && index + 1 >= w && index <= w && index > 0 && m.flow.scale_ratio < 1.0 - config_.scale_margin &&
-            taughtTravel(at, k) <= config_.scale_max_pull_m) {
-          unreached = std::min(unreached.value_or(index), index);
-        }
-      }
-      if (passed && unreached && *passed >= *unreached) passed = unreached = std::nullopt;  // they disagree: the winner's cell
-      const double winner_lo = lo, winner_hi = hi;
-      // "Passed j" says the robot is at or past j, not how far: it raises the cell's back end to j (and, for
-      // the keyframe after the winner, reaches that keyframe's half of its edge ahead); the winner's front
-      // end stays, so that a lead the odometry carries is still trimmed at the next keyframe. "Not reached
-      // j" lowers the front end to j the same way.
-      if (passed) {
-        lo = std::max(lo, static_cast<double>(*passed));
-        hi = std::max(hi, std::min(last, static_cast<double>(*passed) + cellReach(*passed, true)));
-      }
-      if (unreached) {
-        hi = std::min(hi, static_cast<double>(*unreached));
-        lo = std::min(lo, static_cast<double>(*unreached) - cellReach(*unreached, false));
-      }
-      if (lo > hi) {  // cannot happen with cells of half an edge or more: the winner's cell then
-        lo = winner_lo;
-        hi = winner_hi;
-      }
-    }
+    const auto [lo, hi] = matchCell(matches, best, z, r.heading_place.has_value());
     cell_s_ = std::clamp(cell_s_, lo, hi);
     r.state = TrackingState::Tracking;
     r.tracked = matches[best].first;

@@ -123,7 +123,8 @@ int main(int argc, char** argv) {
         out.push_back({{"cell", c}, {"method", m}, {"runs", s.runs}, {"arrived", s.arrived}, {"reached", s.reached}, {"collisions", s.collisions},
                        {"end_point_distance_m", {{"mean", s.end_mean}, {"std", s.end_std}}},
                        {"lateral_rmse_m", {{"mean", s.lateral_mean}, {"std", s.lateral_std}}},
-                       {"duration_ratio_mean", s.duration_ratio_mean}, {"decisions_per_s_mean", s.decisions_per_s_mean}});
+                       {"duration_ratio_mean", s.duration_ratio_mean}, {"decisions_per_s_mean", s.decisions_per_s_mean},
+                       {"wall_s", s.wall_s}});
       }
     }
     std::cout << out.dump(2, ' ', false, nlohmann::json::error_handler_t::replace) << "\n";

@@ -54,6 +54,7 @@ CellStats cellStats(const std::vector<const RunResult*>& runs) {
     if (r->arrived) ++s.arrived;
     if (r->arrived && r->end_point_distance_m <= kReachedEndM) ++s.reached;
     s.collisions += r->collisions;
+    s.wall_s += r->wall_s;
     end.push_back(r->end_point_distance_m);
     lateral.push_back(r->lateral_rmse_m);
     ratio.push_back(r->duration_ratio);
@@ -121,6 +122,24 @@ std::string markdownTables(const std::vector<RunResult>& runs, const TableLayout
     for (const auto& [reason, count] : s.safety_stops) text += (text.empty() ? "" : ", ") + reason + " " + std::to_string(count);
     return text;
   });
+  // What the runs cost: minutes of wall time (the teaches and maps not included), per method and in all.
+  table("Run time on the machine that ran them, minutes (sum over seeds; teach and map not included)",
+        [](const CellStats& s) { return fixed(s.wall_s / 60.0, 1); });
+  double all_s = 0.0;
+  int all_runs = 0;
+  md << "Run time per method (all cells):";
+  for (const auto& m : layout.methods) {
+    double method_s = 0.0;
+    for (const auto& c : layout.cells) {
+      for (const auto* r : select(runs, c, m)) {
+        method_s += r->wall_s;
+        ++all_runs;
+      }
+    }
+    all_s += method_s;
+    md << (m == layout.methods.front() ? " " : ", ") << m << " " << fixed(method_s / 60.0, 1) << " min";
+  }
+  md << "; all " << all_runs << " runs: " << fixed(all_s / 60.0, 1) << " min (" << fixed(all_s / 3600.0, 2) << " h).\n\n";
   std::vector<const RunResult*> failed;
   for (const auto& m : layout.methods) {
     for (const auto& c : layout.cells) {

@@ -1,7 +1,8 @@
 #pragma once
 // The benchmark's tables and figures, from the results file alone (issue 12): per cell (a column, in
 // the matrix's order) and method (a row), over the seeds: end-point distance and lateral RMSE as
-// mean +- sample standard deviation, runs arrived, collisions, and duration over the teach's. Figures:
+// mean +- sample standard deviation, runs arrived, collisions, duration over the teach's, and what the
+// runs cost in wall time (issue 12 asks for the core table in at most 2 hours). Figures:
 // the end-point distance of every run per cell and method, and per cell the taught path against one
 // repeat of every method (the lowest seed).
 
@@ -26,6 +27,7 @@ struct CellStats {
   double duration_ratio_mean = 0.0;
   double decisions_per_s_mean = 0.0;
   double min_clearance_m = 0.0;                // the smallest over the runs (m)
+  double wall_s = 0.0;                         // run time on the machine that ran them, summed over the runs (s)
   std::map<std::string, int> safety_stops;     // by reason, summed over the runs
 };
 
@@ -39,7 +41,8 @@ struct TableLayout {
 TableLayout layoutOf(const std::vector<RunResult>& runs, const TableLayout& preferred = {});
 
 // Markdown: one table per metric (end-point distance, lateral RMSE, arrived, collisions, minimum
-// clearance, duration ratio, safety stops by reason), then every run that did not arrive with its reason.
+// clearance, duration ratio, safety stops by reason, run time with its totals per method and for the
+// whole table), then every run that did not arrive with its reason.
 std::string markdownTables(const std::vector<RunResult>& runs, const TableLayout& layout);
 
 // PNG figures into `dir`: end_point_distance.png and one trajectories_<cell>.png per cell; returns the files.

@@ -72,6 +72,7 @@
 // front end to j where the winner or the keyframe before it reads below 1 - scale_margin.
 
 #include <optional>
+#include <utility>
 #include <vector>
 
 #include "ffi/repeat/keyframe_source.hpp"
@@ -168,6 +169,17 @@ class KeyframeTracker {
   std::vector<vision::PairFlow> matchKeyframes(const vision::ImageFeatures& live, const std::vector<std::size_t>& indices);
 
  private:
+  using KeyframeMatches = std::vector<std::pair<std::size_t, vision::PairFlow>>;  // (keyframe index, its match with the live frame)
+
+  bool isGood(const vision::PairFlow& m) const;  // a valid flow with at least min_inliers
+  // The keyframes matched first this frame: K_l, K_l+1 and, where they apply, the turn lookahead and the
+  // keyframes up to the cell position (window_at_cell).
+  std::vector<std::size_t> matchWindow(std::size_t l, std::size_t next) const;
+  // The cell [lo, hi] (fractional keyframes) of the winner matches[best] placed at z: its reach either side,
+  // widened to a tie, then moved by the scale ratios (cellByScale) unless the winner was placed by heading.
+  std::pair<double, double> matchCell(const KeyframeMatches& matches, std::size_t best, double z, bool placed_by_heading) const;
+  // cell_by_scale: the cell [lo, hi] of winner keyframe w moved by the matches' scale ratios on a straight.
+  std::pair<double, double> cellByScale(const KeyframeMatches& matches, std::size_t w, double lo, double hi) const;
   bool turnTaughtOnTheSpot(std::size_t i) const;  // the taught edge i -> i+1 (config_.turn_lookahead_deg)
   // How far (keyframes, >= 0.5 where there is an edge) the cell of keyframe k reaches towards `ahead` or back.
   double cellReach(std::size_t k, bool ahead) const;
