@@ -181,7 +181,9 @@ std::pair<double, double> KeyframeTracker::cellByScale(const KeyframeMatches& ma
     out_hi = std::min(out_hi, static_cast<double>(*unreached));
     out_lo = std::min(out_lo, static_cast<double>(*unreached) - cellReach(*unreached, false));
   }
-  if (out_lo > out_hi) return {lo, hi};  // cannot happen with cells of half an edge or more: the winner's cell then
+  // Only one of the two is set here (passed >= w >= unreached would have returned above), and each keeps
+  // out_lo <= out_hi when lo <= hi; the check guards that invariant rather than a case that occurs.
+  if (out_lo > out_hi) return {lo, hi};
   return {out_lo, out_hi};
 }
 

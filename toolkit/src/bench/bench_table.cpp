@@ -125,21 +125,18 @@ std::string markdownTables(const std::vector<RunResult>& runs, const TableLayout
   // What the runs cost: minutes of wall time (the teaches and maps not included), per method and in all.
   table("Run time on the machine that ran them, minutes (sum over seeds; teach and map not included)",
         [](const CellStats& s) { return fixed(s.wall_s / 60.0, 1); });
-  double all_s = 0.0;
-  int all_runs = 0;
+  std::vector<const RunResult*> all;
   md << "Run time per method (all cells):";
   for (const auto& m : layout.methods) {
-    double method_s = 0.0;
+    std::vector<const RunResult*> of_method;
     for (const auto& c : layout.cells) {
-      for (const auto* r : select(runs, c, m)) {
-        method_s += r->wall_s;
-        ++all_runs;
-      }
+      for (const auto* r : select(runs, c, m)) of_method.push_back(r);
     }
-    all_s += method_s;
-    md << (m == layout.methods.front() ? " " : ", ") << m << " " << fixed(method_s / 60.0, 1) << " min";
+    all.insert(all.end(), of_method.begin(), of_method.end());
+    md << (m == layout.methods.front() ? " " : ", ") << m << " " << fixed(cellStats(of_method).wall_s / 60.0, 1) << " min";
   }
-  md << "; all " << all_runs << " runs: " << fixed(all_s / 60.0, 1) << " min (" << fixed(all_s / 3600.0, 2) << " h).\n\n";
+  const CellStats total = cellStats(all);
+  md << "; all " << total.runs << " runs: " << fixed(total.wall_s / 60.0, 1) << " min (" << fixed(total.wall_s / 3600.0, 2) << " h).\n\n";
   std::vector<const RunResult*> failed;
   for (const auto& m : layout.methods) {
     for (const auto& c : layout.cells) {
