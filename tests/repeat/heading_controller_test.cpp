@@ -79,6 +79,32 @@ TEST(HeadingController, TheWindowIsWeightedLikeThePapersMovementProbability) {
   EXPECT_NEAR(steerTowardsRoute(flows({std::nan(""), 40.0}), c).heading_error_deg, std::atan(40.0 / 500.0) * kDeg, 1e-9);
 }
 
+// place_sigma_kf: the weights centred at the robot's place p keyframes from K_l, not at K_l. At p = 0.25
+// with a spread of 0.5: w_0 = exp(-0.0625 / 0.5) = 0.8825, w_1 = exp(-0.5625 / 0.5) = 0.3247. A flow to
+// K_l+1 that carries an expansion of -8 px (and none to K_l, where the robot nearly is) then moves the
+// error by 8 x 0.3247 / 1.2072 = 2.15 px instead of the paper's weights' 8 x 0.8825 / 1.8825 = 3.75 px.
+TEST(HeadingController, TheWeightsCanBeCentredAtTheRobotsPlace) {
+  SteeringConfig c = unitGain();
+  c.place_sigma_kf = 0.5;
+  auto in = flows({0.0, -8.0});
+  in.place_from_l_kf = 0.25;
+  const double w0 = std::exp(-0.0625 / 0.5), w1 = std::exp(-0.5625 / 0.5);
+  EXPECT_NEAR(steerTowardsRoute(in, c).heading_error_deg, std::atan(-8.0 * w1 / (w0 + w1) / 500.0) * kDeg, 1e-9);
+  // Half-way between the two keyframes both count the same: the two expansions, of opposite signs, cancel.
+  in.flows = {6.0, -6.0};
+  in.place_from_l_kf = 0.5;
+  EXPECT_NEAR(steerTowardsRoute(in, c).heading_error_deg, 0.0, 1e-9);
+  // No place (or NaN), or a spread of 0: the paper's weights at K_l.
+  const double paper = std::atan(-6.0 * (std::exp(-1.0 / 8.0) - 1.0) / (1.0 + std::exp(-1.0 / 8.0)) / 500.0) * kDeg;
+  in.place_from_l_kf = std::nullopt;
+  EXPECT_NEAR(steerTowardsRoute(in, c).heading_error_deg, paper, 1e-9);
+  in.place_from_l_kf = std::nan("");
+  EXPECT_NEAR(steerTowardsRoute(in, c).heading_error_deg, paper, 1e-9);
+  in.place_from_l_kf = 0.5;
+  c.place_sigma_kf = 0.0;
+  EXPECT_NEAR(steerTowardsRoute(in, c).heading_error_deg, paper, 1e-9);
+}
+
 TEST(HeadingController, TheTurnSinceTheImageIsTakenOffTheError) {
   const SteeringConfig c = unitGain();
   auto in = flows({50.0});

@@ -14,7 +14,10 @@ SteeringResult steerTowardsRoute(const SteeringInputs& in, const SteeringConfig&
   double sum = 0.0, weights = 0.0, place = 0.0;
   for (std::size_t n = 0; n < in.flows.size(); ++n) {
     if (!in.flows[n] || !std::isfinite(*in.flows[n])) continue;
-    const double w = std::exp(-static_cast<double>(n * n) / (2.0 * c.sigma_w * c.sigma_w));
+    const bool at_place = c.place_sigma_kf > 0.0 && in.place_from_l_kf && std::isfinite(*in.place_from_l_kf);
+    const double offset = static_cast<double>(n) - (at_place ? *in.place_from_l_kf : 0.0);
+    const double sigma = at_place ? c.place_sigma_kf : c.sigma_w;
+    const double w = std::exp(-offset * offset / (2.0 * sigma * sigma));
     sum += w * *in.flows[n];
     if (c.heading_at_place && n < in.turn_to_place_rad.size() && std::isfinite(in.turn_to_place_rad[n])) place += w * in.turn_to_place_rad[n];
     weights += w;

@@ -210,6 +210,8 @@ const FieldTable<SteeringConfig> kSteering{
     {"sigma_w", &SteeringConfig::sigma_w, "keyframes", 0.1, 100, "weight spread over the flow window (the paper's sigma_w)"},
     {"heading_at_place", &SteeringConfig::heading_at_place, "", 0, 0,
      "true: each flow's heading error is taken against the taught heading at the robot's place between keyframes (the tracker's cell position; see tracking.cell_reach_m), K_l+n's plus the taught turn from K_l+n to there (default since 2026-12-24: seasonal tracking 96.0 against 91.3 % in 6 seeds); false: against K_l+n's own (runtime/repeat/heading_controller.hpp; measured in docs/telemetry.md)"},
+    {"place_sigma_kf", &SteeringConfig::place_sigma_kf, "keyframes", 0, 100,
+     "> 0: the window's weights are centred at the robot's place between K_l and K_l+1 (the tracker's cell position) with this spread, so the nearest keyframe's flow counts most (a flow to a keyframe metres away holds the view's expansion, which one-sided texture does not cancel); 0: centred at K_l with sigma_w (the paper) (runtime/repeat/heading_controller.hpp)"},
 };
 
 const FieldTable<DetourConfig> kDetour{

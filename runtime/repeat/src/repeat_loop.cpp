@@ -296,6 +296,7 @@ double RepeatLoop::goalAndSpeed(const Localised& l, const GuidanceResult& guidan
         steer_in.turn_to_place_rad.push_back(taughtTurnBetweenDeg(route_, static_cast<double>(tracking.flows_from + n), tracking.cell_position) * M_PI / 180.0);
       }
     }
+    if (config_.steering.place_sigma_kf > 0.0 && !by_odometry_) steer_in.place_from_l_kf = tracking.cell_position - static_cast<double>(tracking.flows_from);
     steer_in.fx_px = cameraFocalPx(frame.image.cols);
     const SteeringResult steer = steerTowardsRoute(steer_in, config_.steering);
     if (!std::isfinite(steer.goal_deg)) throw std::runtime_error("the steering gave a non-finite goal direction (a NaN turn rate or speed?)");

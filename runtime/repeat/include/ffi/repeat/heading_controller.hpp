@@ -42,6 +42,19 @@
 // the end-point distance 0.26 against 0.13 m (the last 3.3 m are driven on odometry either way; 0.16 m
 // once the bridge was anchored at the cell position, odometry_bridge.hpp).
 //
+// Weights at the robot's place (place_sigma_kf > 0; not in the paper; 2026-12-25). The paper's weights
+// w_n = exp(-n^2 / (2 sigma_w^2)) are centred at K_l whatever the robot's place between K_l and K_l+1;
+// with sigma_w = 2 keyframes, K_l+1's flow gets 47 % of the weight even where the robot stands at K_l. A
+// flow against a keyframe d metres ahead or behind also holds the view's expansion (a feature at image
+// column u moves by about (u - cx) d / Z), which cancels between the two sides of the image only where
+// their textures are alike: on the 70 m straight (posters to the left, bricks to the right) the flow to
+// the keyframe 2.4 m ahead read 6.6 px (0.75 degrees) to the right of the heading's at every seed, the
+// one to K_l 0.25 px, and the robot settled 0.35 m to the right where its offset's parallax cancelled
+// the weighted 3 px (docs/benchmarks.md). Centred at the place p (keyframes from K_l, the tracker's cell
+// position), w_n = exp(-(n - p)^2 / (2 place_sigma_kf^2)): a small spread weighs the keyframes about as
+// a linear interpolation does ((1 - p) and p, under which expansions proportional to the distance
+// cancel to first order), the nearest keyframe's flow most.
+//
 // Pure: the flows, the camera's focal length, the last turn rate and the loop's delay in; the goal out.
 
 #include <optional>
@@ -57,6 +70,7 @@ struct SteeringConfig {
   double fallback_hfov_deg = 60.0;  // deg: horizontal field of view when the camera gives no intrinsics
   double sigma_w = 2.0;           // keyframes: the window's weight spread (the paper's sigma_w)
   bool heading_at_place = true;  // the error against the taught heading at the robot's place (see above)
+  double place_sigma_kf = 0.0;    // keyframes; > 0: the weights centred at the robot's place (see above); 0: at K_l
 };
 
 struct SteeringInputs {
@@ -74,6 +88,8 @@ struct SteeringInputs {
   double speed = 0.0;
   // heading_at_place: per flow, the taught turn from K_{l+n} to the robot's place (rad, left positive); empty: none.
   std::vector<double> turn_to_place_rad{};
+  // place_sigma_kf: the robot's place in keyframes from K_l (the tracker's cell position minus l); none: K_l.
+  std::optional<double> place_from_l_kf{};
 };
 
 struct SteeringResult {
