@@ -211,7 +211,7 @@ const FieldTable<SteeringConfig> kSteering{
     {"heading_at_place", &SteeringConfig::heading_at_place, "", 0, 0,
      "true: each flow's heading error is taken against the taught heading at the robot's place between keyframes (the tracker's cell position; see tracking.cell_reach_m), K_l+n's plus the taught turn from K_l+n to there (default since 2026-12-24: seasonal tracking 96.0 against 91.3 % in 6 seeds); false: against K_l+n's own (runtime/repeat/heading_controller.hpp; measured in docs/telemetry.md)"},
     {"place_sigma_kf", &SteeringConfig::place_sigma_kf, "keyframes", 0, 100,
-     "> 0: the window's weights are centred at the robot's place between K_l and K_l+1 (the tracker's cell position) with this spread, so the nearest keyframe's flow counts most (a flow to a keyframe metres away holds the view's expansion, which one-sided texture does not cancel); 0: centred at K_l with sigma_w (the paper) (runtime/repeat/heading_controller.hpp)"},
+     "> 0: the window's weights are centred at the robot's place between K_l and K_l+1 (the tracker's cell position) with this spread, so the nearest keyframe's flow counts most (a flow to a keyframe metres away holds the view's expansion, which one-sided texture does not cancel); default 0.5 since 2026-12-25 (the 70 m straight's lateral RMSE 0.07 against 0.24 m, 3 seeds; docs/benchmarks.md); 0: centred at K_l with sigma_w (the paper) (runtime/repeat/heading_controller.hpp)"},
 };
 
 const FieldTable<DetourConfig> kDetour{

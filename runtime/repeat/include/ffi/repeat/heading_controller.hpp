@@ -53,7 +53,9 @@
 // the weighted 3 px (docs/benchmarks.md). Centred at the place p (keyframes from K_l, the tracker's cell
 // position), w_n = exp(-(n - p)^2 / (2 place_sigma_kf^2)): a small spread weighs the keyframes about as
 // a linear interpolation does ((1 - p) and p, under which expansions proportional to the distance
-// cancel to first order), the nearest keyframe's flow most.
+// cancel to first order), the nearest keyframe's flow most. The default (0.5) since 2026-12-25: on the
+// straight lateral RMSE 0.059 to 0.083 m against 0.237 to 0.252 m, and lower or equal on every static
+// route of the core table and the loop (3 seeds each; docs/benchmarks.md).
 //
 // Pure: the flows, the camera's focal length, the last turn rate and the loop's delay in; the goal out.
 
@@ -70,7 +72,7 @@ struct SteeringConfig {
   double fallback_hfov_deg = 60.0;  // deg: horizontal field of view when the camera gives no intrinsics
   double sigma_w = 2.0;           // keyframes: the window's weight spread (the paper's sigma_w)
   bool heading_at_place = true;  // the error against the taught heading at the robot's place (see above)
-  double place_sigma_kf = 0.0;    // keyframes; > 0: the weights centred at the robot's place (see above); 0: at K_l
+  double place_sigma_kf = 0.5;    // keyframes; > 0: the weights centred at the robot's place (see above); 0: at K_l (the paper)
 };
 
 struct SteeringInputs {
