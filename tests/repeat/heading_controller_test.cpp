@@ -100,6 +100,10 @@ TEST(HeadingController, TheWeightsCanBeCentredAtTheRobotsPlace) {
   EXPECT_NEAR(steerTowardsRoute(in, c).heading_error_deg, paper, 1e-9);
   in.place_from_l_kf = std::nan("");
   EXPECT_NEAR(steerTowardsRoute(in, c).heading_error_deg, paper, 1e-9);
+  // A place so far from the window that every weight underflows to 0: the paper's weights, not "no flow".
+  in.place_from_l_kf = 1000.0;
+  ASSERT_TRUE(steerTowardsRoute(in, c).valid);
+  EXPECT_NEAR(steerTowardsRoute(in, c).heading_error_deg, paper, 1e-9);
   in.place_from_l_kf = 0.5;
   c.place_sigma_kf = 0.0;
   EXPECT_NEAR(steerTowardsRoute(in, c).heading_error_deg, paper, 1e-9);

@@ -12,16 +12,20 @@ double focalFromFov(int width_px, double hfov_deg) {
 SteeringResult steerTowardsRoute(const SteeringInputs& in, const SteeringConfig& c) {
   SteeringResult s;
   double sum = 0.0, weights = 0.0, place = 0.0;
-  for (std::size_t n = 0; n < in.flows.size(); ++n) {
-    if (!in.flows[n] || !std::isfinite(*in.flows[n])) continue;
-    const bool at_place = c.place_sigma_kf > 0.0 && in.place_from_l_kf && std::isfinite(*in.place_from_l_kf);
-    const double offset = static_cast<double>(n) - (at_place ? *in.place_from_l_kf : 0.0);
-    const double sigma = at_place ? c.place_sigma_kf : c.sigma_w;
-    const double w = std::exp(-offset * offset / (2.0 * sigma * sigma));
-    sum += w * *in.flows[n];
-    if (c.heading_at_place && n < in.turn_to_place_rad.size() && std::isfinite(in.turn_to_place_rad[n])) place += w * in.turn_to_place_rad[n];
-    weights += w;
-  }
+  const auto weigh = [&](double centre, double sigma) {
+    sum = weights = place = 0.0;
+    for (std::size_t n = 0; n < in.flows.size(); ++n) {
+      if (!in.flows[n] || !std::isfinite(*in.flows[n])) continue;
+      const double offset = static_cast<double>(n) - centre;
+      const double w = std::exp(-offset * offset / (2.0 * sigma * sigma));
+      sum += w * *in.flows[n];
+      if (c.heading_at_place && n < in.turn_to_place_rad.size() && std::isfinite(in.turn_to_place_rad[n])) place += w * in.turn_to_place_rad[n];
+      weights += w;
+    }
+  };
+  const bool at_place = c.place_sigma_kf > 0.0 && in.place_from_l_kf && std::isfinite(*in.place_from_l_kf);
+  if (at_place) weigh(*in.place_from_l_kf, c.place_sigma_kf);
+  if (!at_place || weights <= 0.0) weigh(0.0, c.sigma_w);  // (a place so far from the window that no weight is left: the paper's)
   // The feed-forward follows the taught shape even on a frame without a valid flow.
   if (in.taught_turn_over_m > 0.0) s.feedforward_rad_s = std::max(0.0, in.speed) * in.taught_turn_rad / in.taught_turn_over_m;
   double correction = 0.0;
