@@ -54,8 +54,8 @@
 // position), w_n = exp(-(n - p)^2 / (2 place_sigma_kf^2)): a small spread weighs the keyframes about as
 // a linear interpolation does ((1 - p) and p, under which expansions proportional to the distance
 // cancel to first order), the nearest keyframe's flow most. The default (0.5) since 2026-12-25: on the
-// straight lateral RMSE 0.059 to 0.083 m against 0.237 to 0.252 m, and lower or equal on every static
-// route of the core table and the loop (3 seeds each; docs/benchmarks.md).
+// straight lateral RMSE 0.059 to 0.083 m against 0.237 to 0.252 m, lower on every other outdoor route
+// too, the office's within a standard deviation (3 seeds each; docs/benchmarks.md).
 //
 // Pure: the flows, the camera's focal length, the last turn rate and the loop's delay in; the goal out.
 
