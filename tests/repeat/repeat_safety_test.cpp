@@ -846,6 +846,7 @@ TEST(RepeatLoopStep, TheGoalIsTheProportionalSteeringsUnlessItIsOff) {
   for (const bool proportional : {true, false}) {
     RepeatConfig c;
     c.steering.proportional = proportional;
+    c.steering.place_sigma_kf = 0.0;  // the paper's weights at K_l, so that the window's flows alone give the error below
     LoopRig rig(6, c);
     rig.make();
     CycleRecord r;
