@@ -90,6 +90,7 @@ ffi_add_gtest(vision_tests
           vision/vision_config_test.cpp
           vision/shift_scale_ransac_test.cpp
           vision/fundamental_ransac_test.cpp
+          vision/xfeat_graph_rewrite_test.cpp
   LIBS ffi::vision opencv_imgcodecs)
 
 if(FFI_BUILD_BENCHMARKS)

@@ -5,6 +5,8 @@ ffi_library(vision SOURCES
   src/image_fit.cpp
   src/xfeat_decoder.cpp
   src/xfeat_extractor.cpp
+  src/xfeat_graph_rewrite.cpp
+  src/onnx_graph.cpp
   src/orb_extractor.cpp
   src/feature_matcher.cpp
   src/shift_scale_ransac.cpp

@@ -31,14 +31,26 @@ const cv::Mat& shiftedImage() {
   return image;
 }
 
+std::unique_ptr<XFeatExtractor> makeXFeat(bool unfold_as_convolution) {
+  if (!ffi::test::haveXFeatModel()) return {};
+  XFeatConfig config;
+  config.model_path = ffi::test::xfeatModelPath().string();
+  config.threads = 2;
+  config.unfold_as_convolution = unfold_as_convolution;
+  return std::make_unique<XFeatExtractor>(config);
+}
+
+// The default extractor (the unfold block as one convolution, xfeat_graph_rewrite.hpp).
 XFeatExtractor* xfeat(benchmark::State& state) {
-  static std::unique_ptr<XFeatExtractor> extractor = [] {
-    if (!ffi::test::haveXFeatModel()) return std::unique_ptr<XFeatExtractor>();
-    XFeatConfig config;
-    config.model_path = ffi::test::xfeatModelPath().string();
-    config.threads = 2;
-    return std::make_unique<XFeatExtractor>(config);
-  }();
+  static std::unique_ptr<XFeatExtractor> extractor = makeXFeat(true);
+  if (!extractor) state.SkipWithError("XFeat model not found");
+  if (extractor && !extractor->unfoldAsConvolution()) state.SkipWithError("the unfold rewrite did not apply to this model");
+  return extractor.get();
+}
+
+// The network exactly as exported (`vision.xfeat.unfold_as_convolution: false`).
+XFeatExtractor* xfeatAsExported(benchmark::State& state) {
+  static std::unique_ptr<XFeatExtractor> extractor = makeXFeat(false);
   if (!extractor) state.SkipWithError("XFeat model not found");
   return extractor.get();
 }
@@ -51,6 +63,13 @@ cv::Mat greyInput() {
 
 void XFeatForward(benchmark::State& state) {
   auto* x = xfeat(state);
+  if (!x) return;
+  const cv::Mat grey = greyInput();
+  for (auto _ : state) benchmark::DoNotOptimize(x->forward(grey));
+}
+
+void XFeatForwardAsExported(benchmark::State& state) {
+  auto* x = xfeatAsExported(state);
   if (!x) return;
   const cv::Mat grey = greyInput();
   for (auto _ : state) benchmark::DoNotOptimize(x->forward(grey));
@@ -190,6 +209,7 @@ void FlowStatistics(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(XFeatForward)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(XFeatForwardAsExported)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(XFeatPostProcessing)->Unit(benchmark::kMillisecond)->MinTime(1.0);
 BENCHMARK(XFeatExtractWhole)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK(OrbExtraction)->Unit(benchmark::kMillisecond);

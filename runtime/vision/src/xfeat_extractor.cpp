@@ -5,10 +5,12 @@
 
 #include <cstdlib>
 #include <fstream>
+#include <iterator>
 #include <numeric>
 
 #include "ffi/vision/sha256.hpp"
 #include "ffi/vision/vision_error.hpp"
+#include "ffi/vision/xfeat_graph_rewrite.hpp"
 
 #ifndef FFI_DEFAULT_SHARED_DIR
 #define FFI_DEFAULT_SHARED_DIR ""
@@ -58,8 +60,43 @@ struct XFeatExtractor::Impl {
   std::filesystem::path model_path;
   std::string model_sha256;
   cv::dnn::Net net;
+  bool unfold_as_convolution = false;  // the network runs with its unfold block rewritten (xfeat_graph_rewrite.hpp)
   std::vector<cv::String> output_names{"output_feats", "output_keypoints", "output_heatmap"};
 };
+
+namespace {
+
+cv::dnn::Net loadNet(const std::string& onnx, int threads) {
+  cv::dnn::Net net = cv::dnn::readNetFromONNX(onnx.data(), onnx.size());
+  net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
+  net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
+  cv::setNumThreads(threads);
+  return net;
+}
+
+std::vector<cv::Mat> runNet(cv::dnn::Net& net, const cv::Mat& input_grey, const std::vector<cv::String>& output_names) {
+  cv::Mat blob;
+  input_grey.convertTo(blob, CV_32F, 1.0 / 255.0);
+  const int shape[] = {1, 1, input_grey.rows, input_grey.cols};
+  net.setInput(blob.reshape(1, 4, shape), "input");
+  std::vector<cv::Mat> outs;
+  net.forward(outs, output_names);
+  if (outs.size() != 3) throw std::runtime_error("expected 3 outputs, got " + std::to_string(outs.size()));
+  return outs;
+}
+
+// Whether two runs' outputs are the same up to float rounding (the rewrite is exact in practice: 0 difference).
+bool sameOutputs(const std::vector<cv::Mat>& a, const std::vector<cv::Mat>& b) {
+  if (a.size() != b.size()) return false;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].total() != b[i].total() || a[i].type() != b[i].type()) return false;
+    const double scale = 1.0 + cv::norm(a[i].reshape(1, 1), cv::NORM_INF);
+    if (!(cv::norm(a[i].reshape(1, 1), b[i].reshape(1, 1), cv::NORM_INF) <= 1e-5 * scale)) return false;
+  }
+  return true;
+}
+
+}  // namespace
 
 XFeatExtractor::XFeatExtractor(XFeatConfig config) : impl_(std::make_unique<Impl>()) {
   impl_->config = std::move(config);
@@ -73,40 +110,54 @@ XFeatExtractor::XFeatExtractor(XFeatConfig config) : impl_(std::make_unique<Impl
   if (!std::filesystem::is_regular_file(path, ec)) {
     throw VisionError("XFeat model not found: " + path.string() + " (" + kFix + ")");
   }
+  std::string onnx;
+  {
+    std::ifstream in(path, std::ios::binary);
+    onnx.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
+    if (!in && !in.eof()) throw VisionError("XFeat model " + path.string() + " cannot be read; " + kFix);
+  }
   try {
-    impl_->net = cv::dnn::readNetFromONNX(path.string());
+    impl_->net = loadNet(onnx, c.threads);
   } catch (const cv::Exception& e) {
     throw VisionError("XFeat model " + path.string() + " is not a loadable ONNX network (" + e.msg.substr(0, 200) +
                       "); " + kFix);
   }
   if (impl_->net.empty()) throw VisionError("XFeat model " + path.string() + " holds no network; " + kFix);
-  impl_->net.setPreferableBackend(cv::dnn::DNN_BACKEND_OPENCV);
-  impl_->net.setPreferableTarget(cv::dnn::DNN_TARGET_CPU);
-  cv::setNumThreads(c.threads);
   // Probe once with a 640x480 input: the outputs must have XFeat's names and shapes.
+  cv::Mat probe(kInputHeight, kInputWidth, CV_8UC1);
+  cv::randu(probe, 0, 255);
+  std::vector<cv::Mat> reference;
   try {
-    cv::Mat probe(kInputHeight, kInputWidth, CV_8UC1);
-    cv::randu(probe, 0, 255);
-    const NetworkOutputs out = forward(probe);
-    decode(out, {});
+    reference = runNet(impl_->net, probe, impl_->output_names);
+    decode({reference[0], reference[1], reference[2]}, {});
   } catch (const std::exception& e) {
     throw VisionError("XFeat model " + path.string() + " does not behave like xfeat_480x640.onnx (input [1, 1, 480, 640], "
                       "outputs output_feats/output_keypoints/output_heatmap): " + std::string(e.what()).substr(0, 300) +
                       "; " + kFix);
+  }
+  // The unfold block as one convolution, kept only if the rewritten network gives the probe's outputs.
+  if (c.unfold_as_convolution) {
+    try {
+      if (const auto rewrite = rewriteUnfoldAsConvolution(onnx)) {
+        cv::dnn::Net rewritten = loadNet(rewrite->onnx, c.threads);
+        if (sameOutputs(reference, runNet(rewritten, probe, impl_->output_names))) {
+          impl_->net = std::move(rewritten);
+          impl_->unfold_as_convolution = true;
+        }
+      }
+    } catch (const std::exception&) {
+      // The model as it is works (probed above); the rewrite is only a speed-up.
+    }
   }
   impl_->model_sha256 = sha256File(path);
 }
 
 XFeatExtractor::~XFeatExtractor() = default;
 
+bool XFeatExtractor::unfoldAsConvolution() const { return impl_->unfold_as_convolution; }
+
 XFeatExtractor::NetworkOutputs XFeatExtractor::forward(const cv::Mat& input_grey) {
-  cv::Mat blob;
-  input_grey.convertTo(blob, CV_32F, 1.0 / 255.0);
-  const int shape[] = {1, 1, input_grey.rows, input_grey.cols};
-  impl_->net.setInput(blob.reshape(1, 4, shape), "input");
-  std::vector<cv::Mat> outs;
-  impl_->net.forward(outs, impl_->output_names);
-  if (outs.size() != 3) throw std::runtime_error("expected 3 outputs, got " + std::to_string(outs.size()));
+  const std::vector<cv::Mat> outs = runNet(impl_->net, input_grey, impl_->output_names);
   return {outs[0], outs[1], outs[2]};
 }
 

@@ -21,6 +21,7 @@ struct XFeatConfig {
   int threads = 2;                    // OpenCV worker threads for the network (process-wide setting)
   FitMode fit = FitMode::Letterbox;   // how other image sizes are brought to 640x480
   int padding_margin_px = 8;          // keypoints closer than this to letterbox padding are dropped
+  bool unfold_as_convolution = true;  // run the export's 8x8 unfold block as one convolution (same outputs, faster)
 };
 
 inline constexpr const char* kXFeatModelFileName = "xfeat_480x640.onnx";
@@ -45,6 +46,10 @@ class XFeatExtractor final : public FeatureExtractor {
   };
   NetworkOutputs forward(const cv::Mat& input_grey);
   XFeatKeypoints decode(const NetworkOutputs& outputs, const cv::Rect& valid_region) const;
+
+  // Whether the network runs with its unfold block as one convolution (xfeat_graph_rewrite.hpp): asked
+  // for by the configuration, found in the graph, and giving the original network's outputs on a probe.
+  bool unfoldAsConvolution() const;
 
   static constexpr int kInputWidth = 640;
   static constexpr int kInputHeight = 480;

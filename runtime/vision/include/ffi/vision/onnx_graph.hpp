@@ -1,0 +1,51 @@
+#pragma once
+// The nodes of an ONNX model's graph as editable records, every other byte of the file kept as it was.
+//
+// ONNX files are protocol buffers (onnx.proto: ModelProto, field 7 the GraphProto; GraphProto field 1
+// the NodeProto list, field 5 the initialisers). This reads just enough of the wire format to list the
+// graph's nodes (inputs, outputs, name, operator) and to write the model back with nodes removed or
+// added; fields it does not interpret (weights, attributes, opset, value infos) are copied byte for
+// byte. It exists to rewrite a model in memory before cv::dnn::readNetFromONNX reads it
+// (xfeat_graph_rewrite.hpp), so the shared model file itself is never copied or changed.
+
+#include <cstdint>
+#include <string>
+#include <string_view>
+#include <vector>
+
+namespace ffi::vision {
+
+struct OnnxNode {
+  std::vector<std::string> inputs, outputs;
+  std::string name, op_type;
+  std::string encoded;  // the NodeProto's bytes as read (or as built): what serialize() writes
+};
+
+struct OnnxModel {
+  std::string model_other_fields;         // ModelProto fields other than the graph, encoded, in file order
+  std::vector<OnnxNode> nodes;            // GraphProto field 1, in order (ONNX requires topological order)
+  std::string graph_other_fields;         // GraphProto fields other than nodes: name, initialisers, inputs, outputs
+  std::vector<std::string> graph_outputs; // names of the graph's outputs (GraphProto field 12)
+  std::vector<std::string> initializers;  // names of the graph's initialisers (GraphProto field 5)
+};
+
+// Parses `bytes` as an ONNX ModelProto. Throws VisionError ("not an ONNX model: ...") on malformed
+// protobuf, a missing graph or a node without an operator.
+OnnxModel parseOnnxModel(std::string_view bytes);
+
+// The model as ONNX bytes: the model's other fields, then the graph (its nodes as `model.nodes`, then
+// its other fields). Protocol buffers do not depend on field order.
+std::string serializeOnnxModel(const OnnxModel& model);
+
+// Builders for the pieces a rewrite adds.
+// A NodeProto; `int_attributes` are INT attributes, `ints_attributes` INTS attributes.
+OnnxNode makeOnnxNode(std::string op_type, std::string name, std::vector<std::string> inputs,
+                      std::vector<std::string> outputs,
+                      const std::vector<std::pair<std::string, std::vector<std::int64_t>>>& ints_attributes = {},
+                      const std::vector<std::pair<std::string, std::int64_t>>& int_attributes = {});
+// A float32 TensorProto initialiser (GraphProto field 5), encoded as a graph field, ready to append to
+// OnnxModel::graph_other_fields.
+std::string encodeFloatInitializer(const std::string& name, const std::vector<std::int64_t>& dims,
+                                   const std::vector<float>& values);
+
+}  // namespace ffi::vision
