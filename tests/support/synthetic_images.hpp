@@ -4,6 +4,7 @@
 
 #include <opencv2/imgproc.hpp>
 
+#include <cstdint>
 #include <random>
 
 namespace ffi::test {
@@ -24,7 +25,9 @@ inline cv::Mat texturedScene(cv::Size size, unsigned seed) {
     }
   }
   cv::Mat noise(size, CV_8UC3);
-  cv::randn(noise, cv::Scalar::all(0), cv::Scalar::all(6));
+  // Its own generator, seeded from `seed`: the scene must not depend on what else drew from cv::theRNG().
+  cv::RNG noise_rng(0x9e3779b97f4a7c15ULL ^ static_cast<std::uint64_t>(seed));
+  noise_rng.fill(noise, cv::RNG::NORMAL, cv::Scalar::all(0), cv::Scalar::all(6));
   scene += noise;
   cv::GaussianBlur(scene, scene, cv::Size(3, 3), 0.7);
   return scene;

@@ -125,7 +125,8 @@ XFeatExtractor::XFeatExtractor(XFeatConfig config) : impl_(std::make_unique<Impl
   if (impl_->net.empty()) throw VisionError("XFeat model " + path.string() + " holds no network; " + kFix);
   // Probe once with a 640x480 input: the outputs must have XFeat's names and shapes.
   cv::Mat probe(kInputHeight, kInputWidth, CV_8UC1);
-  cv::randu(probe, 0, 255);
+  cv::RNG probe_rng(0x5eedULL);  // not cv::theRNG(): loading a model must not change the caller's random draws
+  probe_rng.fill(probe, cv::RNG::UNIFORM, 0, 255);
   std::vector<cv::Mat> reference;
   try {
     reference = runNet(impl_->net, probe, impl_->output_names);
