@@ -665,6 +665,55 @@ TEST(KeyframeTrackerPrediction, ARelocalisationNeedsAPlaceThatStandsOut) {
   EXPECT_TRUE(takes.update(orb.detectAndCompute(same), {}).relocalised);
 }
 
+// Found on the 70 m straight with people (session 34, seed 2): stopped behind a person, every keyframe
+// matched at the noise floor and one 5.9 m behind the robot, which had moved 0.1 m since its last match,
+// stood out enough to be taken; the tracker then stayed 3 keyframes behind for 13 m. Searching (not yet
+// lost), nothing further back than search_back_reach_m plus the odometry's travel since the last match
+// is searched; ahead is searched as before, and once lost the uncertainty's gate alone applies.
+TEST(KeyframeTrackerPrediction, SearchingDoesNotLookFurtherBackThanTheRobotCanHaveCome) {
+  ffi::vision::OrbExtractor orb;
+  std::vector<cv::Mat> distinct;
+  for (int i = 0; i < 12; ++i) distinct.push_back(ffi::test::texturedScene({640, 480}, 300 + i));
+  MemoryKeyframes route(distinct, orb, 2.5);  // a straight with keyframes 2.5 m apart
+  const auto view = [&](int k) { return orb.detectAndCompute(distinct[static_cast<std::size_t>(k)]); };
+  const auto firstFrameWith = [&](int k, TrackingConfig config, BodyMotion move) {
+    KeyframeTracker tracker(route, {}, config, 6.0);
+    return tracker.update(view(k), move);
+  };
+  // Two keyframes back (5 m), the robot still: not searched, the tracker keeps its place and searches on.
+  const TrackingResult behind = firstFrameWith(4, {}, {});
+  EXPECT_FALSE(behind.relocalised);
+  EXPECT_EQ(behind.state, TrackingState::Searching);
+  EXPECT_EQ(behind.tracked, 6u);
+  for (const std::size_t k : behind.matched) EXPECT_GE(k, 6u) << "searched behind the robot";
+  // With the reach of the whole gate (what the tracker did before), it is taken.
+  TrackingConfig whole_gate;
+  whole_gate.search_back_reach_m = 1000.0;
+  const TrackingResult before = firstFrameWith(4, whole_gate, {});
+  EXPECT_TRUE(before.relocalised);
+  EXPECT_EQ(before.tracked, 4u);
+  // Ahead is searched as before: two keyframes on, found.
+  const TrackingResult ahead = firstFrameWith(8, {}, {});
+  EXPECT_TRUE(ahead.relocalised);
+  EXPECT_EQ(ahead.tracked, 8u);
+  // The odometry's travel since the last match widens the reach: 5 m of travel (a robot that may have
+  // reversed, or whose odometry slipped) reaches the keyframe 5 m back. (The move of 5 m forward also
+  // moves the filter 2 keyframes on, to 8; keyframe 6 is then 5 m back: within 1 + 5 m.)
+  const TrackingResult travelled = firstFrameWith(6, {}, BodyMotion{5.0, 0.0, 0.0});
+  EXPECT_TRUE(travelled.relocalised);
+  EXPECT_EQ(travelled.tracked, 6u);
+  // Once lost, the gate of the position's uncertainty alone applies (with its confirmation frames).
+  TrackingConfig quick;
+  quick.lost_after_frames = 2;
+  KeyframeTracker lost(route, {}, quick, 6.0);
+  const auto black = orb.detectAndCompute(cv::Mat::zeros(480, 640, CV_8UC1));
+  for (int i = 0; i < 3; ++i) lost.update(black, {});
+  EXPECT_FALSE(lost.update(view(4), {}).relocalised);  // the first find waits for a second
+  const TrackingResult confirmed = lost.update(view(4), {});
+  EXPECT_TRUE(confirmed.relocalised);
+  EXPECT_EQ(confirmed.tracked, 4u);
+}
+
 // Found in the CI run of the box detour: lost with the camera turned away from the route, the widened
 // search took a keyframe at 29 to 37 inliers (the outdoor noise floor is 20 to 30) 12 keyframes ahead,
 // and arrival was declared 11.9 m early. Once lost, a place must be found on consecutive frames.

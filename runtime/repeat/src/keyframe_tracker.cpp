@@ -198,6 +198,7 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
   cell_s_ = std::clamp(cell_s_ + (cell_edge == here ? ds : routeProgress(route_, cell_edge, move)), 0.0, last);
   p_ += config_.process_noise * std::abs(ds) + 0.01;
   since_advance_ += std::max(0.0, ds);
+  since_found_m_ += std::hypot(move.forward_m, move.left_m);
 
   TrackingResult r;
   const auto l = static_cast<std::size_t>(std::clamp(std::floor(s_), 0.0, last));
@@ -229,6 +230,7 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
   if (at_rest_ && tracked_ && failures_ < config_.lost_after_frames) {  // standing still: held (see the header)
     const bool any = std::any_of(matches.begin(), matches.end(), [&](const auto& m) { return isGood(m.second); });
     failures_ = any ? 0 : failures_ + 1;
+    if (any) since_found_m_ = 0.0;
     r.state = any ? TrackingState::Tracking : failures_ >= config_.lost_after_frames ? TrackingState::Lost : TrackingState::Searching;
     r.tracked = *tracked_;
     for (const auto& [index, m] : matches) {
@@ -287,8 +289,12 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
     const int w = static_cast<int>(std::clamp(reach, 2.0, 3.0 * config_.search_window));
     const auto lo = static_cast<std::size_t>(std::max(0, static_cast<int>(l) - w));
     const auto hi = std::min(route_.size() - 1, l + static_cast<std::size_t>(w));
+    // Not yet lost: nothing further back than the robot can have come since its last match.
+    const bool searching = failures_ < config_.lost_after_frames && !detouring_;
+    const double back_reach_m = config_.search_back_reach_m + since_found_m_;
     std::vector<std::size_t> search;
     for (std::size_t k = lo; k <= hi; ++k) {
+      if (searching && k < l && taughtTravel(static_cast<double>(k), s_) > back_reach_m) continue;
       if (std::none_of(matches.begin(), matches.end(), [k](const auto& m) { return m.first == k; })) search.push_back(k);
     }
     matchAll(search);
@@ -344,6 +350,7 @@ TrackingResult KeyframeTracker::update(const vision::ImageFeatures& live, const 
   }
   if (found) {
     failures_ = 0;
+    since_found_m_ = 0.0;
     pending_.reset();  // a find waiting for confirmation must be confirmed by the frames right after it
     pending_frames_ = 0;
     // In a tight turn the winner's flow says where in the turn the robot is (heading_place.hpp).

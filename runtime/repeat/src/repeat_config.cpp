@@ -35,6 +35,8 @@ const FieldTable<TrackingConfig> kTracking{
      "once lost, the widened search must find the same place (or the keyframe after it) on this many frames in a row; 1: the first find is taken"},
     {"relocalise_gate_sigmas", &TrackingConfig::relocalise_gate_sigmas, "sigmas", 0.5, 100,
      "local loop detection (searching or lost) reaches this many standard deviations of the filtered position (its uncertainty grows with odometry travel and frames since the last match), at least 2 and at most 3 x search_window keyframes: a robot standing still is not searched for far away"},
+    {"search_back_reach_m", &TrackingConfig::search_back_reach_m, "m", 0, 1000,
+     "searching (not yet lost, not going round an obstacle): keyframes behind the filtered position are searched only within this much taught travel plus the odometry's travel since the last match (a person in front of a robot that has stopped leaves look-alikes behind it, not a place it can have reached); 0: none behind; once lost the gate above alone applies"},
     {"stall_probe_keyframes", &TrackingConfig::stall_probe_keyframes, "keyframes", 0.5, 1000,
      "odometry moved this far with no advance of the tracked keyframe: the search_window keyframes ahead are matched once"},
     {"process_noise", &TrackingConfig::process_noise, "keyframes^2 per keyframe", 0.001, 100, "Kalman prediction noise of the odometry travel"},

@@ -30,6 +30,13 @@
 // inliers, the position walked from keyframe 225 to 229, 2.4 m, in steps of one look-alike win; on the
 // straight after it the tracker stayed 2 to 4 keyframes ahead, the last corner was turned 3 m early,
 // the robot drove 4.8 m from the route and "arrived" 2.6 m from the end.)
+// Searching before it is lost, the tracker does not look further back than the robot can have come
+// since its last match (search_back_reach_m plus the odometry's travel since): on a straight with
+// keyframes 2.5 m apart the gate of at least 2 keyframes reached 5 m behind a robot that had moved 0.1 m.
+// (Found on the 70 m straight with people, session 34, seed 2: a person standing 1 m in front of the
+// camera left 20 to 25 inliers with every keyframe; keyframe 11, 5.9 m behind the robot, had 32 and was
+// taken. Keyframes behind match a forward camera better than those ahead (the view behind holds the
+// live view), so K_11 then kept beating K_12 and the tracker stayed 3 keyframes behind for 13 m.)
 // When odometry has moved on by stall_probe_keyframes while the tracked keyframe did not advance
 // (outdoors K_l can keep beating K_l+1 with neither near), the keyframes ahead are matched once, and the best of them is taken if it beats K_l and K_l+1. Once lost,
 // a place found by the widened search is taken only when relocalise_confirm_frames frames in a row find
@@ -88,6 +95,9 @@ struct TrackingConfig {
   double relocalise_margin = 1.5;  // a place found by search: this x the median inliers of the others matched
   int relocalise_confirm_frames = 2;  // lost: the wide search must find the same place on this many frames in a row
   double relocalise_gate_sigmas = 3.0;  // the search reaches this many standard deviations of the position
+  // Searching (not yet lost, not detouring): keyframes behind the position are searched only within this
+  // much taught travel (m) plus the odometry's travel since the last match; 0: none behind.
+  double search_back_reach_m = 1.0;
   double stall_probe_keyframes = 2.0;  // odometry moved this far (keyframes) with no advance: match ahead once
   double process_noise = 0.3;      // Kalman: keyframes^2 per keyframe of odometry travel
   double measurement_noise = 0.25; // Kalman: keyframes^2 of a match with 100 inliers (scales 100 / inliers)
@@ -198,6 +208,7 @@ class KeyframeTracker {
   int failures_ = 0;
   std::size_t furthest_ = 0;    // the furthest keyframe tracked since the last relocalisation
   double since_advance_ = 0.0;  // odometry progress (keyframes) since furthest_ last advanced
+  double since_found_m_ = 0.0;  // odometry travel (m) since the last frame that found the robot's place
   std::optional<std::size_t> pending_;  // lost: the place the search found, waiting for confirmation
   int pending_frames_ = 0;              // frames in a row that found it
   bool detouring_ = false;              // going round an obstacle: finds need confirming (setDetouring)
