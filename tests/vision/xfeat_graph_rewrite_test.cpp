@@ -45,7 +45,7 @@ OnnxModel blockInFrontOfAConv(bool side_reader) {
   m.nodes.push_back(makeOnnxNode("Slice", "s1", {"x", "starts1", "ends1"}, {"b"}));
   if (side_reader) m.nodes.push_back(makeOnnxNode("Relu", "side", {"a"}, {"side_out"}));
   m.nodes.push_back(makeOnnxNode("Concat", "cat", {"a", "b"}, {"y"}, {}, {{"axis", 1}}));
-  m.nodes.push_back(makeOnnxNode("Conv", "conv", {"y", "w"}, {"z"}));
+  m.nodes.push_back(makeOnnxNode("Conv", "conv", {"y", "w"}, {"z"}, {{"kernel_shape", {1, 1}}}));
   for (const std::string name : {"starts0", "ends0", "starts1", "ends1", "w"}) {
     m.graph_other_fields += encodeFloatInitializer(name, {1}, {0.f});
     m.initializers.push_back(name);
@@ -78,9 +78,17 @@ TEST(OnnxGraph, RefusesBytesThatAreNotOnnx) {
   EXPECT_THROW(parseOnnxModel(std::string_view(bytes).substr(0, bytes.size() - 8)), VisionError);
   try {
     parseOnnxModel("this is not a network\n");
+    ADD_FAILURE() << "no error";
   } catch (const VisionError& e) {
     EXPECT_NE(std::string(e.what()).find("not an ONNX model"), std::string::npos) << e.what();
   }
+  // A field number above protobuf's 2^29 - 1 (here 2^32 + 7, which would wrap to the graph's 7).
+  std::string huge_field;
+  std::uint64_t key = (((std::uint64_t{1} << 32) + 7) << 3) | 2;
+  for (; key >= 0x80; key >>= 7) huge_field.push_back(static_cast<char>((key & 0x7f) | 0x80));
+  huge_field.push_back(static_cast<char>(key));
+  huge_field.push_back('\0');  // an empty payload
+  EXPECT_THROW(parseOnnxModel(huge_field), VisionError);
   EXPECT_THROW(rewriteUnfoldAsConvolution("\x0a\xff\xff"), VisionError);
 }
 
@@ -103,6 +111,46 @@ TEST(UnfoldRewrite, ReplacesADataMovementBlockInFrontOfAConvolution) {
   EXPECT_EQ(out.initializers.size(), 6u);  // the one-hot kernel added
 }
 
+// Without the XFeat model: the rewritten graph loads in OpenCV and its convolution is the space to depth
+// XFeat's keypoint head expects (channel 8 dy + dx of cell (y, x) = pixel (8y + dy, 8x + dx)). A 16x16
+// input, the block in front of an identity 1x1 convolution of 64 channels, so the graph's output is the
+// unfolded tensor itself.
+TEST(UnfoldRewrite, TheConvolutionLoadsInOpenCvAndRearrangesPixelsAsXFeatsUnfold) {
+  using ffi::test::onnx_detail::bytes;
+  using ffi::test::onnx_detail::valueInfo;
+  OnnxModel m = blockInFrontOfAConv(false);
+  m.graph_other_fields.clear();
+  m.initializers.clear();
+  for (const std::string name : {"starts0", "ends0", "starts1", "ends1"}) {
+    m.graph_other_fields += encodeFloatInitializer(name, {1}, {0.f});
+    m.initializers.push_back(name);
+  }
+  std::vector<float> identity(64 * 64, 0.f);
+  for (int c = 0; c < 64; ++c) identity[static_cast<std::size_t>(c) * 64 + static_cast<std::size_t>(c)] = 1.f;
+  m.graph_other_fields += encodeFloatInitializer("w", {64, 64, 1, 1}, identity);
+  m.initializers.push_back("w");
+  m.graph_other_fields += bytes(11, valueInfo("x", {1, 1, 16, 16})) + bytes(12, valueInfo("z", {1, 64, 2, 2}));
+  const auto rewrite = rewriteUnfoldAsConvolution(serializeOnnxModel(m));
+  ASSERT_TRUE(rewrite.has_value());
+  cv::dnn::Net net;
+  ASSERT_NO_THROW(net = cv::dnn::readNetFromONNX(rewrite->onnx.data(), rewrite->onnx.size()));
+  cv::Mat x(16, 16, CV_32F);
+  for (int i = 0; i < 256; ++i) x.at<float>(i / 16, i % 16) = static_cast<float>(i);
+  const int shape[] = {1, 1, 16, 16};
+  net.setInput(x.reshape(1, 4, shape));
+  const cv::Mat z = net.forward();
+  ASSERT_EQ(z.total(), 64u * 2u * 2u);
+  const float* out = z.ptr<float>();
+  for (int c = 0; c < 64; ++c) {
+    for (int cy = 0; cy < 2; ++cy) {
+      for (int cx = 0; cx < 2; ++cx) {
+        const float expected = x.at<float>(8 * cy + c / 8, 8 * cx + c % 8);
+        EXPECT_EQ(out[(c * 2 + cy) * 2 + cx], expected) << "channel " << c << " cell " << cy << "," << cx;
+      }
+    }
+  }
+}
+
 TEST(UnfoldRewrite, KeepsABlockWhoseIntermediateResultsAreReadElsewhere) {
   EXPECT_FALSE(rewriteUnfoldAsConvolution(serializeOnnxModel(blockInFrontOfAConv(true))).has_value());
 }
@@ -117,6 +165,7 @@ TEST(UnfoldRewrite, XFeatsBlockAsOneConvolutionGivesTheSameOutputsOnARealImage) 
   cv::dnn::Net original = cv::dnn::readNetFromONNX(bytes.data(), bytes.size());
   cv::dnn::Net rewritten = cv::dnn::readNetFromONNX(rewrite->onnx.data(), rewrite->onnx.size());
   const auto image_path = ffi::test::sharedDir() / "datasets" / "grief_michigan" / "images";
+  ASSERT_TRUE(std::filesystem::is_directory(image_path)) << image_path;
   cv::Mat image;
   for (const auto& entry : std::filesystem::directory_iterator(image_path)) {
     image = cv::imread(entry.path().string(), cv::IMREAD_GRAYSCALE);

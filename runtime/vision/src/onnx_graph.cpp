@@ -11,6 +11,7 @@ namespace {
 
 // Protocol buffer wire types (developers.google.com/protocol-buffers/docs/encoding).
 enum WireType : int { kVarint = 0, kFixed64 = 1, kLengthDelimited = 2, kFixed32 = 5 };
+constexpr std::uint64_t kMaxFieldNumber = (1u << 29) - 1;
 
 // Field numbers of onnx.proto used here.
 constexpr std::uint32_t kModelGraph = 7;
@@ -39,6 +40,7 @@ class WireReader {
     if (pos_ >= bytes_.size()) return false;
     const std::size_t start = pos_;
     const std::uint64_t key = varint();
+    if ((key >> 3) > kMaxFieldNumber) malformed("field number above 2^29 - 1 at byte " + std::to_string(start));
     field.number = static_cast<std::uint32_t>(key >> 3);
     field.wire = static_cast<int>(key & 7);
     if (field.number == 0) malformed("field number 0 at byte " + std::to_string(start));

@@ -40,7 +40,7 @@ const FieldTable<XFeatConfig> kXFeat{
     {"padding_margin_px", &XFeatConfig::padding_margin_px, "px", 0, 100,
      "keypoints this close to letterbox padding are dropped (they would sit at the same place in every image)"},
     {"unfold_as_convolution", &XFeatConfig::unfold_as_convolution, "", 0, 0,
-     "run the export's 8x8 unfold (about 850 slice, transpose and concat nodes) as one strided one-hot convolution: the same outputs "
+     "run the export's 8x8 unfold (847 slice, transpose, concat and constant nodes) as one strided one-hot convolution: the same outputs "
      "(checked on a probe image at load, else the graph runs as it is), 27.4 instead of 34.6 ms per forward pass on 2 cores "
      "(docs/vision.md)"},
 };

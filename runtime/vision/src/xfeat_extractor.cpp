@@ -85,11 +85,13 @@ std::vector<cv::Mat> runNet(cv::dnn::Net& net, const cv::Mat& input_grey, const 
   return outs;
 }
 
-// Whether two runs' outputs are the same up to float rounding (the rewrite is exact in practice: 0 difference).
+// Whether two runs' outputs have the same shapes, are finite, and agree to 1e-5 of their largest value
+// (the rewrite is exact: the tests find a difference of 0; the tolerance only spares a false alarm).
 bool sameOutputs(const std::vector<cv::Mat>& a, const std::vector<cv::Mat>& b) {
   if (a.size() != b.size()) return false;
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (a[i].total() != b[i].total() || a[i].type() != b[i].type()) return false;
+    if (a[i].size != b[i].size || a[i].type() != b[i].type()) return false;
+    if (!cv::checkRange(a[i]) || !cv::checkRange(b[i])) return false;  // NaN or infinity (NORM_INF skips NaN)
     const double scale = 1.0 + cv::norm(a[i].reshape(1, 1), cv::NORM_INF);
     if (!(cv::norm(a[i].reshape(1, 1), b[i].reshape(1, 1), cv::NORM_INF) <= 1e-5 * scale)) return false;
   }
@@ -113,8 +115,9 @@ XFeatExtractor::XFeatExtractor(XFeatConfig config) : impl_(std::make_unique<Impl
   std::string onnx;
   {
     std::ifstream in(path, std::ios::binary);
+    if (!in) throw VisionError("XFeat model " + path.string() + " cannot be opened; " + kFix);
     onnx.assign(std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>());
-    if (!in && !in.eof()) throw VisionError("XFeat model " + path.string() + " cannot be read; " + kFix);
+    if (in.bad()) throw VisionError("XFeat model " + path.string() + " could not be read to its end; " + kFix);
   }
   try {
     impl_->net = loadNet(onnx, c.threads);
@@ -147,10 +150,11 @@ XFeatExtractor::XFeatExtractor(XFeatConfig config) : impl_(std::make_unique<Impl
         }
       }
     } catch (const std::exception&) {
-      // The model as it is works (probed above); the rewrite is only a speed-up.
+      // The model as it is works (probed above); the rewrite is only a speed-up. unfoldAsConvolution()
+      // says which network runs (vision_benchmark prints it).
     }
   }
-  impl_->model_sha256 = sha256File(path);
+  impl_->model_sha256 = sha256Hex(onnx.data(), onnx.size());  // of the bytes loaded, not a second read
 }
 
 XFeatExtractor::~XFeatExtractor() = default;

@@ -5,6 +5,7 @@
 #include <vector>
 
 #include "ffi/vision/onnx_graph.hpp"
+#include "ffi/vision/vision_error.hpp"
 
 namespace ffi::vision {
 
@@ -24,7 +25,7 @@ std::set<std::size_t> dataMovementClosure(const OnnxModel& model, const std::map
     const std::string t = todo.back();
     todo.pop_back();
     const auto it = producer.find(t);
-    if (it == producer.end() || !movesDataOnly(model.nodes[it->second].op_type)) continue;
+    if (t.empty() || it == producer.end() || !movesDataOnly(model.nodes[it->second].op_type)) continue;
     if (!closure.insert(it->second).second) continue;
     for (const std::string& in : model.nodes[it->second].inputs) todo.push_back(in);
   }
@@ -38,22 +39,53 @@ std::vector<float> oneHotKernel(int block) {
   return w;  // channel c = block * dy + dx reads kernel pixel (dy, dx) = element c of its block x block window
 }
 
+// The model with the nodes `removed` (the block, its last node at index `at`) replaced by one convolution
+// from `source` to `unfolded`.
+UnfoldRewrite replaceBlock(OnnxModel model, std::size_t at, const std::set<std::size_t>& removed, const std::string& source,
+                           const std::string& unfolded, int block) {
+  UnfoldRewrite rewrite;
+  rewrite.source_tensor = source;
+  rewrite.unfolded_tensor = unfolded;
+  rewrite.nodes_removed = removed.size();
+  const std::string weight = "ffi/unfold_" + std::to_string(block) + "x" + std::to_string(block) + "/one_hot_kernel";
+  const std::int64_t b = block;
+  OnnxNode replacement = makeOnnxNode("Conv", "ffi/unfold_as_convolution", {rewrite.source_tensor, weight}, {unfolded},
+                                      {{"kernel_shape", {b, b}}, {"strides", {b, b}}, {"pads", {0, 0, 0, 0}}, {"dilations", {1, 1}}},
+                                      {{"group", 1}});
+  // The convolution takes the place of the block's last node: after its source, before its readers.
+  std::vector<OnnxNode> nodes;
+  nodes.reserve(model.nodes.size() - removed.size() + 1);
+  for (std::size_t i = 0; i < model.nodes.size(); ++i) {
+    if (i == at) nodes.push_back(replacement);
+    if (!removed.count(i)) nodes.push_back(std::move(model.nodes[i]));
+  }
+  model.nodes = std::move(nodes);
+  model.graph_other_fields += encodeFloatInitializer(weight, {b * b, 1, b, b}, oneHotKernel(block));
+  rewrite.onnx = serializeOnnxModel(model);
+  return rewrite;
+}
+
 }  // namespace
 
 std::optional<UnfoldRewrite> rewriteUnfoldAsConvolution(std::string_view onnx_bytes, int block) {
+  if (block < 1 || block > 64) throw VisionError("unfold block of " + std::to_string(block) + " px: must be 1 to 64");
   OnnxModel model = parseOnnxModel(onnx_bytes);
   std::map<std::string, std::size_t> producer;
   std::map<std::string, std::vector<std::size_t>> consumers;
   for (std::size_t i = 0; i < model.nodes.size(); ++i) {
-    for (const std::string& out : model.nodes[i].outputs) producer[out] = i;
+    for (const std::string& out : model.nodes[i].outputs) {
+      if (out.empty()) continue;  // an optional output left out
+      if (!producer.emplace(out, i).second) return std::nullopt;  // made twice: not a valid ONNX graph, left alone
+    }
     for (const std::string& in : model.nodes[i].inputs) consumers[in].push_back(i);
   }
   const std::set<std::string> initializers(model.initializers.begin(), model.initializers.end());
   const std::set<std::string> graph_outputs(model.graph_outputs.begin(), model.graph_outputs.end());
 
+  // The first convolution with such a block in front (XFeat has one: its keypoint head's).
   for (const OnnxNode& conv : model.nodes) {
     if (conv.op_type != "Conv" || conv.inputs.empty()) continue;
-    const std::string& unfolded = conv.inputs[0];
+    const std::string unfolded = conv.inputs[0];  // a copy: `model` is handed on below
     const std::set<std::size_t> closure = dataMovementClosure(model, producer, unfolded);
     std::size_t slices = 0, concats = 0;
     std::set<std::string> sources;
@@ -84,28 +116,9 @@ std::optional<UnfoldRewrite> rewriteUnfoldAsConvolution(std::string_view onnx_by
       }
     }
     if (!self_contained || graph_outputs.count(unfolded)) continue;
-
-    UnfoldRewrite rewrite;
-    rewrite.source_tensor = *sources.begin();
-    rewrite.unfolded_tensor = unfolded;
-    rewrite.nodes_removed = removed.size();
-    const std::string weight = "ffi/unfold_" + std::to_string(block) + "x" + std::to_string(block) + "/one_hot_kernel";
-    const std::int64_t b = block;
-    OnnxNode replacement = makeOnnxNode("Conv", "ffi/unfold_as_convolution", {rewrite.source_tensor, weight}, {unfolded},
-                                        {{"kernel_shape", {b, b}}, {"strides", {b, b}}, {"pads", {0, 0, 0, 0}}, {"dilations", {1, 1}}},
-                                        {{"group", 1}});
-    // The convolution takes the place of the block's last node: after its source, before its readers.
     const std::size_t at = producer.at(unfolded);
-    std::vector<OnnxNode> nodes;
-    nodes.reserve(model.nodes.size() - removed.size() + 1);
-    for (std::size_t i = 0; i < model.nodes.size(); ++i) {
-      if (i == at) nodes.push_back(replacement);
-      if (!removed.count(i)) nodes.push_back(std::move(model.nodes[i]));
-    }
-    model.nodes = std::move(nodes);
-    model.graph_other_fields += encodeFloatInitializer(weight, {b * b, 1, b, b}, oneHotKernel(block));
-    rewrite.onnx = serializeOnnxModel(model);
-    return rewrite;
+    const std::string source = *sources.begin();
+    return replaceBlock(std::move(model), at, removed, source, unfolded, block);  // the loop ends here
   }
   return std::nullopt;
 }
