@@ -334,9 +334,10 @@ TEST(ClosedLoop, ABoxOnTheTaughtPathIsPassedWithABoundedDetour) {
 
 TEST(ClosedLoop, ABoxWithNoWayRoundStopsTheRobotAndSaysWhy) {
   ffi::test::TempDir out;
-  // The robot meets the box about 35 s in and has given up on a way round 5 s later (idle machine); 65 s
-  // leaves room for a loaded one.
-  std::ofstream(out / "short.yaml") << "repeat: {max_duration_s: 65, detour: {enabled: true}, candidates: {min_lookahead_m: 0.8}}\n";
+  // The robot meets the box about 33 s in and has given up on a way round (no_passage) 21 to 26 s later
+  // (session 35, idle machine, 3 runs: at 53.1, 54.7 and 59.2 s; a fourth, in the full suite, had not by
+  // 65 s and was still backing off); 90 s leaves room for a loaded one.
+  std::ofstream(out / "short.yaml") << "repeat: {max_duration_s: 90, detour: {enabled: true}, candidates: {min_lookahead_m: 0.8}}\n";
   const auto summary = repeatRun(campusLegMap(), worldFile("campus_path1"), "--scenario box_narrow --config " + (out / "short.yaml").string(), out,
                                  /*expected_exit=*/1);
   ASSERT_FALSE(summary.is_null());
