@@ -14,7 +14,7 @@ seconds=${1:-600}
 shift || true
 targets=("$@")
 if [ ${#targets[@]} -eq 0 ]; then
-  targets=(world_file config_yaml store_file map_rows telemetry_jsonl carmen_log pairs_file bag_import)
+  targets=(world_file config_yaml store_file map_rows telemetry_jsonl carmen_log pairs_file onnx_model bag_import)
 fi
 command -v clang++ >/dev/null || { echo "fuzz.sh: clang++ not found: apt-get install clang libclang-rt-14-dev" >&2; exit 2; }
 

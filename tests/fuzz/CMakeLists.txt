@@ -27,6 +27,7 @@ ffi_fuzz_target(store_file LIBS ffi::mapformat SEEDS ${CMAKE_SOURCE_DIR}/tests/d
 ffi_fuzz_target(map_rows LIBS ffi::mapformat SQLite::SQLite3)
 ffi_fuzz_target(telemetry_jsonl LIBS ffi::toolkit)
 ffi_fuzz_target(carmen_log LIBS ffi::drivers)
+ffi_fuzz_target(onnx_model LIBS ffi::vision)
 ffi_fuzz_target(pairs_file SOURCES ${CMAKE_SOURCE_DIR}/toolkit/src/pairs_file.cpp)
 target_include_directories(fuzz_pairs_file PRIVATE ${CMAKE_SOURCE_DIR}/toolkit/src)
 if(FFI_HAVE_ROS)
