@@ -666,7 +666,7 @@ TEST(KeyframeTrackerPrediction, ARelocalisationNeedsAPlaceThatStandsOut) {
 }
 
 // Found on the 70 m straight with people (session 34, seed 2): stopped behind a person, every keyframe
-// matched at the noise floor and one 5.9 m behind the robot, which had moved 0.1 m since its last match,
+// matched at the noise floor and one 6.0 m behind the robot, which had moved 0.1 m since its last match,
 // stood out enough to be taken; the tracker then stayed 3 keyframes behind for 13 m. Searching (not yet
 // lost), nothing further back than search_back_reach_m plus the odometry's travel since the last match
 // is searched; ahead is searched as before, and once lost the uncertainty's gate alone applies.

@@ -34,7 +34,7 @@
 // since its last match (search_back_reach_m plus the odometry's travel since): on a straight with
 // keyframes 2.5 m apart the gate of at least 2 keyframes reached 5 m behind a robot that had moved 0.1 m.
 // (Found on the 70 m straight with people, session 34, seed 2: a person standing 1 m in front of the
-// camera left 20 to 25 inliers with every keyframe; keyframe 11, 5.9 m behind the robot, had 32 and was
+// camera left 20 to 25 inliers with every keyframe; keyframe 11, 6.0 m behind the robot, had 32 and was
 // taken. Keyframes behind match a forward camera better than those ahead (the view behind holds the
 // live view), so K_11 then kept beating K_12 and the tracker stayed 3 keyframes behind for 13 m.)
 // When odometry has moved on by stall_probe_keyframes while the tracked keyframe did not advance
