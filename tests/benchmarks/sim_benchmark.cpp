@@ -1,5 +1,5 @@
-// Simulator speed (docs/benchmarks.md): camera frames rendered per second on one core, LiDAR scans,
-// and physics steps.
+// Simulator speed (docs/benchmarks.md): camera frames rendered per second on one core and on two (the
+// renderer splits the image's columns over OpenCV's threads), LiDAR scans, and physics steps.
 //   sim_benchmark [--benchmark_filter=...]
 
 #include <benchmark/benchmark.h>
@@ -15,8 +15,8 @@ namespace {
 
 std::string worldFile(const char* name) { return std::string(FFI_SOURCE_DIR) + "/samples/worlds/" + name; }
 
-void RenderFrame(benchmark::State& state, const char* world_name, bool effects) {
-  cv::setNumThreads(1);  // one core
+void RenderFrame(benchmark::State& state, const char* world_name, bool effects, int threads = 1) {
+  cv::setNumThreads(threads);
   Simulation sim(loadWorld(worldFile(world_name)));
   Pose p = sim.truePose();
   for (auto _ : state) {
@@ -47,6 +47,8 @@ BENCHMARK_CAPTURE(RenderFrame, office, "office.yaml", true)->Unit(benchmark::kMi
 BENCHMARK_CAPTURE(RenderFrame, office_no_effects, "office.yaml", false)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(RenderFrame, campus_path1, "campus_path1.yaml", true)->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(RenderFrame, campus_path2, "campus_path2.yaml", true)->Unit(benchmark::kMillisecond);
+BENCHMARK_CAPTURE(RenderFrame, office_2_threads, "office.yaml", true, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
+BENCHMARK_CAPTURE(RenderFrame, campus_path1_2_threads, "campus_path1.yaml", true, 2)->Unit(benchmark::kMillisecond)->UseRealTime();
 BENCHMARK(LidarScan)->Unit(benchmark::kMicrosecond);
 BENCHMARK(PhysicsSecond)->Unit(benchmark::kMillisecond);
 BENCHMARK_MAIN();

@@ -76,6 +76,21 @@ TEST(SimCamera, ForwardMotionExpandsAboutThePrincipalPoint) {
   }
 }
 
+// The renderer splits the image's columns over OpenCV's threads: the pixels must not depend on how many
+// there are (a run's images, and so its results, would differ between machines).
+TEST(SimCamera, TheSameFrameOnOneThreadAndOnSeveral) {
+  Simulation sim(loadWorld(std::string(FFI_SOURCE_DIR) + "/samples/worlds/campus_path1.yaml"));
+  const int threads_before = cv::getNumThreads();
+  cv::setNumThreads(1);
+  const cv::Mat one = sim.renderAt({1.0, 0.2, 0.3}, true);
+  cv::setNumThreads(4);
+  const cv::Mat four = sim.renderAt({1.0, 0.2, 0.3}, true);
+  cv::setNumThreads(threads_before);
+  ASSERT_EQ(one.size(), four.size());
+  EXPECT_EQ(cv::norm(one, four, cv::NORM_INF), 0.0);
+  EXPECT_GT(cv::norm(one, cv::NORM_L1), 0.0);  // a real frame, not a blank one
+}
+
 TEST(SimLidar, RangesMatchAnalyticDistances) {
   Simulation sim(loadWorldFromString(room(5, "{centre: [0, 3], radius: 0.5, height: 1, texture: red}"), "room"));
   const auto scan = sim.scanAt({1.0, 0.0, 0.0});

@@ -74,6 +74,36 @@ TEST(FeatureMatcher, FloatMatchesEqualTheBruteForceMutualNearestNeighbours) {
   EXPECT_LE(matches.size(), 100u); // random 64-d unit vectors stay far below the threshold
 }
 
+// Exact ties (one-hot descriptors, scores exactly 0 or 1; rows repeated on both sides): the first of
+// equal scores wins in both directions, as in the nested-loop reference. 37 and 45 rows: not multiples
+// of the matcher's vector width, so its tail loops are exercised too.
+TEST(FeatureMatcher, FloatTiesGoToTheFirstOfEqualScores) {
+  const auto oneHot = [](const std::vector<int>& dims) {
+    ImageFeatures f;
+    f.kind = DescriptorKind::Float;
+    f.descriptors = cv::Mat::zeros(static_cast<int>(dims.size()), 64, CV_32F);
+    for (std::size_t i = 0; i < dims.size(); ++i) {
+      f.descriptors.at<float>(static_cast<int>(i), dims[i]) = 1.f;
+      f.keypoints.emplace_back(static_cast<float>(i), 0.f);
+      f.scores.push_back(1.f);
+    }
+    return f;
+  };
+  std::vector<int> q_dims, r_dims;
+  for (int i = 0; i < 37; ++i) q_dims.push_back((i * 7) % 23);  // dims 0 to 22, some twice
+  for (int j = 0; j < 45; ++j) r_dims.push_back((j * 5) % 29);  // dims 0 to 28, some twice
+  const ImageFeatures q = oneHot(q_dims), r = oneHot(r_dims);
+  const FeatureMatcher matcher;
+  const auto matches = matcher.match(q, r);
+  const auto expected = bruteForceMutual(q, r, matcher.config().min_cosine);
+  ASSERT_EQ(matches.size(), expected.size());
+  for (std::size_t k = 0; k < matches.size(); ++k) {
+    EXPECT_EQ(matches[k].query, expected[k].first);
+    EXPECT_EQ(matches[k].reference, expected[k].second);
+  }
+  EXPECT_EQ(matches.size(), 23u);  // every dimension of q has a partner in r: its first rows on both sides
+}
+
 TEST(FeatureMatcher, BinaryUsesHammingWithCrossCheckAndThreshold) {
   ImageFeatures q, r;
   q.kind = r.kind = DescriptorKind::Binary;

@@ -1,5 +1,6 @@
 #include "ffi/sim/camera_renderer.hpp"
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -47,69 +48,75 @@ cv::Mat CameraRenderer::render(const Scene& scene, const CameraPose& pose, const
   const CameraSpec& c = world_.camera;
   const int W = c.width, H = c.height;
   cv::Mat columns(W, H, CV_8UC3);  // transposed: one row per image column, for cache-friendly writes
-  std::vector<SurfaceHit> hits;
   const Vec2 origin{pose.x, pose.y};
   const double zc = pose.z;
   const cv::Vec3b sky = world_.sky_colour;
-  for (int u = 0; u < W; ++u) {
-    const double off = column_offset_[static_cast<std::size_t>(u)];
-    const double angle = pose.yaw + off;
-    const Vec2 dir{std::cos(angle), std::sin(angle)};
-    const double cos_off = std::cos(off);
-    auto* out = columns.ptr<cv::Vec3b>(u);
-    const auto floorRow = [&](int v) {
-      const double dv = v + 0.5 - c.cy;
-      if (dv <= 0.0 || floor_texture_ < 0) {
-        out[v] = cv::Vec3b(90, 90, 90);
-        return;
-      }
-      const double t = c.fy * zc / dv / cos_off;
-      const Texture& tex = textures_.at(floor_texture_);
-      out[v] = toPixel(sample(tex.image, (origin.x + t * dir.x) * tex.pixels_per_m, (origin.y + t * dir.y) * tex.pixels_per_m));
-    };
-    const auto upperRow = [&](int v) {
-      const double dv = c.cy - (v + 0.5);
-      if (world_.ceiling_height > zc && ceiling_texture_ >= 0 && dv > 0.0) {
-        const double t = c.fy * (world_.ceiling_height - zc) / dv / cos_off;
-        const Texture& tex = textures_.at(ceiling_texture_);
+  // Columns are independent (each casts its own ray and writes its own row of `columns`), so they are
+  // rendered in parallel stripes: the same pixels, about half the wall time on 2 cores. The rendering is
+  // the world's work, not the robot's: the simulator charges only the loop's compute to simulated time.
+  const auto renderColumns = [&](const cv::Range& range) {
+    std::vector<SurfaceHit> hits;
+    for (int u = range.start; u < range.end; ++u) {
+      const double off = column_offset_[static_cast<std::size_t>(u)];
+      const double angle = pose.yaw + off;
+      const Vec2 dir{std::cos(angle), std::sin(angle)};
+      const double cos_off = std::cos(off);
+      auto* out = columns.ptr<cv::Vec3b>(u);
+      const auto floorRow = [&](int v) {
+        const double dv = v + 0.5 - c.cy;
+        if (dv <= 0.0 || floor_texture_ < 0) {
+          out[v] = cv::Vec3b(90, 90, 90);
+          return;
+        }
+        const double t = c.fy * zc / dv / cos_off;
+        const Texture& tex = textures_.at(floor_texture_);
         out[v] = toPixel(sample(tex.image, (origin.x + t * dir.x) * tex.pixels_per_m, (origin.y + t * dir.y) * tex.pixels_per_m));
-      } else {
-        // Sky: lighter towards the horizon.
-        const float k = static_cast<float>(std::clamp(dv / c.cy, 0.0, 1.0));
-        out[v] = cv::Vec3b(static_cast<uchar>(sky[0] * (0.8f + 0.2f * k)), static_cast<uchar>(sky[1] * (0.8f + 0.2f * k)),
-                           static_cast<uchar>(std::min(255.f, sky[2] * (1.1f - 0.3f * k))));
-      }
-    };
+      };
+      const auto upperRow = [&](int v) {
+        const double dv = c.cy - (v + 0.5);
+        if (world_.ceiling_height > zc && ceiling_texture_ >= 0 && dv > 0.0) {
+          const double t = c.fy * (world_.ceiling_height - zc) / dv / cos_off;
+          const Texture& tex = textures_.at(ceiling_texture_);
+          out[v] = toPixel(sample(tex.image, (origin.x + t * dir.x) * tex.pixels_per_m, (origin.y + t * dir.y) * tex.pixels_per_m));
+        } else {
+          // Sky: lighter towards the horizon.
+          const float k = static_cast<float>(std::clamp(dv / c.cy, 0.0, 1.0));
+          out[v] = cv::Vec3b(static_cast<uchar>(sky[0] * (0.8f + 0.2f * k)), static_cast<uchar>(sky[1] * (0.8f + 0.2f * k)),
+                             static_cast<uchar>(std::min(255.f, sky[2] * (1.1f - 0.3f * k))));
+        }
+      };
 
-    scene.castAll(origin, dir, hits);
-    int limit = H;  // rows [limit, H) are decided
-    for (const SurfaceHit& hit : hits) {
-      if (limit <= 0) break;
-      const double depth = hit.t * cos_off;
-      const Surface& s = *hit.surface;
-      const double top = std::clamp(c.cy - c.fy * (s.height - zc) / depth, -1e6, 1e6);
-      const double bottom = std::clamp(c.cy + c.fy * zc / depth, -1e6, 1e6);
-      const int v_top = std::max(0, static_cast<int>(std::ceil(top - 0.5)));
-      const int v_bottom = std::min(limit, static_cast<int>(std::ceil(bottom - 0.5)));
-      for (int v = std::max(v_bottom, 0); v < limit; ++v) floorRow(v);  // floor in front of this surface
-      if (v_top < v_bottom) {
-        const Texture& tex = textures_.at(s.texture);
-        const double su = hit.s * tex.pixels_per_m;
-        for (int v = v_top; v < v_bottom; ++v) {
-          const double z = zc - (v + 0.5 - c.cy) * depth / c.fy;
-          out[v] = toPixel(sample(tex.image, su, (s.height - z) * tex.pixels_per_m));
+      scene.castAll(origin, dir, hits);
+      int limit = H;  // rows [limit, H) are decided
+      for (const SurfaceHit& hit : hits) {
+        if (limit <= 0) break;
+        const double depth = hit.t * cos_off;
+        const Surface& s = *hit.surface;
+        const double top = std::clamp(c.cy - c.fy * (s.height - zc) / depth, -1e6, 1e6);
+        const double bottom = std::clamp(c.cy + c.fy * zc / depth, -1e6, 1e6);
+        const int v_top = std::max(0, static_cast<int>(std::ceil(top - 0.5)));
+        const int v_bottom = std::min(limit, static_cast<int>(std::ceil(bottom - 0.5)));
+        for (int v = std::max(v_bottom, 0); v < limit; ++v) floorRow(v);  // floor in front of this surface
+        if (v_top < v_bottom) {
+          const Texture& tex = textures_.at(s.texture);
+          const double su = hit.s * tex.pixels_per_m;
+          for (int v = v_top; v < v_bottom; ++v) {
+            const double z = zc - (v + 0.5 - c.cy) * depth / c.fy;
+            out[v] = toPixel(sample(tex.image, su, (s.height - z) * tex.pixels_per_m));
+          }
+        }
+        limit = std::min(limit, std::max(v_top, 0));
+      }
+      for (int v = 0; v < limit; ++v) {
+        if (v + 0.5 > c.cy) {
+          floorRow(v);
+        } else {
+          upperRow(v);
         }
       }
-      limit = std::min(limit, std::max(v_top, 0));
     }
-    for (int v = 0; v < limit; ++v) {
-      if (v + 0.5 > c.cy) {
-        floorRow(v);
-      } else {
-        upperRow(v);
-      }
-    }
-  }
+  };
+  cv::parallel_for_(cv::Range(0, W), renderColumns, 8);
   cv::Mat image;
   cv::transpose(columns, image);
 

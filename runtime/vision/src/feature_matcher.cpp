@@ -4,6 +4,7 @@
 #include <opencv2/core.hpp>
 #include <opencv2/core/hal/hal.hpp>
 
+#include <algorithm>
 #include <limits>
 
 #include "ffi/vision/vision_error.hpp"
@@ -23,25 +24,34 @@ std::vector<FeatureMatch> matchFloat(const cv::Mat& q, const cv::Mat& r, float m
   similarity.noalias() = a * b.transpose();  // cosine similarity: rows are unit vectors
 
   // Best reference per query row, and best query per reference column, in one pass over the matrix.
+  // Both keep the first of equal scores (strictly greater wins). The loops are written as selects,
+  // not branches, so that the compiler vectorises them: the same result, a fraction of the time.
+  const int n = rc.rows;
   std::vector<int> best_ref(static_cast<std::size_t>(qc.rows), -1);
-  std::vector<int> best_query(static_cast<std::size_t>(rc.rows), -1);
-  std::vector<float> best_query_score(static_cast<std::size_t>(rc.rows), -std::numeric_limits<float>::infinity());
+  std::vector<int> best_query(static_cast<std::size_t>(n), -1);
+  std::vector<float> best_query_score(static_cast<std::size_t>(n), -std::numeric_limits<float>::infinity());
+  constexpr int kLanes = 16;
   for (int i = 0; i < qc.rows; ++i) {
-    const float* row = similarity.data() + static_cast<std::ptrdiff_t>(i) * rc.rows;
-    float best = -std::numeric_limits<float>::infinity();
-    int arg = -1;
-    for (int j = 0; j < rc.rows; ++j) {
-      const float s = row[j];
-      if (s > best) {
-        best = s;
-        arg = j;
-      }
-      if (s > best_query_score[j]) {
-        best_query_score[j] = s;
-        best_query[j] = i;
-      }
+    const float* row = similarity.data() + static_cast<std::ptrdiff_t>(i) * n;
+    float* column_best = best_query_score.data();
+    int* column_arg = best_query.data();
+    for (int j = 0; j < n; ++j) {
+      const bool better = row[j] > column_best[j];
+      column_best[j] = better ? row[j] : column_best[j];
+      column_arg[j] = better ? i : column_arg[j];
     }
-    best_ref[i] = arg;
+    float lanes[kLanes];
+    std::fill(lanes, lanes + kLanes, -std::numeric_limits<float>::infinity());
+    int j = 0;
+    for (; j + kLanes <= n; j += kLanes) {
+      for (int k = 0; k < kLanes; ++k) lanes[k] = row[j + k] > lanes[k] ? row[j + k] : lanes[k];
+    }
+    float best = -std::numeric_limits<float>::infinity();
+    for (; j < n; ++j) best = row[j] > best ? row[j] : best;
+    for (const float lane : lanes) best = lane > best ? lane : best;
+    if (best > -std::numeric_limits<float>::infinity()) {
+      best_ref[i] = static_cast<int>(std::find(row, row + n, best) - row);  // the first of the best
+    }
   }
   std::vector<FeatureMatch> matches;
   for (int i = 0; i < qc.rows; ++i) {

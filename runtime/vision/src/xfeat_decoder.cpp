@@ -1,5 +1,6 @@
 #include "ffi/vision/xfeat_decoder.hpp"
 
+#include <opencv2/core/utility.hpp>
 #include <opencv2/imgproc.hpp>
 
 #include <algorithm>
@@ -16,21 +17,24 @@ namespace {
 cv::Mat keypointProbabilities(const float* logits, int hc, int wc) {
   const int cells = hc * wc;
   cv::Mat s(hc * 8, wc * 8, CV_32F);
-  std::vector<float> e(65);
-  for (int y = 0; y < hc; ++y) {
-    for (int x = 0; x < wc; ++x) {
-      const int cell = y * wc + x;
-      float top = logits[cell];
-      for (int c = 1; c < 65; ++c) top = std::max(top, logits[c * cells + cell]);
-      float sum = 0.f;
-      for (int c = 0; c < 65; ++c) sum += e[c] = std::exp(logits[c * cells + cell] - top);
-      const float inv = 1.f / sum;
-      for (int dy = 0; dy < 8; ++dy) {
-        float* row = s.ptr<float>(y * 8 + dy) + x * 8;
-        for (int dx = 0; dx < 8; ++dx) row[dx] = e[dy * 8 + dx] * inv;
+  // Rows of cells are independent: in parallel stripes, the same values.
+  cv::parallel_for_(cv::Range(0, hc), [&](const cv::Range& rows) {
+    std::vector<float> e(65);
+    for (int y = rows.start; y < rows.end; ++y) {
+      for (int x = 0; x < wc; ++x) {
+        const int cell = y * wc + x;
+        float top = logits[cell];
+        for (int c = 1; c < 65; ++c) top = std::max(top, logits[c * cells + cell]);
+        float sum = 0.f;
+        for (int c = 0; c < 65; ++c) sum += e[c] = std::exp(logits[c * cells + cell] - top);
+        const float inv = 1.f / sum;
+        for (int dy = 0; dy < 8; ++dy) {
+          float* row = s.ptr<float>(y * 8 + dy) + x * 8;
+          for (int dx = 0; dx < 8; ++dx) row[dx] = e[dy * 8 + dx] * inv;
+        }
       }
     }
-  }
+  });
   return s;
 }
 
