@@ -7,6 +7,7 @@ set -euo pipefail
 packages=(
   build-essential cmake pkg-config git
   libopencv-dev          # images, features, RANSAC, DNN (XFeat on ONNX)
+  libdnnl-dev            # oneDNN: XFeat's convolutions 2 to 4 times faster than OpenCV's DNN (optional at build time)
   libeigen3-dev          # linear algebra
   libsqlite3-dev sqlite3 # session and map stores; sqlite3 CLI for inspection and tests
   libpcl-dev             # LiDAR point-cloud filtering

@@ -91,6 +91,7 @@ ffi_add_gtest(vision_tests
           vision/shift_scale_ransac_test.cpp
           vision/fundamental_ransac_test.cpp
           vision/xfeat_graph_rewrite_test.cpp
+          vision/onednn_network_test.cpp
   LIBS ffi::vision opencv_imgcodecs)
 
 if(FFI_BUILD_BENCHMARKS)

@@ -7,6 +7,7 @@ ffi_library(vision SOURCES
   src/xfeat_extractor.cpp
   src/xfeat_graph_rewrite.cpp
   src/onnx_graph.cpp
+  src/onednn_network.cpp
   src/orb_extractor.cpp
   src/feature_matcher.cpp
   src/shift_scale_ransac.cpp
@@ -22,3 +23,9 @@ target_link_libraries(ffi_vision
   PUBLIC ffi::mapformat ffi::config opencv_core opencv_imgproc opencv_features2d opencv_calib3d opencv_dnn
   PRIVATE Eigen3::Eigen ffi_warnings)
 target_compile_definitions(ffi_vision PRIVATE FFI_DEFAULT_SHARED_DIR="${FFI_SHARED_DIR}")
+if(FFI_HAVE_ONEDNN)
+  # libgomp only (oneDNN's threads; onednn_network.cpp sets their count), not -fopenmp: compiled with it,
+  # Eigen would spread the matcher's products over OpenMP threads inside the tracker's own threads.
+  target_link_libraries(ffi_vision PRIVATE DNNL::dnnl ${OpenMP_CXX_LIBRARIES})
+  target_compile_definitions(ffi_vision PRIVATE FFI_HAVE_ONEDNN)
+endif()

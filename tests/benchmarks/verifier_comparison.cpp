@@ -7,7 +7,7 @@
 //   - verification time per pair, p50 / p95 / max, over the same-place pairs.
 //   - with --orders N, the accuracy again with the query side's keypoints in N - 1 more random orders (a
 //     lossless change that moves RANSAC's draws): mean, standard deviation and range over the N orders;
-//   verifier_comparison [--features xfeat|orb] [--only NAME-PART] [--orders N] [--json]
+//   verifier_comparison [--features xfeat|orb] [--engine auto|onednn|opencv] [--only NAME-PART] [--orders N] [--json]
 
 #include <CLI/CLI.hpp>
 
@@ -69,6 +69,8 @@ int main(int argc, char** argv) {
   app.add_flag("--json", json, "one JSON object per verifier instead of the table");
   std::string only;
   app.add_option("--only", only, "only the verifiers whose name contains this (e.g. \"bailout\")");
+  std::string engine = "auto";
+  app.add_option("--engine", engine, "what runs XFeat's network (vision.xfeat.engine)")->check(CLI::IsMember({"auto", "onednn", "opencv"}))->capture_default_str();
   int orders = 1;
   app.add_option("--orders", orders, "orders of the query side's keypoints the accuracy is also scored in")->check(CLI::Range(1, 100))->capture_default_str();
   CLI11_PARSE(app, argc, argv);
@@ -78,7 +80,10 @@ int main(int argc, char** argv) {
     if (features == "xfeat") {
       if (!ffi::test::haveXFeatModel()) throw std::runtime_error("XFeat model not found at " + ffi::test::xfeatModelPath().string());
       config.xfeat.model_path = ffi::test::xfeatModelPath().string();
-      extractor = std::make_unique<XFeatExtractor>(config.xfeat);
+      config.xfeat.engine = engine == "onednn" ? XFeatEngine::OneDnn : engine == "opencv" ? XFeatEngine::OpenCv : XFeatEngine::Auto;
+      auto xfeat = std::make_unique<XFeatExtractor>(config.xfeat);
+      std::fprintf(stderr, "XFeat on %s\n", xfeat->engineName().c_str());
+      extractor = std::move(xfeat);
     } else {
       extractor = std::make_unique<OrbExtractor>(config.orb);
     }

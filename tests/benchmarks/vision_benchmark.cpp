@@ -31,28 +31,42 @@ const cv::Mat& shiftedImage() {
   return image;
 }
 
-std::unique_ptr<XFeatExtractor> makeXFeat(bool unfold_as_convolution) {
+std::unique_ptr<XFeatExtractor> makeXFeat(bool unfold_as_convolution, XFeatEngine engine) {
   if (!ffi::test::haveXFeatModel()) return {};
   XFeatConfig config;
   config.model_path = ffi::test::xfeatModelPath().string();
   config.threads = 2;
   config.unfold_as_convolution = unfold_as_convolution;
+  config.engine = engine;
   return std::make_unique<XFeatExtractor>(config);
 }
 
-// The default extractor (the unfold block as one convolution, xfeat_graph_rewrite.hpp).
-XFeatExtractor* xfeat(benchmark::State& state) {
-  static std::unique_ptr<XFeatExtractor> extractor = makeXFeat(true);
-  if (!extractor) state.SkipWithError("XFeat model not found");
-  if (extractor && !extractor->unfoldAsConvolution()) state.SkipWithError("the unfold rewrite did not apply to this model");
+XFeatExtractor* checked(benchmark::State& state, const std::unique_ptr<XFeatExtractor>& extractor) {
+  if (!extractor) {
+    state.SkipWithError("XFeat model not found");
+    return nullptr;
+  }
+  state.SetLabel(extractor->engineName() + (extractor->unfoldAsConvolution() ? "" : ", unfold as exported"));
   return extractor.get();
 }
 
-// The network exactly as exported (`vision.xfeat.unfold_as_convolution: false`).
+// The default extractor: oneDNN where this build has it (onednn_network.hpp), the unfold block as one
+// convolution (xfeat_graph_rewrite.hpp).
+XFeatExtractor* xfeat(benchmark::State& state) {
+  static std::unique_ptr<XFeatExtractor> extractor = makeXFeat(true, XFeatEngine::Auto);
+  return checked(state, extractor);
+}
+
+// OpenCV's DNN with the unfold block as one convolution (`vision.xfeat.engine: opencv`).
+XFeatExtractor* xfeatOpenCv(benchmark::State& state) {
+  static std::unique_ptr<XFeatExtractor> extractor = makeXFeat(true, XFeatEngine::OpenCv);
+  return checked(state, extractor);
+}
+
+// OpenCV's DNN on the network exactly as exported (`engine: opencv`, `unfold_as_convolution: false`).
 XFeatExtractor* xfeatAsExported(benchmark::State& state) {
-  static std::unique_ptr<XFeatExtractor> extractor = makeXFeat(false);
-  if (!extractor) state.SkipWithError("XFeat model not found");
-  return extractor.get();
+  static std::unique_ptr<XFeatExtractor> extractor = makeXFeat(false, XFeatEngine::OpenCv);
+  return checked(state, extractor);
 }
 
 cv::Mat greyInput() {
@@ -63,6 +77,13 @@ cv::Mat greyInput() {
 
 void XFeatForward(benchmark::State& state) {
   auto* x = xfeat(state);
+  if (!x) return;
+  const cv::Mat grey = greyInput();
+  for (auto _ : state) benchmark::DoNotOptimize(x->forward(grey));
+}
+
+void XFeatForwardOpenCv(benchmark::State& state) {
+  auto* x = xfeatOpenCv(state);
   if (!x) return;
   const cv::Mat grey = greyInput();
   for (auto _ : state) benchmark::DoNotOptimize(x->forward(grey));
@@ -84,6 +105,12 @@ void XFeatPostProcessing(benchmark::State& state) {
 
 void XFeatExtractWhole(benchmark::State& state) {
   auto* x = xfeat(state);
+  if (!x) return;
+  for (auto _ : state) benchmark::DoNotOptimize(x->detectAndCompute(sceneImage()));
+}
+
+void XFeatExtractWholeOpenCv(benchmark::State& state) {
+  auto* x = xfeatOpenCv(state);
   if (!x) return;
   for (auto _ : state) benchmark::DoNotOptimize(x->detectAndCompute(sceneImage()));
 }
@@ -208,10 +235,12 @@ void FlowStatistics(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(XFeatForward)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(XFeatForwardAsExported)->Unit(benchmark::kMillisecond)->MinTime(2.0);
-BENCHMARK(XFeatPostProcessing)->Unit(benchmark::kMillisecond)->MinTime(1.0);
-BENCHMARK(XFeatExtractWhole)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(XFeatForward)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(XFeatForwardOpenCv)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(XFeatForwardAsExported)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(XFeatPostProcessing)->Unit(benchmark::kMillisecond)->MinTime(1.0)->UseRealTime();
+BENCHMARK(XFeatExtractWhole)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
+BENCHMARK(XFeatExtractWholeOpenCv)->Unit(benchmark::kMillisecond)->MinTime(2.0)->UseRealTime();
 BENCHMARK(OrbExtraction)->Unit(benchmark::kMillisecond);
 BENCHMARK(Matching1000x1000)->Unit(benchmark::kMillisecond);
 BENCHMARK(MatchingOrb1000x1000)->Unit(benchmark::kMillisecond);

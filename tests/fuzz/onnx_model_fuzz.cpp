@@ -1,7 +1,10 @@
-// ONNX model bytes (the XFeat model file, read before OpenCV sees it): parsed, written back, and the
-// unfold rewrite tried. Malformed bytes are a VisionError, never a crash, hang or read out of bounds.
+// ONNX model bytes (the XFeat model file, read before OpenCV sees it): parsed with its attributes and
+// initialisers, written back, the unfold rewrite tried, and the graph built and run by the oneDNN
+// runner on a small input. Malformed bytes and graphs it does not implement are a VisionError, never a
+// crash, hang, read out of bounds or unbounded allocation.
 #include <string_view>
 
+#include "ffi/vision/onednn_network.hpp"
 #include "ffi/vision/onnx_graph.hpp"
 #include "ffi/vision/vision_error.hpp"
 #include "ffi/vision/xfeat_graph_rewrite.hpp"
@@ -13,7 +16,19 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     const std::string written = ffi::vision::serializeOnnxModel(model);
     // What is written back parses to the same nodes.
     if (ffi::vision::parseOnnxModel(written).nodes.size() != model.nodes.size()) __builtin_trap();
+    for (const auto& node : model.nodes) (void)ffi::vision::parseOnnxAttributes(node);
+    (void)ffi::vision::parseOnnxInitializers(model);
     (void)ffi::vision::rewriteUnfoldAsConvolution(bytes);
+    if (ffi::vision::OneDnnNetwork::available()) {
+      for (const std::string& input : {std::string("x"), std::string("input")}) {
+        try {
+          ffi::vision::OneDnnNetwork net(bytes, input, {1, 1, 8, 8}, 1);
+          const int shape[] = {1, 1, 8, 8};
+          (void)net.forward(cv::Mat(4, shape, CV_32F, cv::Scalar(0.5)), model.graph_outputs);
+        } catch (const ffi::vision::VisionError&) {
+        }
+      }
+    }
   } catch (const ffi::vision::VisionError&) {
   }
   return 0;

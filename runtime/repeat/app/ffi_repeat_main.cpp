@@ -297,11 +297,14 @@ int main(int argc, char** argv) {
   }
   const bool shadow = !robot->drivesABase();
   const std::string backend = map->info().features.name;
-  std::cout << "repeating route '" << keyframes->name() << "' (" << keyframes->size() << " keyframes) with " << backend << " features on "
+  const ffi::vision::FeatureExtractor::Runtime features_runtime = extractor->runtime();
+  if (!features_runtime.note.empty()) std::cerr << "ffi-repeat: " << features_runtime.note << "\n";
+  std::cout << "repeating route '" << keyframes->name() << "' (" << keyframes->size() << " keyframes) with " << backend << " features"
+            << (features_runtime.engine.empty() ? "" : " (network on " + features_runtime.engine + ")") << " on "
             << robot->robotName() << (shadow ? " (shadow mode)" : "") << (sim && !frozen_time ? ", compute time charged to simulated time" : "")
             << "\n";
   nlohmann::json summary = {{"map", map_file}, {"route", keyframes->name()}, {"keyframes", keyframes->size()}, {"features", backend},
-                            {"driver", robot->describe()}};
+                            {"features_engine", features_runtime.engine}, {"driver", robot->describe()}};
   ffi::repeat::RepeatOutcome outcome;
   try {
     ffi::repeat::RepeatLoop loop(*keyframes, *extractor, config, {robot->camera(), config.safety.use_lidar ? robot->lidar() : nullptr, *base, robot->clock()},

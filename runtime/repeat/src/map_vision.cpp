@@ -51,11 +51,13 @@ vision::VisionConfig visionForMap(const vision::VisionConfig& configured, const 
                                 "remove it from the configuration or rebuild the map with it");
     }
   }
-  const std::string model_path = out.xfeat.model_path;
-  const int threads = out.xfeat.threads;
+  // Settings that do not change a feature stay this machine's: where the model is, and how it runs.
+  const vision::XFeatConfig local = out.xfeat;
   out.xfeat = from_map.xfeat;
-  out.xfeat.model_path = model_path;  // where the model is on this machine
-  out.xfeat.threads = threads;
+  out.xfeat.model_path = local.model_path;
+  out.xfeat.threads = local.threads;
+  out.xfeat.unfold_as_convolution = local.unfold_as_convolution;
+  out.xfeat.engine = local.engine;
   out.orb = from_map.orb;
   return out;
 }

@@ -12,6 +12,7 @@ namespace ffi::vision {
 namespace {
 
 const std::map<std::string, Backend> kBackends{{"auto", Backend::Auto}, {"xfeat", Backend::XFeat}, {"orb", Backend::Orb}};
+const std::map<std::string, XFeatEngine> kEngines{{"auto", XFeatEngine::Auto}, {"onednn", XFeatEngine::OneDnn}, {"opencv", XFeatEngine::OpenCv}};
 const std::map<std::string, FitMode> kFits{{"letterbox", FitMode::Letterbox}, {"stretch", FitMode::Stretch}, {"tiles", FitMode::Tiles}};
 const std::map<std::string, GeometricModel> kModels{
     {"fundamental", GeometricModel::Fundamental}, {"homography", GeometricModel::Homography}, {"shift_scale", GeometricModel::ShiftScale},
@@ -33,7 +34,7 @@ const FieldTable<XFeatConfig> kXFeat{
     {"top_k", &XFeatConfig::top_k, "keypoints", 1, 20000, "keypoint budget per image"},
     {"detection_threshold", &XFeatConfig::detection_threshold, "probability", 0, 1, "minimum keypoint probability after the softmax (reference value)"},
     {"nms_size", &XFeatConfig::nms_size, "px", 1, 31, "side of the non-maximum-suppression window (odd)"},
-    {"threads", &XFeatConfig::threads, "threads", 1, 256, "OpenCV threads for the network (divided among `build.workers` when building)"},
+    {"threads", &XFeatConfig::threads, "threads", 1, 256, "threads for the network (divided among `build.workers` when building)"},
     {"fit", enumMember(&XFeatConfig::fit, kFits), "", 0, 0,
      "how images other than 640x480 reach the network: `letterbox` (keep aspect ratio, pad), `stretch`, `tiles` (wide images as overlapping "
      "full-resolution tiles, one network run each)"},
@@ -43,6 +44,10 @@ const FieldTable<XFeatConfig> kXFeat{
      "run the export's 8x8 unfold (847 slice, transpose, concat and constant nodes) as one strided one-hot convolution: the same outputs "
      "(checked on a probe image at load, else the graph runs as it is), 27.4 instead of 34.6 ms per forward pass on 2 cores "
      "(docs/vision.md)"},
+    {"engine", enumMember(&XFeatConfig::engine, kEngines), "", 0, 0,
+     "which library runs the network: `onednn` (Debian's libdnnl; 10.5 instead of 22.1 ms per forward pass on 2 cores, docs/vision.md), "
+     "`opencv` (OpenCV's DNN), or `auto` (oneDNN where this build has it and its outputs agree with OpenCV's on a probe image at load, "
+     "else OpenCV; `onednn` makes that an error)"},
 };
 const FieldTable<OrbConfig> kOrb{
     {"max_features", &OrbConfig::max_features, "keypoints", 1, 100000, "ORB keypoint budget"},

@@ -6,8 +6,11 @@
 #include <cstdlib>
 #include <fstream>
 #include <iterator>
+#include <limits>
+#include <optional>
 #include <numeric>
 
+#include "ffi/vision/onednn_network.hpp"
 #include "ffi/vision/sha256.hpp"
 #include "ffi/vision/vision_error.hpp"
 #include "ffi/vision/xfeat_graph_rewrite.hpp"
@@ -59,7 +62,9 @@ struct XFeatExtractor::Impl {
   XFeatConfig config;
   std::filesystem::path model_path;
   std::string model_sha256;
-  cv::dnn::Net net;
+  cv::dnn::Net net;                     // OpenCV's network: the reference, and the engine unless oneDNN runs
+  std::optional<OneDnnNetwork> onednn;  // oneDNN's, when it runs (onednn_network.hpp)
+  std::string fallback_reason;          // why oneDNN does not run, when it was asked for by `auto`
   bool unfold_as_convolution = false;  // the network runs with its unfold block rewritten (xfeat_graph_rewrite.hpp)
   std::vector<cv::String> output_names{"output_feats", "output_keypoints", "output_heatmap"};
 };
@@ -74,11 +79,16 @@ cv::dnn::Net loadNet(const std::string& onnx, int threads) {
   return net;
 }
 
-std::vector<cv::Mat> runNet(cv::dnn::Net& net, const cv::Mat& input_grey, const std::vector<cv::String>& output_names) {
+// The network's input: the grey image as float 0..1, shaped 1 x 1 x H x W.
+cv::Mat inputBlob(const cv::Mat& input_grey) {
   cv::Mat blob;
   input_grey.convertTo(blob, CV_32F, 1.0 / 255.0);
   const int shape[] = {1, 1, input_grey.rows, input_grey.cols};
-  net.setInput(blob.reshape(1, 4, shape), "input");
+  return blob.reshape(1, 4, shape);
+}
+
+std::vector<cv::Mat> runNet(cv::dnn::Net& net, const cv::Mat& input_grey, const std::vector<cv::String>& output_names) {
+  net.setInput(inputBlob(input_grey), "input");
   std::vector<cv::Mat> outs;
   net.forward(outs, output_names);
   if (outs.size() != 3) throw std::runtime_error("expected 3 outputs, got " + std::to_string(outs.size()));
@@ -97,6 +107,25 @@ bool sameOutputs(const std::vector<cv::Mat>& a, const std::vector<cv::Mat>& b) {
   }
   return true;
 }
+
+// The largest difference between two runs' outputs relative to the larger's range (1 + its largest
+// absolute value), or infinity when shapes differ or a value is not finite.
+double outputDifference(const std::vector<cv::Mat>& a, const std::vector<cv::Mat>& b) {
+  if (a.size() != b.size()) return std::numeric_limits<double>::infinity();
+  double worst = 0.0;
+  for (std::size_t i = 0; i < a.size(); ++i) {
+    if (a[i].size != b[i].size || a[i].type() != b[i].type()) return std::numeric_limits<double>::infinity();
+    if (!cv::checkRange(a[i]) || !cv::checkRange(b[i])) return std::numeric_limits<double>::infinity();
+    const double scale = 1.0 + cv::norm(a[i].reshape(1, 1), cv::NORM_INF);
+    worst = std::max(worst, cv::norm(a[i].reshape(1, 1), b[i].reshape(1, 1), cv::NORM_INF) / scale);
+  }
+  return worst;
+}
+
+// oneDNN sums each convolution in another order than OpenCV: on the probe the outputs differ by about
+// 1e-6 of their range (xfeat_engine_test.cpp). A hundred times that still means the same network;
+// a wrong layer or a misread weight differs by orders of magnitude more.
+constexpr double kEngineTolerance = 1e-4;
 
 }  // namespace
 
@@ -140,18 +169,52 @@ XFeatExtractor::XFeatExtractor(XFeatConfig config) : impl_(std::make_unique<Impl
                       "; " + kFix);
   }
   // The unfold block as one convolution, kept only if the rewritten network gives the probe's outputs.
-  if (c.unfold_as_convolution) {
+  std::optional<UnfoldRewrite> rewrite;
+  try {
+    rewrite = rewriteUnfoldAsConvolution(onnx);
+  } catch (const std::exception&) {
+    // Not rewritable: the model as it is works (probed above).
+  }
+  if (c.unfold_as_convolution && rewrite) {
     try {
-      if (const auto rewrite = rewriteUnfoldAsConvolution(onnx)) {
-        cv::dnn::Net rewritten = loadNet(rewrite->onnx, c.threads);
-        if (sameOutputs(reference, runNet(rewritten, probe, impl_->output_names))) {
-          impl_->net = std::move(rewritten);
-          impl_->unfold_as_convolution = true;
-        }
+      cv::dnn::Net rewritten = loadNet(rewrite->onnx, c.threads);
+      if (sameOutputs(reference, runNet(rewritten, probe, impl_->output_names))) {
+        impl_->net = std::move(rewritten);
+        impl_->unfold_as_convolution = true;
       }
     } catch (const std::exception&) {
-      // The model as it is works (probed above); the rewrite is only a speed-up. unfoldAsConvolution()
-      // says which network runs (vision_benchmark prints it).
+      // The rewrite is only a speed-up. unfoldAsConvolution() says which network runs (vision_benchmark prints it).
+    }
+  }
+  // oneDNN runs the rewritten graph (it has no Slice or Transpose of tensors), checked against OpenCV's outputs.
+  if (c.engine != XFeatEngine::OpenCv) {
+    std::string why;
+    if (!OneDnnNetwork::available()) {
+      why = "this build has no oneDNN (install libdnnl-dev and configure again)";
+    } else if (!rewrite) {
+      why = "the model's unfold block could not be rewritten, and oneDNN runs only the rewritten graph";
+    } else {
+      try {
+        OneDnnNetwork net(rewrite->onnx, "input", {1, 1, kInputHeight, kInputWidth}, c.threads);
+        const std::vector<std::string> names(impl_->output_names.begin(), impl_->output_names.end());
+        const double difference = outputDifference(reference, net.forward(inputBlob(probe), names));
+        if (difference <= kEngineTolerance) {
+          impl_->onednn.emplace(std::move(net));
+          impl_->net = cv::dnn::Net();  // OpenCV's network is no longer needed
+        } else {
+          why = "its outputs differ from OpenCV's on the probe image by " + std::to_string(difference) + " of their range (at most " +
+                std::to_string(kEngineTolerance) + " allowed)";
+        }
+      } catch (const std::exception& e) {
+        why = e.what();
+      }
+    }
+    if (!impl_->onednn) {
+      if (c.engine == XFeatEngine::OneDnn) {
+        throw VisionError("vision.xfeat.engine is onednn, but oneDNN cannot run XFeat model " + path.string() + ": " + why +
+                          "; set vision.xfeat.engine to auto or opencv");
+      }
+      impl_->fallback_reason = why;
     }
   }
   impl_->model_sha256 = sha256Hex(onnx.data(), onnx.size());  // of the bytes loaded, not a second read
@@ -160,8 +223,15 @@ XFeatExtractor::XFeatExtractor(XFeatConfig config) : impl_(std::make_unique<Impl
 XFeatExtractor::~XFeatExtractor() = default;
 
 bool XFeatExtractor::unfoldAsConvolution() const { return impl_->unfold_as_convolution; }
+std::string XFeatExtractor::engineName() const { return impl_->onednn ? "onednn" : "opencv"; }
+std::string XFeatExtractor::engineFallbackReason() const { return impl_->fallback_reason; }
 
 XFeatExtractor::NetworkOutputs XFeatExtractor::forward(const cv::Mat& input_grey) {
+  if (impl_->onednn) {
+    static const std::vector<std::string> kOutputs{"output_feats", "output_keypoints", "output_heatmap"};
+    const std::vector<cv::Mat> outs = impl_->onednn->forward(inputBlob(input_grey), kOutputs);
+    return {outs[0], outs[1], outs[2]};
+  }
   const std::vector<cv::Mat> outs = runNet(impl_->net, input_grey, impl_->output_names);
   return {outs[0], outs[1], outs[2]};
 }
@@ -212,6 +282,10 @@ ImageFeatures XFeatExtractor::detectAndCompute(const cv::Mat& image) {
     rows[order[k]].copyTo(features.descriptors.row(static_cast<int>(k)));
   }
   return features;
+}
+
+FeatureExtractor::Runtime XFeatExtractor::runtime() const {
+  return {engineName(), impl_->fallback_reason.empty() ? "" : "XFeat runs on OpenCV's DNN, not oneDNN: " + impl_->fallback_reason};
 }
 
 ExtractorIdentity XFeatExtractor::identity() const {

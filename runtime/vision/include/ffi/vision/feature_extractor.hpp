@@ -26,6 +26,13 @@ class FeatureExtractor {
   // texture (intensity standard deviation below 1 grey level, e.g. all black) give no features.
   virtual ImageFeatures detectAndCompute(const cv::Mat& image) = 0;
   virtual ExtractorIdentity identity() const = 0;
+  // How this machine computes the features, for logs and summaries (it does not change them): e.g.
+  // "XFeat on oneDNN". `note`: a fallback the user should know of, or empty.
+  struct Runtime {
+    std::string engine;
+    std::string note;
+  };
+  virtual Runtime runtime() const { return {}; }
 };
 
 // True when `image` cannot hold features (see detectAndCompute).

@@ -1,5 +1,6 @@
 #pragma once
-// XFeat (Potje et al., CVPR 2024) on OpenCV DNN with the ONNX export of ../shared/models.
+// XFeat (Potje et al., CVPR 2024) with the ONNX export of ../shared/models, on oneDNN
+// (onednn_network.hpp) or OpenCV's DNN.
 
 #include <filesystem>
 #include <memory>
@@ -11,6 +12,10 @@
 
 namespace ffi::vision {
 
+// Which library runs the network. Auto: oneDNN when this build has it and its outputs agree with
+// OpenCV's on a probe image at load, else OpenCV. OneDnn: the same, but a failure is an error.
+enum class XFeatEngine { Auto, OneDnn, OpenCv };
+
 struct XFeatConfig {
   // ONNX model file. Empty: $FFI_XFEAT_MODEL, then $FFI_SHARED_DIR/models/xfeat_480x640.onnx, then the
   // shared folder the build was configured with (FFI_SHARED_DIR in CMake).
@@ -18,10 +23,11 @@ struct XFeatConfig {
   int top_k = 1000;                   // keypoint budget per image
   float detection_threshold = 0.05f;  // minimum keypoint probability
   int nms_size = 5;                   // non-maximum-suppression window (pixels of the network input)
-  int threads = 2;                    // OpenCV worker threads for the network (process-wide setting)
+  int threads = 2;                    // threads for the network (OpenCV's: process-wide; oneDNN's: per call)
   FitMode fit = FitMode::Letterbox;   // how other image sizes are brought to 640x480
   int padding_margin_px = 8;          // keypoints closer than this to letterbox padding are dropped
   bool unfold_as_convolution = true;  // run the export's 8x8 unfold block as one convolution (same outputs, faster)
+  XFeatEngine engine = XFeatEngine::Auto;  // oneDNN or OpenCV's DNN (a local setting: not a feature's definition)
 };
 
 inline constexpr const char* kXFeatModelFileName = "xfeat_480x640.onnx";
@@ -38,6 +44,7 @@ class XFeatExtractor final : public FeatureExtractor {
 
   ImageFeatures detectAndCompute(const cv::Mat& image) override;
   ExtractorIdentity identity() const override;
+  Runtime runtime() const override;  // {"onednn" or "opencv", why oneDNN does not run when it was asked for}
 
   // The two halves of detectAndCompute, for benchmarks: network forward on a fitted 640x480 grey
   // input, and post-processing of its outputs.
@@ -50,6 +57,9 @@ class XFeatExtractor final : public FeatureExtractor {
   // Whether the network runs with its unfold block as one convolution (xfeat_graph_rewrite.hpp): asked
   // for by the configuration, found in the graph, and giving the original network's outputs on a probe.
   bool unfoldAsConvolution() const;
+  // The library that runs the network: "onednn" or "opencv"; and, when Auto fell back to OpenCV, why.
+  std::string engineName() const;
+  std::string engineFallbackReason() const;
 
   static constexpr int kInputWidth = 640;
   static constexpr int kInputHeight = 480;
