@@ -225,3 +225,22 @@ TEST(XFeatEngines, OneDnnGivesOpenCvsOutputsAndKeypointsOnARealImage) {
   for (std::size_t i = 0; i < fa.keypoints.size(); ++i) same += fa.keypoints[i] == fb.keypoints[i];
   EXPECT_GE(same, fa.keypoints.size() * 98 / 100) << same << " of " << fa.keypoints.size() << " keypoints at the same place and rank";
 }
+
+// In a build without oneDNN: `auto` runs OpenCV and says why; `onednn` is an error naming the key.
+TEST(XFeatEngines, WithoutOneDnnAutoFallsBackAndOneDnnIsAnError) {
+  if (OneDnnNetwork::available()) GTEST_SKIP() << "this build has oneDNN (configure with -DFFI_WITH_ONEDNN=OFF to run this)";
+  if (!ffi::test::haveXFeatModel()) GTEST_SKIP() << "XFeat model not found";
+  XFeatConfig config;
+  config.model_path = ffi::test::xfeatModelPath().string();
+  const XFeatExtractor automatic(config);
+  EXPECT_EQ(automatic.runtime().engine, "opencv");
+  EXPECT_NE(automatic.runtime().note.find("libdnnl-dev"), std::string::npos) << automatic.runtime().note;
+  config.engine = XFeatEngine::OneDnn;
+  try {
+    const XFeatExtractor onednn(config);
+    ADD_FAILURE() << "engine onednn was accepted without oneDNN";
+  } catch (const VisionError& e) {
+    EXPECT_NE(std::string(e.what()).find("vision.xfeat.engine"), std::string::npos) << e.what();
+    EXPECT_NE(std::string(e.what()).find("auto or opencv"), std::string::npos) << e.what();
+  }
+}
