@@ -2,7 +2,9 @@
 // initialisers, written back, the unfold rewrite tried, and the graph built and run by the oneDNN
 // runner on a small input. Malformed bytes and graphs it does not implement are a VisionError, never a
 // crash, hang, read out of bounds or unbounded allocation.
+#include <algorithm>
 #include <string_view>
+#include <vector>
 
 #include "ffi/vision/onednn_network.hpp"
 #include "ffi/vision/onnx_graph.hpp"
@@ -24,7 +26,10 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
         try {
           ffi::vision::OneDnnNetwork net(bytes, input, {1, 1, 8, 8}, 1);
           const int shape[] = {1, 1, 8, 8};
-          (void)net.forward(cv::Mat(4, shape, CV_32F, cv::Scalar(0.5)), model.graph_outputs);
+          std::vector<std::string> outputs = model.graph_outputs;  // each once: a copy per name is the caller's choice
+          std::sort(outputs.begin(), outputs.end());
+          outputs.erase(std::unique(outputs.begin(), outputs.end()), outputs.end());
+          (void)net.forward(cv::Mat(4, shape, CV_32F, cv::Scalar(0.5)), outputs);
         } catch (const ffi::vision::VisionError&) {
         }
       }

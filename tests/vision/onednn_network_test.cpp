@@ -244,3 +244,25 @@ TEST(XFeatEngines, WithoutOneDnnAutoFallsBackAndOneDnnIsAnError) {
     EXPECT_NE(std::string(e.what()).find("auto or opencv"), std::string::npos) << e.what();
   }
 }
+
+// Resize by given scales uses the scale, not output over input (ONNX: x_original = (x + 0.5) / scale - 0.5):
+// 5 rows by 1.5 give 7, and output row 3 reads source row 3.5 / 1.5 - 0.5 = 1.8333 (5 / 7 would give 2.0).
+TEST(OneDnnNetwork, ResizeByScalesUsesTheGivenScale) {
+  if (!OneDnnNetwork::available()) GTEST_SKIP() << "built without oneDNN (libdnnl-dev)";
+  OnnxTensor scales;
+  scales.name = "scales";
+  scales.dims = {4};
+  scales.data_type = OnnxTensor::kFloat;
+  scales.floats = {1.f, 1.f, 1.5f, 1.f};
+  OneDnnNetwork net(encodeOnnxModel({node("Resize", "resize", {"x", "", "scales"}, {"y"}, {text("mode", "linear")})},
+                                    {encodeInitializer(scales)}, "x", {1, 1, 5, 1}, {"y"}),
+                    "x", {1, 1, 5, 1}, 1);
+  const int shape[] = {1, 1, 5, 1};
+  cv::Mat x(4, shape, CV_32F);
+  for (int r = 0; r < 5; ++r) x.ptr<float>()[r] = static_cast<float>(r);  // row r holds r
+  const cv::Mat y = net.forward(x, {"y"}).front();
+  ASSERT_EQ(y.size[2], 7);
+  EXPECT_NEAR(y.ptr<float>()[3], 3.5f / 1.5f - 0.5f, 1e-5);
+  EXPECT_NEAR(y.ptr<float>()[0], 0.f, 1e-6);  // (0.5 / 1.5 - 0.5) < 0: clamped to row 0
+  EXPECT_NEAR(y.ptr<float>()[6], 6.5f / 1.5f - 0.5f, 1e-5);  // 3.8333 (5 / 7 would give 4.0)
+}

@@ -67,20 +67,30 @@ std::string stringAttribute(const std::vector<OnnxAttribute>& a, const std::stri
   return p ? p->s : fallback;
 }
 
-// Source coordinate of output index `out` for ONNX Resize's coordinate transformation modes.
-float resizeSource(int out, int in_size, int out_size, const std::string& mode) {
-  const float scale = static_cast<float>(in_size) / static_cast<float>(out_size);
+// Source coordinate of output index `out` for ONNX Resize's coordinate transformation modes;
+// `scale` is output over input: the given scale when the node has scales, else out_size / in_size.
+float resizeSource(int out, int in_size, int out_size, float scale, const std::string& mode) {
   if (mode == "align_corners") return out_size == 1 ? 0.f : static_cast<float>(out) * (in_size - 1) / static_cast<float>(out_size - 1);
-  if (mode == "asymmetric") return static_cast<float>(out) * scale;
+  if (mode == "asymmetric") return static_cast<float>(out) / scale;
   if (mode == "pytorch_half_pixel" && out_size == 1) return 0.f;
-  return (static_cast<float>(out) + 0.5f) * scale - 0.5f;  // half_pixel, pytorch_half_pixel
+  return (static_cast<float>(out) + 0.5f) / scale - 0.5f;  // half_pixel, pytorch_half_pixel
+}
+
+// Attributes that change an operator's meaning in later opsets, refused when present with any value
+// other than their default (they are not implemented).
+void refuseAttributes(const OnnxNode& node, const std::vector<OnnxAttribute>& a, const std::vector<std::string>& names) {
+  for (const std::string& name : names) {
+    if (findAttribute(a, name)) unsupported(node, "attribute '" + name + "' is not implemented");
+  }
 }
 
 }  // namespace
 
-// At most 2^28 floats (1 GiB) of tensors (XFeat at 640x480: about 6 million); layer geometry at most
-// 1024 (kernel, stride, padding, dilation) and outputs at most 16384 per side.
-constexpr std::size_t kMaxElements = std::size_t{1} << 28;
+// Bounds a hostile graph cannot pass: tensors, the convolutions' work, folded constants; layer
+// geometry at most 1024 (kernel, stride, padding, dilation) and outputs at most 16384 per side.
+constexpr std::size_t kMaxElements = std::size_t{1} << 26;  // 256 MiB; XFeat at 640x480 needs about 6 million
+constexpr double kMaxMultiplyAdds = 68.7e9;                 // 2^36 per forward pass; XFeat about 0.7e9
+constexpr std::size_t kMaxFoldedValues = 4096;              // shape arithmetic only
 constexpr std::int64_t kMaxGeometry = 1024, kMaxSide = 16384;
 
 bool geometryInRange(const std::vector<std::int64_t>& values, std::int64_t low) {
@@ -99,7 +109,8 @@ struct OneDnnNetwork::Impl {
   std::map<std::string, int> ran;           // operator -> nodes, for summary()
   int fused_relu = 0;
 
-  std::size_t elements = 0;  // of every buffer, bounded: a hostile graph must not exhaust memory
+  std::size_t elements = 0;        // of every buffer, bounded: a hostile graph must not exhaust memory
+  double multiply_adds = 0.0;       // of every convolution, bounded: nor take hours
   Buffer& newBuffer(const std::string& name, int n, int c, int h, int w) {
     const std::size_t size = static_cast<std::size_t>(n) * c * h * w;
     if (size > kMaxElements || elements + size > kMaxElements) {
@@ -158,6 +169,8 @@ void OneDnnNetwork::Impl::addConv(const OnnxNode& node, const std::vector<OnnxAt
   const std::int64_t ow64 = extent(x.w, kw, strides[1], dilations[1], pads[1], pads[3]);
   if (oh64 < 1 || ow64 < 1 || oh64 > kMaxSide || ow64 > kMaxSide) unsupported(node, "an output of " + std::to_string(oh64) + " x " + std::to_string(ow64));
   const int oh = static_cast<int>(oh64), ow = static_cast<int>(ow64);
+  multiply_adds += static_cast<double>(oh) * ow * oc * ic * kh * kw;
+  if (multiply_adds > kMaxMultiplyAdds) unsupported(node, "the network's convolutions would exceed 2^36 multiply-adds per pass");
   std::vector<float> bias(static_cast<std::size_t>(oc), 0.f);
   if (const OnnxTensor* b = constant(node, 2)) {
     if (b->data_type != OnnxTensor::kFloat || b->floats.size() != static_cast<std::size_t>(oc)) unsupported(node, "bias must hold one float per output channel");
@@ -206,6 +219,7 @@ void OneDnnNetwork::Impl::addFolded(const OnnxNode& node, const std::vector<Onnx
     out = value->t[0];
     out.name = node.outputs[0];
   } else if (node.op_type == "Shape") {
+    refuseAttributes(node, a, {"start", "end"});
     const Buffer& x = tensor(node, 0);
     out.data_type = OnnxTensor::kInt64;
     out.dims = {4};
@@ -213,6 +227,7 @@ void OneDnnNetwork::Impl::addFolded(const OnnxNode& node, const std::vector<Onnx
   } else if (node.op_type == "Identity") {
     const OnnxTensor* x = constant(node, 0);
     if (!x) unsupported(node, "Identity of a computed tensor");
+    if (x->floats.size() + x->ints.size() > kMaxFoldedValues) unsupported(node, "more than 4096 values (shape arithmetic only)");
     out = *x;
     out.name = node.outputs[0];
   } else if (node.op_type == "Slice" || node.op_type == "Concat") {
@@ -223,12 +238,14 @@ void OneDnnNetwork::Impl::addFolded(const OnnxNode& node, const std::vector<Onnx
       in.push_back(t);
     }
     if (in.empty() || !in[0] || in[0]->dims.size() != 1 || in[0]->data_type == OnnxTensor::kFloat) unsupported(node, "only 1-D integer tensors");
+    if (in[0]->ints.size() > kMaxFoldedValues) unsupported(node, "more than 4096 values (shape arithmetic only)");
+    if (node.op_type == "Concat" && intAttribute(a, "axis", 0) != 0 && intAttribute(a, "axis", 0) != -1) unsupported(node, "an axis other than 0 of 1-D tensors");
     out.data_type = OnnxTensor::kInt64;
     if (node.op_type == "Concat") {
       for (const OnnxTensor* t : in) {
         if (t->dims.size() != 1 || t->data_type == OnnxTensor::kFloat) unsupported(node, "only 1-D integer tensors");
         out.ints.insert(out.ints.end(), t->ints.begin(), t->ints.end());
-        if (out.ints.size() > 4096) unsupported(node, "more than 4096 values (shape arithmetic only)");
+        if (out.ints.size() > kMaxFoldedValues) unsupported(node, "more than 4096 values (shape arithmetic only)");
       }
     } else {
       if (in.size() < 3 || !in[1] || !in[2] || in[1]->ints.size() != 1 || in[2]->ints.size() != 1) unsupported(node, "one start and one end");
@@ -254,6 +271,7 @@ void OneDnnNetwork::Impl::addAveragePool(const OnnxNode& node, const std::vector
   if (kernel.size() != 2 || strides.size() != 2 || pads.size() != 4) unsupported(node, "only 2-D pooling");
   if (intAttribute(a, "ceil_mode", 0) != 0) unsupported(node, "ceil_mode 1");
   if (stringAttribute(a, "auto_pad", "NOTSET") != "NOTSET") unsupported(node, "auto_pad");
+  refuseAttributes(node, a, {"dilations"});
   if (!geometryInRange(kernel, 1) || !geometryInRange(strides, 1) || !geometryInRange(pads, 0)) {
     unsupported(node, "kernel and stride must be in [1, 1024], padding in [0, 1024]");
   }
@@ -275,11 +293,13 @@ void OneDnnNetwork::Impl::addAveragePool(const OnnxNode& node, const std::vector
 void OneDnnNetwork::Impl::addResize(const OnnxNode& node, const std::vector<OnnxAttribute>& a) {
   Buffer& x = tensor(node, 0);
   if (const std::string mode = stringAttribute(a, "mode", "nearest"); mode != "linear") unsupported(node, "mode '" + mode + "' (only linear)");
+  refuseAttributes(node, a, {"antialias", "axes", "keep_aspect_ratio_policy"});
   const std::string transform = stringAttribute(a, "coordinate_transformation_mode", "half_pixel");
   if (transform != "half_pixel" && transform != "pytorch_half_pixel" && transform != "align_corners" && transform != "asymmetric") {
     unsupported(node, "coordinate_transformation_mode '" + transform + "'");
   }
   int oh = 0, ow = 0;
+  std::optional<float> scale_h, scale_w;  // given scales (else output over input)
   const OnnxTensor* sizes = constant(node, 3);
   const OnnxTensor* scales = constant(node, 2);
   if (sizes && sizes->ints.size() == 4) {
@@ -293,6 +313,8 @@ void OneDnnNetwork::Impl::addResize(const OnnxNode& node, const std::vector<Onnx
     if (!(h >= 1 && w >= 1 && h <= kMaxSide && w <= kMaxSide)) unsupported(node, "scales giving an output outside [1, 16384]");  // also NaN
     oh = static_cast<int>(h);
     ow = static_cast<int>(w);
+    scale_h = scales->floats[2];
+    scale_w = scales->floats[3];
   } else {
     unsupported(node, "neither constant sizes nor constant scales of 4 values");
   }
@@ -302,16 +324,17 @@ void OneDnnNetwork::Impl::addResize(const OnnxNode& node, const std::vector<Onnx
     int i0, i1;
     float t;
   };
-  const auto taps = [&](int in, int out) {
+  const auto taps = [&](int in, int out, std::optional<float> given) {
+    const float scale = given.value_or(static_cast<float>(out) / static_cast<float>(in));
     std::vector<Tap> v(static_cast<std::size_t>(out));
     for (int o = 0; o < out; ++o) {
-      const float s = std::clamp(resizeSource(o, in, out, transform), 0.f, static_cast<float>(in - 1));
+      const float s = std::clamp(resizeSource(o, in, out, scale, transform), 0.f, static_cast<float>(in - 1));
       const int i0 = std::min(static_cast<int>(std::floor(s)), in - 1);
       v[static_cast<std::size_t>(o)] = {i0, std::min(i0 + 1, in - 1), s - static_cast<float>(i0)};
     }
     return v;
   };
-  steps.push_back([&x, &y, rows = taps(x.h, oh), cols = taps(x.w, ow)]() {
+  steps.push_back([&x, &y, rows = taps(x.h, oh, scale_h), cols = taps(x.w, ow, scale_w)]() {
     const std::size_t c = static_cast<std::size_t>(x.c);
     for (int n = 0; n < x.n; ++n) {
       for (int oy = 0; oy < y.h; ++oy) {
@@ -392,6 +415,10 @@ OneDnnNetwork::OneDnnNetwork(std::string_view onnx_bytes, const std::string& inp
     for (const std::string& in : node.inputs) ++readers[in];
   }
   for (const std::string& out : model.graph_outputs) ++readers[out];
+  std::map<std::string, std::size_t> first_reader;  // the first node after a tensor's writer that reads it
+  for (std::size_t j = 0; j < model.nodes.size(); ++j) {
+    for (const std::string& in : model.nodes[j].inputs) first_reader.emplace(in, j);
+  }
   std::set<std::size_t> fused;  // Relu nodes folded into their convolution
   omp_set_num_threads(threads);
   try {
@@ -404,16 +431,12 @@ OneDnnNetwork::OneDnnNetwork(std::string_view onnx_bytes, const std::string& inp
       if (op == "Conv") {
         std::string output = node.outputs[0];
         bool relu = false;
-        if (readers[output] == 1) {
-          for (std::size_t j = k + 1; j < model.nodes.size(); ++j) {
-            const OnnxNode& next = model.nodes[j];
-            if (std::find(next.inputs.begin(), next.inputs.end(), output) == next.inputs.end()) continue;
-            if (next.op_type == "Relu" && next.inputs.size() == 1 && next.outputs.size() == 1) {
-              fused.insert(j);
-              output = next.outputs[0];
-              relu = true;
-            }
-            break;
+        if (const auto reader = first_reader.find(output); readers[output] == 1 && reader != first_reader.end() && reader->second > k) {
+          const OnnxNode& next = model.nodes[reader->second];
+          if (next.op_type == "Relu" && next.inputs.size() == 1 && next.outputs.size() == 1) {
+            fused.insert(reader->second);
+            output = next.outputs[0];
+            relu = true;
           }
         }
         m.addConv(node, a, output, relu);
@@ -460,6 +483,8 @@ OneDnnNetwork::OneDnnNetwork(std::string_view onnx_bytes, const std::string& inp
     }
   } catch (const dnnl::error& e) {
     throw VisionError(std::string("oneDNN engine: a primitive could not be built: ") + e.what());
+  } catch (const std::bad_alloc&) {
+    throw VisionError("oneDNN engine: out of memory while building the network");
   }
   for (const std::string& out : model.graph_outputs) {
     if (!m.tensors.count(out)) throw VisionError("oneDNN engine: the graph output '" + out + "' is not computed by any node");
@@ -483,6 +508,8 @@ std::vector<cv::Mat> OneDnnNetwork::forward(const cv::Mat& input, const std::vec
     cv::transpose(chw, hwc);
   }
   omp_set_num_threads(m.threads);  // oneDNN's OpenMP regions take the calling thread's setting
+  // Host loops read the primitives' outputs directly: with oneDNN's OpenMP runtime (Debian's build) a CPU
+  // stream executes each primitive before execute() returns.
   for (const auto& step : m.steps) step();
   m.stream.wait();
   omp_pause_resource_all(omp_pause_soft);

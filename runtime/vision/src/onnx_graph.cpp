@@ -312,10 +312,10 @@ std::string encodeOnnxTensor(const OnnxTensor& t) {
   std::string raw;  // little-endian, as ONNX's raw_data
   if (t.data_type == OnnxTensor::kFloat) {
     raw.resize(t.floats.size() * 4);
-    std::memcpy(raw.data(), t.floats.data(), raw.size());
+    if (!raw.empty()) std::memcpy(raw.data(), t.floats.data(), raw.size());
   } else if (t.data_type == OnnxTensor::kInt64) {
     raw.resize(t.ints.size() * 8);
-    std::memcpy(raw.data(), t.ints.data(), raw.size());
+    if (!raw.empty()) std::memcpy(raw.data(), t.ints.data(), raw.size());
   } else if (t.data_type == OnnxTensor::kInt32) {
     for (const std::int64_t v : t.ints) {
       const auto v32 = static_cast<std::int32_t>(v);
@@ -401,7 +401,7 @@ void appendOnnxAttribute(OnnxNode& node, const OnnxAttribute& attribute) {
       break;
     case OnnxAttribute::kFloats: {
       std::string packed(attribute.floats.size() * 4, '\0');
-      std::memcpy(packed.data(), attribute.floats.data(), packed.size());
+      if (!packed.empty()) std::memcpy(packed.data(), attribute.floats.data(), packed.size());
       putBytes(a, kAttributeFloats, packed);
       break;
     }
