@@ -143,7 +143,8 @@ ffi_add_gtest(sim_tests
   SOURCES sim/sim_geometry_test.cpp
           sim/sim_dynamics_test.cpp
           sim/world_loader_test.cpp
-  LIBS ffi::sim opencv_imgcodecs)
+          sim/world_generator_test.cpp
+  LIBS ffi::sim opencv_imgcodecs nlohmann_json::nlohmann_json)
 target_compile_definitions(sim_tests PRIVATE FFI_SIM_EXE="$<TARGET_FILE:ffi-sim>")
 add_dependencies(sim_tests ffi-sim)
 

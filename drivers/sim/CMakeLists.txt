@@ -10,8 +10,9 @@ ffi_library(sim SOURCES
   src/agent_motion.cpp
   src/scripted_operator.cpp
   src/simulation.cpp
-  src/world_drawing.cpp)
-target_link_libraries(ffi_sim PUBLIC ffi::drivers opencv_core opencv_imgproc PRIVATE yaml-cpp opencv_imgcodecs)
+  src/world_drawing.cpp
+  src/world_generator.cpp)
+target_link_libraries(ffi_sim PUBLIC ffi::drivers opencv_core opencv_imgproc PRIVATE ffi::config yaml-cpp opencv_imgcodecs)
 # World files may take textures from the shared data folder ("shared:datasets/..."): $FFI_SHARED_DIR, else this.
 target_compile_definitions(ffi_sim PRIVATE FFI_DEFAULT_SHARED_DIR="${FFI_SHARED_DIR}")
 

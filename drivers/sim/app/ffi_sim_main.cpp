@@ -1,21 +1,89 @@
-// ffi-sim: look at simulator worlds.
+// ffi-sim: look at simulator worlds, and make random ones.
 //   ffi-sim render WORLD -o DIR [--pose X Y THETA_DEG] [--scenario NAME] [--time T]
 //   ffi-sim scenarios WORLD
+//   ffi-sim generate -o WORLD.yaml [--kind outdoor|indoor] [--seed N] [--length M] [--people N] [--config FILE] [--force] [--json]
 #include <CLI/CLI.hpp>
+#include <nlohmann/json.hpp>
 #include <opencv2/core/utils/logger.hpp>
 #include <opencv2/imgcodecs.hpp>
 
 #include <filesystem>
+#include <fstream>
+#include <iomanip>
+#include <optional>
 #include <iostream>
 
 #include "ffi/cli/command_line.hpp"
 #include "ffi/sim/simulation.hpp"
 #include "ffi/sim/world_drawing.hpp"
+#include "ffi/sim/world_generator.hpp"
 #include "ffi/sim/world_loader.hpp"
+
+namespace {
+
+struct GenerateOptions {
+  std::string output, kind = "outdoor", config_file;
+  std::optional<int> seed, people;
+  std::optional<double> length_m;
+  bool force = false, json = false;
+};
+
+// Lays a random world (ffi/sim/world_generator.hpp), checks that it loads in every scenario, writes it to
+// OUTPUT.partial and renames it (an existing file is kept unless --force).
+int generate(const GenerateOptions& o) {
+  namespace fs = std::filesystem;
+  ffi::sim::WorldGeneratorConfig config = !o.config_file.empty() ? ffi::sim::loadWorldGeneratorConfig(o.config_file)
+                                          : ffi::sim::WorldGeneratorConfig::forKind(o.kind == "indoor" ? ffi::sim::GeneratedKind::indoor
+                                                                                                   : ffi::sim::GeneratedKind::outdoor);
+  if (o.seed) config.seed = *o.seed;
+  if (o.people) config.people = *o.people;
+  if (o.length_m) config.length_m = *o.length_m;
+  const ffi::sim::GeneratedWorld world = ffi::sim::generateWorld(config);
+  for (const std::string scenario : {"", "static", "dynamic"}) ffi::sim::loadWorldFromString(world.yaml, o.output, scenario);
+  if (fs::exists(o.output) && !o.force) {
+    std::cerr << "ffi-sim: " << o.output << " exists; give --force to replace it\n";
+    return ffi::cli::kExitUsage;
+  }
+  const std::string partial = o.output + ".partial";
+  {
+    std::ofstream out(partial, std::ios::trunc);
+    out << world.yaml;
+    out.close();
+    if (!out) {
+      std::error_code ignored;
+      fs::remove(partial, ignored);
+      std::cerr << "ffi-sim: cannot write " << partial << "\n";
+      return ffi::cli::kExitUsage;
+    }
+  }
+  fs::rename(partial, o.output);
+  if (o.json) {
+    std::cout << nlohmann::json{{"file", o.output},
+                                {"kind", config.kind == ffi::sim::GeneratedKind::indoor ? "indoor" : "outdoor"},
+                                {"seed", config.seed},
+                                {"route_length_m", world.route_length_m},
+                                {"straights", world.straights},
+                                {"sharpest_turn_deg", world.sharpest_turn_deg},
+                                {"walls", world.walls},
+                                {"boxes", world.boxes},
+                                {"pillars", world.pillars},
+                                {"people", world.people}}
+                     .dump()
+              << "\n";
+  } else {
+    std::cout << "wrote " << o.output << ": a route of " << std::fixed << std::setprecision(1) << world.route_length_m << " m in "
+              << world.straights << " straights (sharpest turn " << std::setprecision(0) << world.sharpest_turn_deg << " degrees), "
+              << world.walls << " wall pieces, " << world.pillars << " trees or pillars, " << world.boxes << " boxes, " << world.people
+              << " people (scenario dynamic)\nlook at it with: ffi-sim render " << o.output << " -o DIR\n";
+  }
+  return 0;
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   cv::utils::logging::setLogLevel(cv::utils::logging::LOG_LEVEL_ERROR);
-  CLI::App app{"ffi-sim: render simulator worlds (top-down plan, camera image, LiDAR scan)"};
+  CLI::App app{"ffi-sim: render simulator worlds (top-down plan, camera image, LiDAR scan), list their scenarios, generate random ones"};
   app.require_subcommand(1);
   std::string world_file, out_dir = "sim-render", scenario;
   std::vector<double> pose;
@@ -28,8 +96,19 @@ int main(int argc, char** argv) {
   render->add_option("--time", at_time, "simulated time (s) at which to show the agents")->capture_default_str()->check(ffi::cli::finiteIn(0.0, 1e6));
   CLI::App* list = app.add_subcommand("scenarios", "List the scenarios a world file defines");
   list->add_option("world", world_file, "world file (YAML)")->required()->check(CLI::ExistingFile);
+  GenerateOptions gen;
+  CLI::App* generate_cmd = app.add_subcommand("generate", "Write a random world (a route lined with facades or corridor walls, trees, boxes, people crossing) to test on places nobody tuned for");
+  generate_cmd->add_option("-o,--output", gen.output, "world file to write (YAML)")->required();
+  generate_cmd->add_option("--kind", gen.kind, "outdoor or indoor (sets the other defaults; docs/simulator.md)")->capture_default_str()->check(CLI::IsMember({"outdoor", "indoor"}));
+  generate_cmd->add_option("--seed", gen.seed, "random seed (default 1): the same seed and parameters give the same file")->check(CLI::Range(0, 2147483647));
+  generate_cmd->add_option("--length", gen.length_m, "route length to reach, m (default 80 outdoors, 35 indoors)")->check(ffi::cli::finiteIn(10, 1000));
+  generate_cmd->add_option("--people", gen.people, "people who cross the path and stop in it (scenario dynamic)")->check(CLI::Range(0, 20));
+  generate_cmd->add_option("--config", gen.config_file, "YAML file with a `generate:` section (every parameter; --kind is then ignored)")->check(CLI::ExistingFile);
+  generate_cmd->add_flag("--force", gen.force, "replace an existing output file");
+  generate_cmd->add_flag("--json", gen.json, "print a JSON summary instead of text");
   if (const auto exit_code = ffi::cli::parseCommandLine(app, argc, argv)) return *exit_code;
   try {
+    if (*generate_cmd) return generate(gen);
     if (*list) {
       for (const auto& name : ffi::sim::worldScenarios(world_file)) std::cout << name << "\n";
       return 0;

@@ -29,6 +29,11 @@ double distanceToSegment(Vec2 p, Vec2 a, Vec2 b) {
   return norm(p - (a + u * ab));
 }
 
+double distanceBetweenSegments(Vec2 a, Vec2 b, Vec2 c, Vec2 d) {
+  if (segmentsIntersect(a, b, c, d)) return 0.0;
+  return std::min({distanceToSegment(a, c, d), distanceToSegment(b, c, d), distanceToSegment(c, a, b), distanceToSegment(d, a, b)});
+}
+
 std::array<std::pair<Vec2, Vec2>, 4> boxEdges(Vec2 centre, Vec2 size, double yaw) {
   const double c = std::cos(yaw), s = std::sin(yaw), hx = size.x / 2, hy = size.y / 2;
   const auto corner = [&](double x, double y) { return Vec2{centre.x + c * x - s * y, centre.y + s * x + c * y}; };

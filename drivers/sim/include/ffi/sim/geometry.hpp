@@ -23,6 +23,9 @@ bool segmentsIntersect(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
 // Distance from p to segment ab.
 double distanceToSegment(Vec2 p, Vec2 a, Vec2 b);
 
+// Least distance between segments ab and cd (0 when they intersect).
+double distanceBetweenSegments(Vec2 a, Vec2 b, Vec2 c, Vec2 d);
+
 // The four edges of a box, counter-clockwise.
 std::array<std::pair<Vec2, Vec2>, 4> boxEdges(const BoxSpec& box);
 std::array<std::pair<Vec2, Vec2>, 4> boxEdges(Vec2 centre, Vec2 size, double yaw);
