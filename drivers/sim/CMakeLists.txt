@@ -19,3 +19,4 @@ target_compile_definitions(ffi_sim PRIVATE FFI_DEFAULT_SHARED_DIR="${FFI_SHARED_
 add_executable(ffi-sim app/ffi_sim_main.cpp)
 target_link_libraries(ffi-sim PRIVATE ffi::sim ffi::cli opencv_imgcodecs CLI11::CLI11 nlohmann_json::nlohmann_json ffi_warnings)
 install(TARGETS ffi-sim RUNTIME DESTINATION ${CMAKE_INSTALL_BINDIR})
+set_source_files_properties(src/world_generator.cpp PROPERTIES COMPILE_OPTIONS "-ffp-contract=off")  # the same world file on every machine

@@ -22,8 +22,6 @@ using namespace ffi::sim;
 
 namespace {
 
-// Coordinates are written with two decimals: distances may come out 0.01 m under what was laid.
-constexpr double kRounding = 0.015;
 
 double pathLength(const World& w) {
   double length = 0.0;
@@ -37,48 +35,73 @@ double distanceToPath(const World& w, Vec2 a, Vec2 b) {
   return d;
 }
 
-void expectPromisesKept(const WorldGeneratorConfig& c) {
+// The promises hold in the file as written (two decimals): no tolerance on distances. `all_people`: every
+// person asked for was laid (the defaults leave room for them).
+void expectPromisesKept(const WorldGeneratorConfig& c, bool all_people = true) {
   const std::string what = std::string(c.kind == GeneratedKind::indoor ? "indoor" : "outdoor") + " seed " + std::to_string(c.seed);
   const GeneratedWorld generated = generateWorld(c);
   const World w = loadWorldFromString(generated.yaml, what, "static");
   EXPECT_GE(pathLength(w), c.length_m - 0.05) << what;
-  EXPECT_LE(pathLength(w), c.length_m + c.segment_max_m) << what;
+  EXPECT_LE(pathLength(w), c.length_m + c.segment_min_m + 0.05) << what;
   EXPECT_NEAR(pathLength(w), generated.route_length_m, 0.05) << what;
   ASSERT_EQ(static_cast<int>(w.teach_path.size()), generated.straights + 1) << what;
+  // A waypoint moved by up to 0.0071 m turns a straight of L metres by up to 0.0142 / L rad.
+  const double turn_tolerance = 0.0142 / c.segment_min_m * 2.0 * 180.0 / M_PI + 0.01;
   for (std::size_t k = 1; k + 1 < w.teach_path.size(); ++k) {
     const Vec2 a = w.teach_path[k] - w.teach_path[k - 1], b = w.teach_path[k + 1] - w.teach_path[k];
     const double turn = std::abs(std::atan2(cross(a, b), dot(a, b))) * 180.0 / M_PI;
-    EXPECT_GE(turn, c.turn_min_deg - 0.2) << what << " turn at waypoint " << k;
-    EXPECT_LE(turn, c.turn_max_deg + 0.2) << what << " turn at waypoint " << k;
+    EXPECT_GE(turn, c.turn_min_deg - turn_tolerance) << what << " turn at waypoint " << k;
+    EXPECT_LE(turn, c.turn_max_deg + turn_tolerance) << what << " turn at waypoint " << k;
   }
   for (std::size_t i = 0; i + 1 < w.teach_path.size(); ++i) {
     for (std::size_t j = i + 2; j + 1 < w.teach_path.size(); ++j) {
-      EXPECT_GE(distanceBetweenSegments(w.teach_path[i], w.teach_path[i + 1], w.teach_path[j], w.teach_path[j + 1]), c.path_separation_m - kRounding)
+      EXPECT_GE(distanceBetweenSegments(w.teach_path[i], w.teach_path[i + 1], w.teach_path[j], w.teach_path[j + 1]), c.path_separation_m)
           << what << " straights " << i << " and " << j;
     }
   }
   ASSERT_FALSE(w.walls.empty()) << what;
   EXPECT_EQ(static_cast<int>(w.walls.size()), generated.walls) << what;
   for (std::size_t i = 0; i < w.walls.size(); ++i) {
-    EXPECT_GE(distanceToPath(w, w.walls[i].from, w.walls[i].to), c.clearance_m - kRounding) << what << " walls[" << i << "]";
+    EXPECT_GE(distanceToPath(w, w.walls[i].from, w.walls[i].to), c.clearance_m) << what << " walls[" << i << "]";
   }
   for (std::size_t i = 0; i < w.boxes.size(); ++i) {
-    for (const auto& [a, b] : boxEdges(w.boxes[i])) EXPECT_GE(distanceToPath(w, a, b), c.clearance_m - kRounding) << what << " boxes[" << i << "]";
+    for (const auto& [a, b] : boxEdges(w.boxes[i])) EXPECT_GE(distanceToPath(w, a, b), c.clearance_m) << what << " boxes[" << i << "]";
   }
   for (std::size_t i = 0; i < w.pillars.size(); ++i) {
-    EXPECT_GE(distanceToPath(w, w.pillars[i].centre, w.pillars[i].centre) - w.pillars[i].radius, c.clearance_m - kRounding) << what << " pillars[" << i << "]";
+    EXPECT_GE(distanceToPath(w, w.pillars[i].centre, w.pillars[i].centre) - w.pillars[i].radius, c.clearance_m) << what << " pillars[" << i << "]";
   }
   EXPECT_TRUE(w.agents.empty()) << what;
   const World dynamic = loadWorldFromString(generated.yaml, what, "dynamic");
   ASSERT_EQ(static_cast<int>(dynamic.agents.size()), generated.people) << what;
-  EXPECT_GE(generated.people, std::min(c.people, 1)) << what << ": nobody could be placed";
+  if (all_people) {
+    EXPECT_EQ(generated.people, c.people) << what;
+  }
   for (const AgentSpec& person : dynamic.agents) {
     ASSERT_EQ(person.waypoints.size(), 3u) << what;
     EXPECT_LT(distanceToPath(dynamic, person.waypoints[1], person.waypoints[1]), 0.02) << what << " " << person.name << " stops on the path";
-    EXPECT_GT(distanceToPath(dynamic, person.waypoints[0], person.waypoints[0]), 0.8)
+    EXPECT_GT(distanceToPath(dynamic, person.waypoints[0], person.waypoints[0]), 0.45)
         << what << " " << person.name << " comes from beside it";
-    EXPECT_GT(distanceToPath(dynamic, person.waypoints[2], person.waypoints[2]), 0.8) << what << " " << person.name << " comes from beside it";
+    EXPECT_GT(distanceToPath(dynamic, person.waypoints[2], person.waypoints[2]), 0.45) << what << " " << person.name << " comes from beside it";
     EXPECT_GT(person.pause_s, 0.0) << what;
+    // Clear of every surface all the way across (a person is a 0.3 m cylinder).
+    for (std::size_t leg = 0; leg + 1 < person.waypoints.size(); ++leg) {
+      const Vec2 a = person.waypoints[leg], b = person.waypoints[leg + 1];
+      for (std::size_t i = 0; i < dynamic.walls.size(); ++i) {
+        EXPECT_GE(distanceBetweenSegments(a, b, dynamic.walls[i].from, dynamic.walls[i].to), person.radius) << what << " " << person.name << " walks into walls[" << i << "]";
+      }
+      for (std::size_t i = 0; i < dynamic.pillars.size(); ++i) {
+        EXPECT_GE(distanceToSegment(dynamic.pillars[i].centre, a, b), dynamic.pillars[i].radius + person.radius) << what << " " << person.name << " walks into pillars[" << i << "]";
+      }
+      for (std::size_t i = 0; i < dynamic.boxes.size(); ++i) {
+        for (const auto& [e0, e1] : boxEdges(dynamic.boxes[i])) {
+          EXPECT_GE(distanceBetweenSegments(a, b, e0, e1), person.radius) << what << " " << person.name << " walks into boxes[" << i << "]";
+        }
+      }
+    }
+    // On the path when the robot, at the teach's 0.5 m/s, is still a few metres before the crossing.
+    const double walk_s = norm(person.waypoints[1] - person.waypoints[0]) / person.speed;
+    const double trigger_along = std::sqrt(std::max(0.0, std::pow(person.start_when_robot_within, 2) - std::pow(norm(person.waypoints[1] - person.waypoints[0]), 2)));
+    EXPECT_GT(trigger_along - 0.5 * walk_s, 2.0) << what << " " << person.name << " reaches the path after the robot";
   }
   EXPECT_NO_THROW(loadWorldFromString(generated.yaml, what, c.kind == GeneratedKind::indoor ? "dim" : "evening")) << what;
 }
@@ -131,7 +154,22 @@ TEST(WorldGenerator, ParametersAtTheirLimitsStillKeepThePromises) {
   c.turn_min_deg = c.turn_max_deg = 120.0;  // sharp zig-zags
   c.half_width_min_m = c.half_width_max_m = 4.0;
   c.people = 5;
-  expectPromisesKept(c);
+  expectPromisesKept(c, false);
+  c = withSeed(GeneratedKind::outdoor, 2);
+  c.length_m = 1000.0;  // the longest route, gentle turns, people all along it
+  c.turn_min_deg = 0.0;
+  c.turn_max_deg = 30.0;
+  c.people = 20;
+  expectPromisesKept(c, false);
+  c = withSeed(GeneratedKind::outdoor, 3);
+  c.segment_min_m = 2.0;  // short straights, hairpins, walls as near as allowed, the path allowed to cross itself
+  c.segment_max_m = 4.0;
+  c.turn_min_deg = c.turn_max_deg = 150.0;
+  c.half_width_min_m = c.half_width_max_m = 0.6;
+  c.clearance_m = 0.55;
+  c.path_separation_m = 0.0;
+  c.people = 20;
+  expectPromisesKept(c, false);
   c = withSeed(GeneratedKind::indoor, 3);
   c.turn_min_deg = c.turn_max_deg = 0.0;  // one straight corridor
   c.trees_per_100m = c.boxes_per_100m = 0.0;
@@ -146,6 +184,11 @@ TEST(WorldGenerator, TheSameParametersGiveTheSameFileAndAnotherSeedAnotherWorld)
   EXPECT_NE(generateWorld(c).yaml, generateWorld(withSeed(GeneratedKind::outdoor, 8)).yaml);
   const std::string text = generateWorld(c).yaml;
   EXPECT_NE(text.find("# generate: {kind: outdoor, seed: 7, length_m: 80"), std::string::npos) << "the parameters are recorded in the file";
+  // A value with more digits than the record keeps: the world is laid from the value as recorded, so the
+  // record writes the same file again.
+  WorldGeneratorConfig fine = c;
+  fine.length_m = 80.000000001;
+  EXPECT_EQ(generateWorld(fine).yaml, text);
 }
 
 TEST(WorldGenerator, EveryNumericParameterOutsideItsRangeIsRefusedByName) {
@@ -186,6 +229,17 @@ TEST(WorldGenerator, InconsistentOrImpossibleParametersAreRefusedWithWhatToChang
   c.segment_max_m = 5.0;
   c.path_separation_m = 100.0;
   EXPECT_NE(generationError(c).find("path_separation_m"), std::string::npos) << generationError(c);
+  c = withSeed(GeneratedKind::outdoor, 1);
+  c.length_m = 300.0;
+  c.turn_min_deg = c.turn_max_deg = 0.0;  // a straight line always keeps apart: this one must succeed
+  EXPECT_EQ(generationError(c), "");
+  c.segment_min_m = c.segment_max_m = 10.0;  // hairpins: each straight ends 5 m from the one before
+  c.turn_min_deg = c.turn_max_deg = 150.0;
+  c.path_separation_m = 9.9;
+  EXPECT_NE(generationError(c).find("turn_max_deg"), std::string::npos) << generationError(c);
+  c = WorldGeneratorConfig::forKind(GeneratedKind::indoor);
+  c.wall_height_min_m = c.wall_height_max_m = 1.5;
+  EXPECT_NE(generationError(c).find("generate.wall_height_max_m"), std::string::npos) << generationError(c);
 }
 
 TEST(WorldGenerator, AConfigurationFileStartsFromItsKindsDefaultsAndRefusesUnknownKeys) {
@@ -204,6 +258,7 @@ TEST(WorldGenerator, AConfigurationFileStartsFromItsKindsDefaultsAndRefusesUnkno
   std::ofstream(file) << "generate: {peeple: 3}\n";
   try {
     loadWorldGeneratorConfig(file);
+    ADD_FAILURE() << "a misspelled key was accepted";
   } catch (const std::exception& e) {
     EXPECT_NE(std::string(e.what()).find("peeple"), std::string::npos) << e.what();
   }
@@ -229,7 +284,10 @@ TEST(WorldGenerator, TheCommandWritesAWorldThatRendersAndKeepsAnExistingFile) {
   std::ifstream after_stream(out);
   EXPECT_EQ(before, std::string((std::istreambuf_iterator<char>(after_stream)), std::istreambuf_iterator<char>())) << "the existing file was changed";
   EXPECT_EQ(ffi::test::runCommand(std::string(FFI_SIM_EXE) + " generate -o " + out + " --seed 9 --force", dir.path()).exit_code, 0);
-  for (const char* bad : {" --kind underwater", " --length nan", " --length 5", " --people -1", " --seed -3"}) {
+  std::ofstream(dir / "p.yaml") << "generate: {kind: indoor}\n";
+  const std::string with_config = " --config " + (dir / "p.yaml").string();
+  for (const std::string& bad : {std::string(" --kind underwater"), std::string(" --length nan"), std::string(" --length 5"), std::string(" --people -1"),
+                                std::string(" --seed -3"), " --kind outdoor" + with_config}) {
     r = ffi::test::runCommand(std::string(FFI_SIM_EXE) + " generate -o " + (dir / "x.yaml").string() + bad, dir.path());
     EXPECT_EQ(r.exit_code, 2) << bad << ": " << r.err;
     EXPECT_FALSE(std::filesystem::exists(dir / "x.yaml")) << bad;

@@ -39,14 +39,15 @@ int generate(const GenerateOptions& o) {
   if (o.people) config.people = *o.people;
   if (o.length_m) config.length_m = *o.length_m;
   const ffi::sim::GeneratedWorld world = ffi::sim::generateWorld(config);
-  for (const std::string scenario : {"", "static", "dynamic"}) ffi::sim::loadWorldFromString(world.yaml, o.output, scenario);
+  const bool indoor = config.kind == ffi::sim::GeneratedKind::indoor;
+  for (const std::string scenario : {"", "static", "dynamic", indoor ? "dim" : "evening"}) ffi::sim::loadWorldFromString(world.yaml, o.output, scenario);
   if (fs::exists(o.output) && !o.force) {
     std::cerr << "ffi-sim: " << o.output << " exists; give --force to replace it\n";
     return ffi::cli::kExitUsage;
   }
   const std::string partial = o.output + ".partial";
   {
-    std::ofstream out(partial, std::ios::trunc);
+    std::ofstream out(partial, std::ios::trunc | std::ios::binary);
     out << world.yaml;
     out.close();
     if (!out) {
@@ -56,25 +57,36 @@ int generate(const GenerateOptions& o) {
       return ffi::cli::kExitUsage;
     }
   }
-  fs::rename(partial, o.output);
+  std::error_code renamed;
+  fs::rename(partial, o.output, renamed);
+  if (renamed) {
+    std::error_code ignored;
+    fs::remove(partial, ignored);
+    std::cerr << "ffi-sim: cannot rename " << partial << " to " << o.output << ": " << renamed.message() << "\n";
+    return ffi::cli::kExitUsage;
+  }
   if (o.json) {
     std::cout << nlohmann::json{{"file", o.output},
-                                {"kind", config.kind == ffi::sim::GeneratedKind::indoor ? "indoor" : "outdoor"},
+                                {"kind", indoor ? "indoor" : "outdoor"},
                                 {"seed", config.seed},
                                 {"route_length_m", world.route_length_m},
                                 {"straights", world.straights},
                                 {"sharpest_turn_deg", world.sharpest_turn_deg},
                                 {"walls", world.walls},
                                 {"boxes", world.boxes},
+                                {"boxes_asked", world.boxes_asked},
                                 {"pillars", world.pillars},
-                                {"people", world.people}}
+                                {"pillars_asked", world.pillars_asked},
+                                {"people", world.people},
+                                {"people_asked", config.people}}
                      .dump()
               << "\n";
   } else {
     std::cout << "wrote " << o.output << ": a route of " << std::fixed << std::setprecision(1) << world.route_length_m << " m in "
               << world.straights << " straights (sharpest turn " << std::setprecision(0) << world.sharpest_turn_deg << " degrees), "
-              << world.walls << " wall pieces, " << world.pillars << " trees or pillars, " << world.boxes << " boxes, " << world.people
-              << " people (scenario dynamic)\nlook at it with: ffi-sim render " << o.output << " -o DIR\n";
+              << world.walls << " wall pieces, " << world.pillars << " of " << world.pillars_asked << (indoor ? " pillars, " : " trees, ")
+              << world.boxes << " of " << world.boxes_asked << " boxes, " << world.people << " of " << config.people
+              << " people (scenario dynamic; what found no room beside the path was left out)\nlook at it with: ffi-sim render " << o.output << " -o DIR\n";
   }
   return 0;
 }
@@ -99,11 +111,13 @@ int main(int argc, char** argv) {
   GenerateOptions gen;
   CLI::App* generate_cmd = app.add_subcommand("generate", "Write a random world (a route lined with facades or corridor walls, trees, boxes, people crossing) to test on places nobody tuned for");
   generate_cmd->add_option("-o,--output", gen.output, "world file to write (YAML)")->required();
-  generate_cmd->add_option("--kind", gen.kind, "outdoor or indoor (sets the other defaults; docs/simulator.md)")->capture_default_str()->check(CLI::IsMember({"outdoor", "indoor"}));
-  generate_cmd->add_option("--seed", gen.seed, "random seed (default 1): the same seed and parameters give the same file")->check(CLI::Range(0, 2147483647));
+  CLI::Option* kind_option = generate_cmd->add_option("--kind", gen.kind, "outdoor or indoor (sets the other defaults; docs/simulator.md)")->capture_default_str()->check(CLI::IsMember({"outdoor", "indoor"}));
+  generate_cmd->add_option("--seed", gen.seed, "random seed (default 1): the same seed and parameters give the same file")->check(CLI::Range(0, 9999999));
   generate_cmd->add_option("--length", gen.length_m, "route length to reach, m (default 80 outdoors, 35 indoors)")->check(ffi::cli::finiteIn(10, 1000));
   generate_cmd->add_option("--people", gen.people, "people who cross the path and stop in it (scenario dynamic)")->check(CLI::Range(0, 20));
-  generate_cmd->add_option("--config", gen.config_file, "YAML file with a `generate:` section (every parameter; --kind is then ignored)")->check(CLI::ExistingFile);
+  generate_cmd->add_option("--config", gen.config_file, "YAML file with a `generate:` section (every parameter, its `kind` included; --seed, --length and --people override it)")
+      ->check(CLI::ExistingFile)
+      ->excludes(kind_option);
   generate_cmd->add_flag("--force", gen.force, "replace an existing output file");
   generate_cmd->add_flag("--json", gen.json, "print a JSON summary instead of text");
   if (const auto exit_code = ffi::cli::parseCommandLine(app, argc, argv)) return *exit_code;

@@ -3,9 +3,11 @@
 #include <yaml-cpp/yaml.h>
 
 #include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <iomanip>
+#include <map>
 #include <optional>
 #include <random>
 #include <sstream>
@@ -20,6 +22,11 @@ namespace ffi::sim {
 namespace {
 
 constexpr double kPi = 3.141592653589793;
+// Coordinates are written with two decimals, which moves a point by up to 0.0071 m and a distance by up
+// to 0.0142 m: every distance promised is laid this much wider, so that the file keeps the promise.
+constexpr double kWritten = 0.015;
+constexpr double kPersonRadius = 0.3;
+constexpr double kTeachSpeed = 0.5;  // m/s, the scripted operator's cruise speed (scripted_operator.hpp)
 
 const std::map<std::string, GeneratedKind> kKinds{{"outdoor", GeneratedKind::outdoor}, {"indoor", GeneratedKind::indoor}};
 
@@ -30,7 +37,7 @@ using C = WorldGeneratorConfig;
 const FieldTable<C>& fields() {
   static const FieldTable<C> table{
       {"kind", config::enumMember(&C::kind, kKinds), "", 0, 0, "outdoor (facades, trees, open sky) or indoor (corridors under a ceiling); sets the other defaults"},
-      {"seed", &C::seed, "", 0, 2147483647, "random seed: the same seed and parameters give the same world file"},
+      {"seed", &C::seed, "", 0, 9999999, "random seed: the same seed and parameters give the same world file"},
       {"length_m", &C::length_m, "m", 10, 1000, "route length to reach (the last straight may overshoot)"},
       {"segment_min_m", &C::segment_min_m, "m", 2, 200, "shortest straight between two turns"},
       {"segment_max_m", &C::segment_max_m, "m", 2, 200, "longest straight between two turns"},
@@ -80,16 +87,25 @@ std::optional<Route> layRoute(const C& c, Random& rng) {
   Route r;
   r.points.push_back({0.0, 0.0});
   double heading = rng.uniform(-kPi, kPi);
-  while (r.length < c.length_m) {
+  const double separation = c.path_separation_m > 0.0 ? c.path_separation_m + kWritten : 0.0;
+  while (r.length < c.length_m - 1e-9) {
     bool placed = false;
     for (int attempt = 0; attempt < 60 && !placed; ++attempt) {
       const double remaining = c.length_m - r.length;
-      const double length = remaining <= c.segment_max_m ? std::max(remaining, c.segment_min_m) : rng.uniform(c.segment_min_m, c.segment_max_m);
-      const double turn = r.points.size() > 1 ? rng.sign() * rng.uniform(c.turn_min_deg, c.turn_max_deg) : 0.0;
+      const bool last = remaining <= c.segment_max_m;
+      const double length = last ? std::max(remaining, c.segment_min_m) : rng.uniform(c.segment_min_m, c.segment_max_m);
+      double turn = 0.0;
+      if (r.points.size() > 1) {
+        const double sign = rng.sign();  // two statements: the order of two draws in one expression is unspecified
+        turn = sign * rng.uniform(c.turn_min_deg, c.turn_max_deg);
+      }
       const double h = heading + turn * kPi / 180.0;
       const Vec2 a = r.points.back(), b = a + length * direction(h);
       bool apart = true;
-      for (std::size_t k = 0; k + 2 < r.points.size() && apart; ++k) apart = distanceBetweenSegments(r.points[k], r.points[k + 1], a, b) >= c.path_separation_m;
+      for (std::size_t k = 0; k + 2 < r.points.size() && apart; ++k) apart = distanceBetweenSegments(r.points[k], r.points[k + 1], a, b) >= separation;
+      // The next straight starts at b and will be held apart from the one before this: a b too near it
+      // would leave no way on (every later draw would fail), so it is drawn again now.
+      if (apart && !last && r.points.size() > 1) apart = distanceToSegment(b, r.points[r.points.size() - 2], a) >= separation;
       if (!apart) continue;
       if (r.points.size() > 1) r.turns_deg.push_back(turn);
       r.points.push_back(b);
@@ -144,13 +160,18 @@ std::vector<Wall> layWalls(const C& c, const Route& route, const std::vector<std
                            const std::vector<std::string>& facades, Random& rng) {
   const bool indoor = c.kind == GeneratedKind::indoor;
   const std::size_t n = route.points.size() - 1;
+  const double clearance = c.clearance_m + kWritten;
   std::vector<Wall> walls;
+  // The far end: a facade across the route's end that the robot sees arriving (half of the worlds), or
+  // open ground; the side walls of the last straight stop half a metre before it.
+  const bool end_facade = rng.chance(0.5);
+  const double end_facade_at = rng.uniform(6.0, 15.0);
   for (int side = 0; side < 2; ++side) {
     const double s = side == 0 ? 1.0 : -1.0;
     std::vector<double> t0(n, 0.0), t1(n, 0.0);
     for (std::size_t i = 0; i < n; ++i) t1[i] = norm(route.points[i + 1] - route.points[i]);
     t0[0] = -rng.uniform(1.0, 5.0);
-    t1[n - 1] += rng.uniform(3.0, 10.0);
+    t1[n - 1] += end_facade ? end_facade_at - 0.5 : rng.uniform(3.0, 10.0);
     for (std::size_t i = 0; i + 1 < n; ++i) {
       const Vec2 pa = route.points[i], pb = route.points[i + 1];
       const double la = norm(pb - pa), lb = norm(route.points[i + 2] - pb);
@@ -191,21 +212,21 @@ std::vector<Wall> layWalls(const C& c, const Route& route, const std::vector<std
         }
         for (const auto& [from, to] : parts) {
           const Wall wall{p + from * u + off, p + to * u + off, height, texture};
-          if (distanceToRoute(route, wall.from, wall.to) >= c.clearance_m) walls.push_back(wall);
+          if (distanceToRoute(route, wall.from, wall.to) >= clearance) walls.push_back(wall);
         }
         t += piece;
       }
     }
   }
-  // The far end: a facade across the route's end that the robot sees arriving, or open ground.
-  if (rng.chance(0.5)) {
+  if (end_facade) {
     const Vec2 end = route.points.back(), before = route.points[n - 1];
     const Vec2 u = (1.0 / norm(end - before)) * (end - before);
-    const Vec2 centre = end + rng.uniform(6.0, 15.0) * u;
-    const double half = c.half_width_max_m;
-    const Wall wall{centre + half * leftOf(u), centre - half * leftOf(u), rng.uniform(c.wall_height_min_m, c.wall_height_max_m),
+    const Vec2 centre = end + end_facade_at * u;
+    const double left = half_widths[n - 1][0] + 1.0, right = half_widths[n - 1][1] + 1.0;
+    const double height = rng.uniform(c.wall_height_min_m, c.wall_height_max_m);
+    const Wall wall{centre + left * leftOf(u), centre - right * leftOf(u), height,
                     facades[static_cast<std::size_t>(rng.below(static_cast<int>(facades.size())))]};
-    if (distanceToRoute(route, wall.from, wall.to) >= c.clearance_m) walls.push_back(wall);
+    if (distanceToRoute(route, wall.from, wall.to) >= clearance) walls.push_back(wall);
   }
   return walls;
 }
@@ -250,6 +271,17 @@ std::string recordedParameters(const C& c) {
   return out.c_str();
 }
 
+// A `generate:` mapping: `kind` first (its defaults), then every other key; unknown keys refused.
+WorldGeneratorConfig readParameters(const YAML::Node& node, const std::string& where) {
+  config::YamlSection section(node, where);
+  GeneratedKind kind = GeneratedKind::outdoor;
+  section.readEnum("kind", kind, kKinds);
+  WorldGeneratorConfig c = WorldGeneratorConfig::forKind(kind);
+  config::readFields(section, c, fields());
+  section.finish();
+  return c;
+}
+
 }  // namespace
 
 WorldGeneratorConfig WorldGeneratorConfig::forKind(GeneratedKind kind) {
@@ -261,7 +293,7 @@ WorldGeneratorConfig WorldGeneratorConfig::forKind(GeneratedKind kind) {
     c.segment_max_m = 12.0;
     c.turn_min_deg = 70.0;
     c.turn_max_deg = 100.0;
-    c.half_width_min_m = 0.9;
+    c.half_width_min_m = 1.1;
     c.half_width_max_m = 1.8;
     c.wall_height_min_m = 2.8;
     c.wall_height_max_m = 2.8;
@@ -290,6 +322,14 @@ void validate(const WorldGeneratorConfig& c) {
   pair("turn_min_deg", c.turn_min_deg, "turn_max_deg", c.turn_max_deg);
   pair("half_width_min_m", c.half_width_min_m, "half_width_max_m", c.half_width_max_m);
   pair("wall_height_min_m", c.wall_height_min_m, "wall_height_max_m", c.wall_height_max_m);
+  if (c.kind == GeneratedKind::indoor && c.wall_height_max_m < 2.2) {
+    throw std::runtime_error("generate.wall_height_max_m = " + config::shortDecimal(c.wall_height_max_m) +
+                             " is the ceiling indoors: it must be at least 2.2 m (the camera stands 1 m high, people 1.75 m)");
+  }
+  if (c.path_separation_m >= c.segment_max_m && c.length_m > 2.0 * c.segment_max_m) {
+    throw std::runtime_error("generate.path_separation_m = " + config::shortDecimal(c.path_separation_m) + " is not less than segment_max_m = " +
+                             config::shortDecimal(c.segment_max_m) + ": no third straight can keep that far from the first; lower it or allow longer straights");
+  }
   if (c.clearance_m >= c.half_width_min_m) {
     throw std::runtime_error("generate.clearance_m = " + config::shortDecimal(c.clearance_m) + " must be less than half_width_min_m = " +
                              config::shortDecimal(c.half_width_min_m) + " (walls nearer than the clearance would all be left out)");
@@ -304,17 +344,16 @@ WorldGeneratorConfig loadWorldGeneratorConfig(const std::filesystem::path& file)
       throw config::ConfigError(file.string() + ": unknown section '" + entry.first.as<std::string>() + "' (known: generate)");
     }
   }
-  config::YamlSection section(root["generate"], file.string() + ": generate");
-  GeneratedKind kind = GeneratedKind::outdoor;
-  config::YamlSection(root["generate"], file.string() + ": generate").readEnum("kind", kind, kKinds);
-  WorldGeneratorConfig c = WorldGeneratorConfig::forKind(kind);
-  config::readFields(section, c, fields());
-  section.finish();
+  WorldGeneratorConfig c = readParameters(root["generate"], file.string() + ": generate");
   validate(c);
   return c;
 }
 
-GeneratedWorld generateWorld(const WorldGeneratorConfig& c) {
+GeneratedWorld generateWorld(const WorldGeneratorConfig& asked) {
+  validate(asked);
+  // The world is laid from the parameters as the file records them (7 significant digits), so that the
+  // recorded line always writes the same file again.
+  const WorldGeneratorConfig c = readParameters(YAML::Load(recordedParameters(asked)), "generate");
   validate(c);
   const bool indoor = c.kind == GeneratedKind::indoor;
   Random rng(c.seed);
@@ -323,7 +362,7 @@ GeneratedWorld generateWorld(const WorldGeneratorConfig& c) {
   if (!laid) {
     throw std::runtime_error("generate: no route of " + config::shortDecimal(c.length_m) + " m keeps its straights " +
                              config::shortDecimal(c.path_separation_m) + " m apart in 200 tries (seed " + std::to_string(c.seed) +
-                             "): lower length_m or path_separation_m, or allow longer straights (segment_max_m)");
+                             "): lower length_m or path_separation_m, allow longer straights (segment_max_m) or sharper turns (turn_min_deg, turn_max_deg)");
   }
   const Route& route = *laid;
   const std::size_t n = route.points.size() - 1;
@@ -374,7 +413,7 @@ GeneratedWorld generateWorld(const WorldGeneratorConfig& c) {
       const double lo = c.clearance_m + radius + 0.3, hi = half_widths[i][side] - radius - 0.3;
       if (hi <= lo) continue;
       const Vec2 centre = besideRoute(route, i, t, (side == 0 ? 1.0 : -1.0) * rng.uniform(lo, hi));
-      if (distanceToRoute(route, centre) < c.clearance_m + radius || distanceToWalls(walls, centre, centre) < radius + 0.2 || !clearOfPillars(centre, radius)) continue;
+      if (distanceToRoute(route, centre) < c.clearance_m + kWritten + radius || distanceToWalls(walls, centre, centre) < radius + 0.2 || !clearOfPillars(centre, radius)) continue;
       pillars.push_back({centre, radius, indoor ? c.wall_height_max_m : rng.uniform(4.0, 9.0), "tree"});
       break;
     }
@@ -391,7 +430,7 @@ GeneratedWorld generateWorld(const WorldGeneratorConfig& c) {
       const Vec2 along = route.points[i + 1] - route.points[i];
       const double yaw = std::atan2(along.y, along.x);
       bool clear = clearOfPillars(centre, half_diagonal);
-      for (const auto& [a, b] : boxEdges(centre, size, yaw)) clear = clear && distanceToRoute(route, a, b) >= c.clearance_m && distanceToWalls(walls, a, b) >= 0.2;
+      for (const auto& [a, b] : boxEdges(centre, size, yaw)) clear = clear && distanceToRoute(route, a, b) >= c.clearance_m + kWritten && distanceToWalls(walls, a, b) >= 0.2;
       for (const Box& other : boxes) clear = clear && norm(other.centre - centre) >= norm(other.size) / 2.0 + half_diagonal + 0.3;
       if (!clear) continue;
       boxes.push_back({centre, size, yaw, indoor ? rng.uniform(0.75, 1.2) : rng.uniform(0.5, 1.2), "box"});
@@ -399,21 +438,43 @@ GeneratedWorld generateWorld(const WorldGeneratorConfig& c) {
     }
   }
 
-  // People: each walks from beside the path onto it, stops there, and walks on to the other side; they
-  // start when the robot comes near and are spread along the route, not at its first or last metres.
+  // People: each walks from beside the path onto it, stops there, and walks on to the other side. They are
+  // spread along the route (not its first or last metres) and start so as to reach the path when the robot,
+  // at the teach's speed, is 2.5 to 5 m before the crossing: the robot has to stop for them. A crossing is
+  // laid only where the person, from start to end, keeps clear of every wall, pillar and box, and starts and
+  // ends beside the whole path (not next to the straight round a corner).
   std::vector<Person> people;
+  const auto clearOfSurfaces = [&](Vec2 a, Vec2 b, double margin) {
+    if (distanceToWalls(walls, a, b) < margin) return false;
+    for (const Pillar& p : pillars) {
+      if (distanceToSegment(p.centre, a, b) < p.radius + margin) return false;
+    }
+    for (const Box& box : boxes) {
+      for (const auto& [e0, e1] : boxEdges(box.centre, box.size, box.yaw)) {
+        if (distanceBetweenSegments(e0, e1, a, b) < margin) return false;
+      }
+    }
+    return true;
+  };
   for (int k = 0; k < c.people; ++k) {
     const double margin = std::min(8.0, 0.2 * route.length);
-    for (int attempt = 0; attempt < 30; ++attempt) {
+    for (int attempt = 0; attempt < 40; ++attempt) {
       const double spread = attempt == 0 ? 0.08 : 0.3;  // near its share of the route first, then anywhere
       const double s = std::clamp(route.length * (k + 1) / (c.people + 1) + rng.uniform(-spread, spread) * route.length, margin, route.length - margin);
       const auto [i, t] = alongRoute(route, s);
-      const double side = rng.sign();
-      const double reach = std::clamp(std::min(half_widths[i][0], half_widths[i][1]) - 0.6, 0.9, indoor ? 1.5 : 5.0);
-      const Vec2 from = besideRoute(route, i, t, side * reach), to = besideRoute(route, i, t, -side * reach);
-      // Beside the path means beside all of it: not a start next to the straight round the corner.
-      if (distanceToRoute(route, from) < 0.9 * reach || distanceToRoute(route, to) < 0.9 * reach) continue;
-      people.push_back({{from, besideRoute(route, i, t, 0.0), to}, rng.uniform(0.8, 1.3), rng.uniform(3.0, 6.0), rng.uniform(6.0, 9.0),
+      const int side = rng.below(2);  // 0: from the left
+      const double cap = indoor ? 1.5 : 5.0;
+      const double reach = std::min(half_widths[i][side] - kPersonRadius - 0.3, cap);       // start: this far beside the path
+      const double beyond = std::min(half_widths[i][1 - side] - kPersonRadius - 0.3, cap);  // end: on the other side
+      if (reach < 0.5 || beyond < 0.5) continue;
+      const double sign = side == 0 ? 1.0 : -1.0;
+      const Vec2 from = besideRoute(route, i, t, sign * reach), to = besideRoute(route, i, t, -sign * beyond);
+      if (distanceToRoute(route, from) < 0.9 * reach || distanceToRoute(route, to) < 0.9 * beyond) continue;
+      if (!clearOfSurfaces(from, to, kPersonRadius + 0.15)) continue;
+      const double speed = rng.uniform(0.8, 1.3);
+      const double arrive_before = rng.uniform(2.5, 5.0);  // m between the robot and the crossing when the person is on it
+      const double trigger_along = arrive_before + kTeachSpeed * reach / speed;
+      people.push_back({{from, besideRoute(route, i, t, 0.0), to}, speed, rng.uniform(4.0, 8.0), std::hypot(trigger_along, reach),
                         "person_" + std::to_string(k)});
       break;
     }
@@ -431,7 +492,7 @@ GeneratedWorld generateWorld(const WorldGeneratorConfig& c) {
     << number(route.length) << " m, " << n << " straights";
   if (!route.turns_deg.empty()) y << ", turns of " << std::lround(gentlest) << " to " << std::lround(sharpest) << " degrees";
   y << ", " << walls.size() << " wall pieces, " << pillars.size() << (indoor ? " pillars, " : " trees, ") << boxes.size() << " boxes; "
-    << people.size() << " people cross the path and stop in it (scenario dynamic).\n"
+    << people.size() << (people.size() == 1 ? " person crosses" : " people cross") << " the path and stop" << (people.size() == 1 ? "s" : "") << " in it (scenario dynamic).\n"
     << "# Scenarios: static (no people), dynamic (as written), " << (indoor ? "dim" : "evening") << ". The parameters, for\n"
     << "# `ffi-sim generate --config FILE` (under `generate:`):\n"
     << "# generate: " << recordedParameters(c) << "\n";
@@ -493,6 +554,8 @@ GeneratedWorld generateWorld(const WorldGeneratorConfig& c) {
   out.boxes = static_cast<int>(boxes.size());
   out.pillars = static_cast<int>(pillars.size());
   out.people = static_cast<int>(people.size());
+  out.pillars_asked = pillar_count;
+  out.boxes_asked = box_count;
   return out;
 }
 
