@@ -29,7 +29,7 @@ endfunction()
 # short unit tests run beside them).
 ffi_add_gtest(closed_loop_tests
   SOURCES closed_loop/closed_loop_test.cpp
-  LIBS ffi::repeat nlohmann_json::nlohmann_json yaml-cpp
+  LIBS ffi::repeat ffi::sim nlohmann_json::nlohmann_json yaml-cpp
   TIMEOUT 1200
   RESOURCE_LOCK closed_loop_cpu)
 target_compile_definitions(closed_loop_tests PRIVATE FFI_MAP_EXE="$<TARGET_FILE:ffi-map>"

@@ -3,7 +3,7 @@
 // it: frames that arrive while the loop is busy are dropped). XFeat where the model is present, ORB
 // otherwise. Indoors: the office route (static, start offset, camera and LiDAR failures, two segments
 // stitched); outdoors: campus path 1 with a person stopping in the path; across seasons: the Michigan
-// park taught in July, repeated in January.
+// park taught in July, repeated in January; and a generated corridor nobody tuned for (ffi-sim generate).
 
 #include <gtest/gtest.h>
 
@@ -18,6 +18,7 @@
 #include <sstream>
 
 #include "ffi/repeat/cycle_record.hpp"
+#include "ffi/sim/world_generator.hpp"
 #include "run_command.hpp"
 #include "shared_data.hpp"
 #include "shared_fixture.hpp"
@@ -406,4 +407,57 @@ TEST(ClosedLoop, TaughtInSummerRepeatedInWinterArrivesAtTheEnd) {
   std::printf("[ info ] arrival by %s (%.2f m on odometry), end-point distance %.3f m (issue 13 asks 0.5 m)\n",
               summary["arrival"].get<std::string>().c_str(), summary.value("arrived_by_odometry_m", 0.0),
               summary["end_point_distance_m"].get<double>());
+}
+
+namespace {
+// A world nobody tuned for: corridors laid by the world generator (`ffi-sim generate --kind indoor --seed
+// 37`; the seed was chosen before the first run, in session 37, and not changed after it), taught without
+// people, mapped once per build folder. The fixture's name carries a hash of the world's text, so a
+// changed generator makes a new fixture instead of repeating an old map in a new world.
+std::filesystem::path generatedCorridor() {
+  ffi::sim::WorldGeneratorConfig config = ffi::sim::WorldGeneratorConfig::forKind(ffi::sim::GeneratedKind::indoor);
+  config.seed = 37;
+  const std::string yaml = ffi::sim::generateWorld(config).yaml;
+  const auto dir = ffi::test::sharedFixture("generated-corridor-" + std::to_string(std::hash<std::string>{}(yaml) % 1000000007) + "-" + backend(),
+                                            [&](const std::filesystem::path& d) {
+                                              std::ofstream(d / "world.yaml", std::ios::binary) << yaml;
+                                              teach((d / "world.yaml").string(), "", d / "teach.ffisession", d);
+                                              buildMap((d / "teach.ffisession").string(), d / "corridor.ffimap", d);
+                                            });
+  return dir;
+}
+}  // namespace
+
+// Repeated as taught (no people: at most 1.2 times the teach), then with its person: they walk across
+// the corridor 2.5 to 5 m before the robot and stay on the far side for good, 0.64 m beside the path in a
+// 2.4 m corridor, leaving a 1.5 m gap for a robot 0.6 m wide. Found in session 37: the robot gets past in
+// 1 of 4 seeds with the defaults (0.10 m from the person) and in 1 of 4 with the detour on; otherwise it
+// waits 0.15 m from them until its time limit (docs/benchmarks.md, "Worlds nobody tuned for"). So the
+// test holds what must always hold: no collision, more than 0.1 m of clearance, and a run that does not
+// arrive exits 1 and says why it stopped.
+TEST(ClosedLoop, AGeneratedCorridorIsRepeatedAsTaughtAndSafelyWithAPersonBesideThePath) {
+  const auto dir = generatedCorridor();
+  const std::string world_file = (dir / "world.yaml").string();
+  {
+    ffi::test::TempDir out;
+    expectArrived(repeatRun(dir / "corridor.ffimap", world_file, "--scenario static", out), 0.3, kStaticDurationRatio);
+  }
+  ffi::test::TempDir out;
+  std::ofstream(out / "cap.yaml") << "repeat: {max_duration_s: 100}\n";
+  const auto r = runCommand(std::string(FFI_REPEAT_EXE) + " --map " + (dir / "corridor.ffimap").string() + " --world " + world_file +
+                                " --scenario dynamic --config " + (out / "cap.yaml").string() + " -o " + out.path().string(), out.path());
+  ASSERT_TRUE(std::filesystem::exists(out / "summary.json")) << r.err;
+  const auto summary = readJson(out / "summary.json");
+  std::printf("[ info ] with the person: %s after %.1f s, %.3f m from the end, min clearance %.2f m, stops %s\n", summary["status"].get<std::string>().c_str(),
+              summary["duration_s"].get<double>(), summary["end_point_distance_m"].get<double>(), summary["min_clearance_m"].get<double>(),
+              summary["safety_stops_by_reason"].dump().c_str());
+  EXPECT_EQ(summary["collisions"].get<int>(), 0);
+  EXPECT_GT(summary["min_clearance_m"].get<double>(), 0.1) << "the robot came within 10 cm of the person";
+  if (summary["status"] == "arrived") {
+    EXPECT_EQ(r.exit_code, 0);
+    EXPECT_LT(summary["end_point_distance_m"].get<double>(), 0.3);
+  } else {
+    EXPECT_EQ(r.exit_code, 1) << "a repeat that did not arrive must not exit 0";
+    EXPECT_FALSE(summary["safety_stops_by_reason"].empty()) << "the robot stopped without saying why";
+  }
 }

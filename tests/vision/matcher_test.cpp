@@ -48,6 +48,19 @@ std::vector<std::pair<int, int>> bruteForceMutual(const ImageFeatures& q, const 
   return out;
 }
 
+// The default matcher's matches of q against r, checked pair by pair against the nested-loop reference.
+std::vector<FeatureMatch> matchesAsTheNestedLoopsDo(const ImageFeatures& q, const ImageFeatures& r) {
+  const FeatureMatcher matcher;
+  const auto matches = matcher.match(q, r);
+  const auto expected = bruteForceMutual(q, r, matcher.config().min_cosine);
+  EXPECT_EQ(matches.size(), expected.size());
+  for (std::size_t k = 0; k < std::min(matches.size(), expected.size()); ++k) {
+    EXPECT_EQ(matches[k].query, expected[k].first) << "match " << k;
+    EXPECT_EQ(matches[k].reference, expected[k].second) << "match " << k;
+  }
+  return matches;
+}
+
 }  // namespace
 
 TEST(FeatureMatcher, FloatMatchesEqualTheBruteForceMutualNearestNeighbours) {
@@ -62,14 +75,7 @@ TEST(FeatureMatcher, FloatMatchesEqualTheBruteForceMutualNearestNeighbours) {
     cv::normalize(row, row);
     row.copyTo(r.descriptors.row(j));
   }
-  const FeatureMatcher matcher;
-  const auto matches = matcher.match(q, r);
-  const auto expected = bruteForceMutual(q, r, matcher.config().min_cosine);
-  ASSERT_EQ(matches.size(), expected.size());
-  for (std::size_t k = 0; k < matches.size(); ++k) {
-    EXPECT_EQ(matches[k].query, expected[k].first);
-    EXPECT_EQ(matches[k].reference, expected[k].second);
-  }
+  const auto matches = matchesAsTheNestedLoopsDo(q, r);
   EXPECT_GE(matches.size(), 95u);  // the planted pairs are found
   EXPECT_LE(matches.size(), 100u); // random 64-d unit vectors stay far below the threshold
 }
@@ -93,14 +99,7 @@ TEST(FeatureMatcher, FloatTiesGoToTheFirstOfEqualScores) {
   for (int i = 0; i < 37; ++i) q_dims.push_back((i * 7) % 23);  // dims 0 to 22, some twice
   for (int j = 0; j < 45; ++j) r_dims.push_back((j * 5) % 29);  // dims 0 to 28, some twice
   const ImageFeatures q = oneHot(q_dims), r = oneHot(r_dims);
-  const FeatureMatcher matcher;
-  const auto matches = matcher.match(q, r);
-  const auto expected = bruteForceMutual(q, r, matcher.config().min_cosine);
-  ASSERT_EQ(matches.size(), expected.size());
-  for (std::size_t k = 0; k < matches.size(); ++k) {
-    EXPECT_EQ(matches[k].query, expected[k].first);
-    EXPECT_EQ(matches[k].reference, expected[k].second);
-  }
+  const auto matches = matchesAsTheNestedLoopsDo(q, r);
   EXPECT_EQ(matches.size(), 23u);  // every dimension of q has a partner in r: its first rows on both sides
 }
 
