@@ -66,6 +66,7 @@ install(FILES ${CMAKE_BINARY_DIR}/generated/include/ffi/version.hpp DESTINATION 
 
 add_subdirectory(drivers/messages)  # header-only, below everything
 add_subdirectory(drivers/cli)       # header-only: command lines of every executable
+add_subdirectory(drivers/config)    # parameter tables of every component (read, validate, write, document)
 add_subdirectory(mapformat)
 add_subdirectory(runtime)
 add_subdirectory(drivers)
