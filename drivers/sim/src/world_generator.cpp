@@ -145,6 +145,25 @@ struct Texture {
   double tile_m = 2.0;
 };
 
+// The unit vector along straight `i`.
+Vec2 unitAlong(const Route& route, std::size_t i) {
+  const Vec2 d = route.points[i + 1] - route.points[i];
+  return (1.0 / norm(d)) * d;
+}
+
+// A point beside straight `i`, `t` metres along it, `offset` to its left (negative: right).
+Vec2 besideRoute(const Route& route, std::size_t i, double t, double offset) {
+  const Vec2 u = unitAlong(route, i);
+  return route.points[i] + t * u + offset * leftOf(u);
+}
+
+// +1 for the left side (0), -1 for the right (1).
+double sideSign(int side) { return side == 0 ? 1.0 : -1.0; }
+
+const std::string& pickOne(const std::vector<std::string>& names, Random& rng) {
+  return names[static_cast<std::size_t>(rng.below(static_cast<int>(names.size())))];
+}
+
 double distanceToRoute(const Route& route, Vec2 a, Vec2 b) {
   double d = 1e300;
   for (std::size_t k = 0; k + 1 < route.points.size(); ++k) d = std::min(d, distanceBetweenSegments(route.points[k], route.points[k + 1], a, b));
@@ -167,7 +186,7 @@ std::vector<Wall> layWalls(const C& c, const Route& route, const std::vector<std
   const bool end_facade = rng.chance(0.5);
   const double end_facade_at = rng.uniform(6.0, 15.0);
   for (int side = 0; side < 2; ++side) {
-    const double s = side == 0 ? 1.0 : -1.0;
+    const double s = sideSign(side);
     std::vector<double> t0(n, 0.0), t1(n, 0.0);
     for (std::size_t i = 0; i < n; ++i) t1[i] = norm(route.points[i + 1] - route.points[i]);
     t0[0] = -rng.uniform(1.0, 5.0);
@@ -175,7 +194,7 @@ std::vector<Wall> layWalls(const C& c, const Route& route, const std::vector<std
     for (std::size_t i = 0; i + 1 < n; ++i) {
       const Vec2 pa = route.points[i], pb = route.points[i + 1];
       const double la = norm(pb - pa), lb = norm(route.points[i + 2] - pb);
-      const Vec2 ua = (1.0 / la) * (pb - pa), ub = (1.0 / lb) * (route.points[i + 2] - pb);
+      const Vec2 ua = unitAlong(route, i), ub = unitAlong(route, i + 1);
       const Vec2 a0 = pa + s * half_widths[i][side] * leftOf(ua), b0 = pb + s * half_widths[i + 1][side] * leftOf(ub);
       const double det = cross(ua, ub);
       const Vec2 w = b0 - a0;
@@ -196,14 +215,12 @@ std::vector<Wall> layWalls(const C& c, const Route& route, const std::vector<std
       }
     }
     for (std::size_t i = 0; i < n; ++i) {
-      const Vec2 p = route.points[i];
-      const Vec2 u = (1.0 / norm(route.points[i + 1] - p)) * (route.points[i + 1] - p);
-      const Vec2 off = s * half_widths[i][side] * leftOf(u);
+      const double offset = s * half_widths[i][side];
       double t = t0[i];
       while (t1[i] - t > 0.5) {
         const double piece = std::min(t1[i] - t, indoor ? rng.uniform(4.0, 10.0) : rng.uniform(6.0, 20.0));
         const double height = rng.uniform(c.wall_height_min_m, c.wall_height_max_m);
-        const std::string& texture = facades[static_cast<std::size_t>(rng.below(static_cast<int>(facades.size())))];
+        const std::string& texture = pickOne(facades, rng);
         std::vector<std::array<double, 2>> parts{{t, t + piece}};
         const double gap = indoor ? rng.uniform(0.9, 1.4) : rng.uniform(2.0, 6.0);
         if (rng.chance(c.opening_probability) && piece > gap + 2.0) {
@@ -211,7 +228,7 @@ std::vector<Wall> layWalls(const C& c, const Route& route, const std::vector<std
           parts = {{t, at}, {at + gap, t + piece}};
         }
         for (const auto& [from, to] : parts) {
-          const Wall wall{p + from * u + off, p + to * u + off, height, texture};
+          const Wall wall{besideRoute(route, i, from, offset), besideRoute(route, i, to, offset), height, texture};
           if (distanceToRoute(route, wall.from, wall.to) >= clearance) walls.push_back(wall);
         }
         t += piece;
@@ -219,23 +236,14 @@ std::vector<Wall> layWalls(const C& c, const Route& route, const std::vector<std
     }
   }
   if (end_facade) {
-    const Vec2 end = route.points.back(), before = route.points[n - 1];
-    const Vec2 u = (1.0 / norm(end - before)) * (end - before);
-    const Vec2 centre = end + end_facade_at * u;
+    const Vec2 u = unitAlong(route, n - 1);
+    const Vec2 centre = route.points.back() + end_facade_at * u;
     const double left = half_widths[n - 1][0] + 1.0, right = half_widths[n - 1][1] + 1.0;
     const double height = rng.uniform(c.wall_height_min_m, c.wall_height_max_m);
-    const Wall wall{centre + left * leftOf(u), centre - right * leftOf(u), height,
-                    facades[static_cast<std::size_t>(rng.below(static_cast<int>(facades.size())))]};
+    const Wall wall{centre + left * leftOf(u), centre - right * leftOf(u), height, pickOne(facades, rng)};
     if (distanceToRoute(route, wall.from, wall.to) >= clearance) walls.push_back(wall);
   }
   return walls;
-}
-
-// A point beside straight `i`, `t` metres along it, `offset` to its left (negative: right).
-Vec2 besideRoute(const Route& route, std::size_t i, double t, double offset) {
-  const Vec2 p = route.points[i];
-  const Vec2 u = (1.0 / norm(route.points[i + 1] - p)) * (route.points[i + 1] - p);
-  return p + t * u + offset * leftOf(u);
 }
 
 // The straight and distance along it at `s` metres along the route.
@@ -412,7 +420,7 @@ GeneratedWorld generateWorld(const WorldGeneratorConfig& asked) {
       const double radius = indoor ? rng.uniform(0.15, 0.3) : rng.uniform(0.25, 0.5);
       const double lo = c.clearance_m + radius + 0.3, hi = half_widths[i][side] - radius - 0.3;
       if (hi <= lo) continue;
-      const Vec2 centre = besideRoute(route, i, t, (side == 0 ? 1.0 : -1.0) * rng.uniform(lo, hi));
+      const Vec2 centre = besideRoute(route, i, t, sideSign(side) * rng.uniform(lo, hi));
       if (distanceToRoute(route, centre) < c.clearance_m + kWritten + radius || distanceToWalls(walls, centre, centre) < radius + 0.2 || !clearOfPillars(centre, radius)) continue;
       pillars.push_back({centre, radius, indoor ? c.wall_height_max_m : rng.uniform(4.0, 9.0), "tree"});
       break;
@@ -426,7 +434,7 @@ GeneratedWorld generateWorld(const WorldGeneratorConfig& asked) {
       const double half_diagonal = norm(size) / 2.0;
       const double lo = c.clearance_m + half_diagonal + 0.2, hi = half_widths[i][side] - half_diagonal - 0.2;
       if (hi <= lo) continue;
-      const Vec2 centre = besideRoute(route, i, t, (side == 0 ? 1.0 : -1.0) * rng.uniform(lo, hi));
+      const Vec2 centre = besideRoute(route, i, t, sideSign(side) * rng.uniform(lo, hi));
       const Vec2 along = route.points[i + 1] - route.points[i];
       const double yaw = std::atan2(along.y, along.x);
       bool clear = clearOfPillars(centre, half_diagonal);
@@ -467,7 +475,7 @@ GeneratedWorld generateWorld(const WorldGeneratorConfig& asked) {
       const double reach = std::min(half_widths[i][side] - kPersonRadius - 0.3, cap);       // start: this far beside the path
       const double beyond = std::min(half_widths[i][1 - side] - kPersonRadius - 0.3, cap);  // end: on the other side
       if (reach < 0.5 || beyond < 0.5) continue;
-      const double sign = side == 0 ? 1.0 : -1.0;
+      const double sign = sideSign(side);
       const Vec2 from = besideRoute(route, i, t, sign * reach), to = besideRoute(route, i, t, -sign * beyond);
       if (distanceToRoute(route, from) < 0.9 * reach || distanceToRoute(route, to) < 0.9 * beyond) continue;
       if (!clearOfSurfaces(from, to, kPersonRadius + 0.15)) continue;
