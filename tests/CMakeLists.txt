@@ -172,6 +172,7 @@ ffi_add_gtest(repeat_tests
           repeat/heading_place_test.cpp
           repeat/moving_obstacles_test.cpp
           repeat/passive_safety_test.cpp
+          repeat/passing_lane_test.cpp
   LIBS ffi::repeat ffi::vision)
 
 if(FFI_BUILD_BENCHMARKS)

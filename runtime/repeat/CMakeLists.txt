@@ -28,6 +28,7 @@ ffi_library(repeat SOURCES
   src/cycle_record.cpp
   src/repeat_config.cpp
   src/map_vision.cpp
+  src/passing_lane.cpp
   src/repeat_loop.cpp
   src/tracking_lag.cpp
   src/path_deviation.cpp)

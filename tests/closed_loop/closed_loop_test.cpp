@@ -14,6 +14,7 @@
 #include <algorithm>
 #include <cmath>
 #include <fstream>
+#include <iterator>
 #include <optional>
 #include <sstream>
 
@@ -429,12 +430,12 @@ std::filesystem::path generatedCorridor() {
 }  // namespace
 
 // Repeated as taught (no people: at most 1.2 times the teach), then with its person: they walk across
-// the corridor 2.5 to 5 m before the robot and stay on the far side for good, 0.64 m beside the path in a
-// 2.4 m corridor, leaving a 1.5 m gap for a robot 0.6 m wide. Found in session 37: the robot gets past in
-// 1 of 4 seeds with the defaults (0.10 m from the person) and in 1 of 4 with the detour on; otherwise it
-// waits 0.15 m from them until its time limit (docs/benchmarks.md, "Worlds nobody tuned for"). So the
-// test holds what must always hold: no collision, more than 0.1 m of clearance, and a run that does not
-// arrive exits 1 and says why it stopped.
+// the corridor 2.5 to 5 m before the robot and stay on the far side for good, 0.65 m beside the path in a
+// 2.4 m corridor, leaving a 1.5 m gap for a robot 0.6 m wide. Found in session 37: the robot got past in
+// 1 of 4 seeds and otherwise waited 0.15 m from them until its time limit. Since the planner passes a
+// standing obstacle in a lane beside the taught path (repeat.passing, passing_lane.hpp) it arrives in
+// 4 of 4 seeds, 0.39 to 0.42 m clear of them (docs/benchmarks.md): the test asks that it arrives, within
+// 0.3 m of the end, and keeps more than the safety margin (0.1 m) from them all the way.
 TEST(ClosedLoop, AGeneratedCorridorIsRepeatedAsTaughtAndSafelyWithAPersonBesideThePath) {
   const auto dir = generatedCorridor();
   const std::string world_file = (dir / "world.yaml").string();
@@ -453,11 +454,10 @@ TEST(ClosedLoop, AGeneratedCorridorIsRepeatedAsTaughtAndSafelyWithAPersonBesideT
               summary["safety_stops_by_reason"].dump().c_str());
   EXPECT_EQ(summary["collisions"].get<int>(), 0);
   EXPECT_GT(summary["min_clearance_m"].get<double>(), 0.1) << "the robot came within 10 cm of the person";
-  if (summary["status"] == "arrived") {
-    EXPECT_EQ(r.exit_code, 0);
-    EXPECT_LT(summary["end_point_distance_m"].get<double>(), 0.3);
-  } else {
-    EXPECT_EQ(r.exit_code, 1) << "a repeat that did not arrive must not exit 0";
-    EXPECT_FALSE(summary["safety_stops_by_reason"].empty()) << "the robot stopped without saying why";
-  }
+  EXPECT_EQ(summary["status"], "arrived") << "the robot did not get past the person beside the path";
+  EXPECT_EQ(r.exit_code, 0);
+  EXPECT_LT(summary["end_point_distance_m"].get<double>(), 0.3);
+  std::ifstream log_file(out / "repeat.log");
+  const std::string log((std::istreambuf_iterator<char>(log_file)), std::istreambuf_iterator<char>());
+  EXPECT_NE(log.find("passing at t ="), std::string::npos) << "it got past without a pass: " << log;
 }

@@ -115,6 +115,7 @@ json toJson(const CycleRecord& r) {
                     {"evading", r.evading},
                     {"person_speed_limit", optionalJson(r.person_speed_limit)}};
   j["detour"] = {{"active", r.detouring}, {"lateral_m", r.detour_lateral_m}};
+  j["passing"] = {{"active", r.passing}, {"lane_m", optionalJson(r.passing_lane_m)}, {"lateral_m", optionalJson(r.passing_lateral_m)}};
   j["backing_off"] = r.backing_off;
   j["goal_gain"] = r.goal_gain;
   j["steering"] = {{"heading_error_deg", optionalJson(r.heading_error_deg)}, {"gain_per_s", optionalJson(r.steering_gain_per_s)}};
@@ -179,6 +180,12 @@ CycleRecord cycleRecordFromJson(const json& j) {
   const Reader d(in.at("detour"));
   r.detouring = d.get<bool>("active");
   r.detour_lateral_m = d.get<double>("lateral_m");
+  if (j.contains("passing")) {  // added within version 2 (2026-12-25)
+    const Reader pass(in.at("passing"));
+    r.passing = pass.get<bool>("active");
+    r.passing_lane_m = pass.optional<double>("lane_m");
+    r.passing_lateral_m = pass.optional<double>("lateral_m");
+  }
   r.backing_off = in.optional<bool>("backing_off").value_or(false);  // added within version 2: older files have none
   r.goal_gain = in.optional<double>("goal_gain").value_or(1.0);
   if (j.contains("steering")) {  // added within version 2

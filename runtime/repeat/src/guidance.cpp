@@ -130,6 +130,7 @@ GuidanceResult guide(const TrackingResult& tracking, int image_width_px, const K
   }
   const double confidence = std::min(straight / c.full_speed_p_straight, 1.0);  // (this order passes a NaN on to the loop's guard)
   g.wanted_speed = cornerAndEndLimitedSpeed(route, tracking.tracked, c.slow_speed + (fast - c.slow_speed) * confidence, fast, c);
+  g.confident_speed = cornerAndEndLimitedSpeed(route, tracking.tracked, fast, fast, c);
   g.upcoming_turn_deg = upcomingTurnDeg(route, tracking.tracked, c.corner_lookahead_m);
   return g;
 }

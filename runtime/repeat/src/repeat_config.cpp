@@ -239,6 +239,22 @@ const FieldTable<DetourConfig> kDetour{
      "stopped too close to go round (no candidate towards the lane) while facing along the route: back off straight, the way behind checked free by the LiDAR, at most this far behind where the detour began; 0: never (a LiDAR that does not see behind)"},
 };
 
+const FieldTable<PassingConfig> kPassing{
+    {"enabled", &PassingConfig::enabled, "", 0, 0,
+     "true (default): a standing obstacle on the taught path within lookahead_m, with a lane beside the path free over it within max_offset_m, is passed in that lane, steered by odometry from where the pass began, and the robot returns onto the path after it (runtime/repeat/passing_lane.hpp; in a generated corridor with a person 0.65 m beside the path the robot otherwise waited 0.15 m from them in 3 of 4 seeds); false: the images steer along the path until its candidates are blocked, then the robot waits"},
+    {"lookahead_m", &PassingConfig::lookahead_m, "m", 0.3, 20, "the taught path, and a lane beside it, are checked in the inflated grid this far ahead of the robot"},
+    {"max_offset_m", &PassingConfig::max_offset_m, "m", 0.05, 5,
+     "lanes at most this far to a side of the taught path (larger: a detour's job, repeat.detour; the camera stays on the route)"},
+    {"offset_step_m", &PassingConfig::offset_step_m, "m", 0.01, 1, "lanes are tried every this much to each side"},
+    {"clearance_m", &PassingConfig::clearance_m, "m", 0, 2,
+     "the lane is set this much further from the obstacle than the nearest free one, where the lanes beyond it are free (at most their middle; 0: the nearest, which passes with the safety margin and no more)"},
+    {"aim_m", &PassingConfig::aim_m, "m", 0.2, 10, "while passing, the goal direction points at the lane this far ahead (pure pursuit)"},
+    {"done_lateral_m", &PassingConfig::done_lateral_m, "m", 0.01, 2,
+     "back within this of the taught path, with the path free ahead: the pass is over and the images steer again"},
+    {"max_speed", &PassingConfig::max_speed, "m/s", 0.01, 5, "speed cap while passing"},
+    {"max_distance_m", &PassingConfig::max_distance_m, "m", 0.5, 100, "a pass that has gone this far along the taught path ends (odometry drift; the images steer again)"},
+};
+
 const FieldTable<RecoveryConfig> kRecovery{
     {"enabled", &RecoveryConfig::enabled, "", 0, 0,
      "true (default): stuck (no progress for stuck_after_s, no moving candidate towards the goal, inside the margin or nothing free at all), "
@@ -313,6 +329,7 @@ void forEachSection(Config& c, Visitor&& visit) {
   visit("steering", c.steering, kSteering);
   visit("damping", c.damping, kDamping);
   visit("detour", c.detour, kDetour);
+  visit("passing", c.passing, kPassing);
   visit("recovery", c.recovery, kRecovery);
   visit("bridge", c.bridge, kBridge);
   visit("published", c.published, kPublished);
@@ -379,7 +396,8 @@ void validate(const RepeatConfig& c) {
   // Speed caps below the slowest candidate set would leave nothing to drive with.
   const std::pair<const char*, double> caps[] = {{"repeat.safety.no_lidar_max_speed", c.safety.no_lidar_max_speed},
                                                  {"repeat.safety.searching_max_speed", c.safety.searching_max_speed},
-                                                 {"repeat.detour.max_speed", c.detour.max_speed}};
+                                                 {"repeat.detour.max_speed", c.detour.max_speed},
+                                                 {"repeat.passing.max_speed", c.passing.max_speed}};
   for (const auto& [key, cap] : caps) {
     if (cap < c.candidates.slow_speed) {
       refuse(std::string(key) + " = " + config::shortDecimal(cap) + " is below repeat.candidates.slow_speed = " +
@@ -393,6 +411,14 @@ void validate(const RepeatConfig& c) {
   if (c.grid.self_filter_radius_m >= c.grid.robot_radius_m) {
     refuse("repeat.grid.self_filter_radius_m = " + config::shortDecimal(c.grid.self_filter_radius_m) + " reaches the footprint's edge (repeat.grid.robot_radius_m = " +
            config::shortDecimal(c.grid.robot_radius_m) + "): a person touching the robot would be dropped as the robot itself; keep it to the parts the LiDAR sees");
+  }
+  if (c.passing.offset_step_m > c.passing.max_offset_m) {
+    refuse("repeat.passing.offset_step_m = " + config::shortDecimal(c.passing.offset_step_m) + " is above repeat.passing.max_offset_m = " +
+           config::shortDecimal(c.passing.max_offset_m) + ": no lane beside the path would be tried");
+  }
+  if (c.passing.done_lateral_m >= c.passing.max_offset_m) {
+    refuse("repeat.passing.done_lateral_m = " + config::shortDecimal(c.passing.done_lateral_m) + " is not below repeat.passing.max_offset_m = " +
+           config::shortDecimal(c.passing.max_offset_m) + ": a pass would end before it began");
   }
   if (c.detour.done_lateral_m >= c.detour.max_lateral_m) {
     refuse("repeat.detour.done_lateral_m = " + config::shortDecimal(c.detour.done_lateral_m) + " is not below repeat.detour.max_lateral_m = " +

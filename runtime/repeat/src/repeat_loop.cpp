@@ -48,7 +48,7 @@ RepeatLoop::RepeatLoop(KeyframeSource& route, vision::FeatureExtractor& extracto
     : route_(route), config_(config), devices_(devices), hooks_(std::move(hooks)), shadow_(shadow),
       localisation_(route, extractor, config.vision.estimator, config.tracking),
       arrival_(config.end.scale_ratio_reached, config.end.confirm_frames),
-      detour_(config.detour, config.candidates.max_goal_deviation_deg), recovery_(config.recovery), damper_(config.damping),
+      detour_(config.detour, config.candidates.max_goal_deviation_deg), passing_(config.passing), recovery_(config.recovery), damper_(config.damping),
       bridge_(config.bridge), moving_(config.moving) {
   validate(config_);
   if (config_.safety.use_lidar && !devices_.lidar) {
@@ -369,6 +369,40 @@ Velocity RepeatLoop::plan(const Localised& l, const GuidanceResult& guidance, bo
       people, {config_.grid.robot_radius_m, config_.grid.safety_margin_m, config_.candidates.max_accel, config_.candidates.slow_speed}, config_.passive);
   if (r.person_speed_limit) r.wanted_speed = std::min(r.wanted_speed, *r.person_speed_limit);
   in.person_speed_limit = r.person_speed_limit;
+  // Passing a standing obstacle beside the route (passing_lane.hpp): the goal steers into a lane
+  // parallel to the taught path before the candidates that keep to the path are blocked.
+  const bool vision_guided = !published_ && !by_odometry_ && !bridging && !guidance.turn_on_spot;
+  PassingInputs passing_in;
+  passing_in.odometry = odometry_;
+  passing_in.suspend = !vision_guided || tracking.state == TrackingState::Lost || detour_.active() || recovery_.backingOff();
+  passing_in.may_start = !passing_in.suspend && tracking.state == TrackingState::Tracking && r.heading_error_deg && odometry_ &&
+                         grid.predicted.moving.empty();
+  if (passing_in.may_start && config_.passing.enabled) {
+    const auto& p = config_.passing;
+    passing_in.fresh_path = taughtPathInOdometry(route_, tracking.cell_position, *r.heading_error_deg * M_PI / 180.0, *odometry_,
+                                                 p.max_distance_m + p.lookahead_m + p.aim_m);
+  }
+  const PassingPlan pass = passing_.update(passing_in, grid);
+  if (pass.started && hooks_.log) {
+    char why[200];
+    std::snprintf(why, sizeof why, "passing at t = %s s: the taught path is blocked %.2f m ahead; lane %.2f m to the %s", timeText(now).c_str(),
+                  pass.blocked_ahead_m.value_or(0.0), std::abs(pass.lane_m), pass.lane_m > 0.0 ? "left" : "right");
+    hooks_.log(why);
+  }
+  if (pass.ended && hooks_.log) hooks_.log("pass ended at t = " + timeText(now) + " s");
+  if (pass.active) {
+    goal_deg = pass.goal_deg;
+    r.goal_deg = goal_deg;
+    // The flows say "turned" while the robot turns into the lane on purpose: the speed is the confident
+    // one (not p(straight)'s), within every other limit.
+    double v = std::min({guidance.confident_speed, config_.passing.max_speed, safetySpeedLimit(devices_.lidar != nullptr, tracking.state, config_.safety)});
+    if (recovery_.cautious()) v = std::min(v, config_.candidates.slow_speed);
+    if (r.person_speed_limit) v = std::min(v, *r.person_speed_limit);
+    r.wanted_speed = v;
+  }
+  r.passing = pass.active;
+  r.passing_lane_m = pass.active ? std::optional(pass.lane_m) : std::nullopt;
+  r.passing_lateral_m = pass.active ? std::optional(pass.lateral_m) : std::nullopt;
   if (scan_arrival_t_) r.scan_age_s = scanAge(now);
   in.scan_age_s = r.scan_age_s;
   in.scan_valid_fraction = r.scan_valid_fraction;

@@ -76,6 +76,9 @@ struct CycleRecord {
   std::optional<double> person_speed_limit;  // m/s, passive safety near someone who has walked (passive_safety.hpp); none: no one ahead who has walked, or off
   bool detouring = false;              // the detour planner widened the allowed deviation
   double detour_lateral_m = 0.0;       // sideways offset from the route during a detour (odometry)
+  bool passing = false;                // steering into a lane beside the taught path (passing_lane.hpp)
+  std::optional<double> passing_lane_m;     // ... the lane's offset (left positive; 0: back onto the path)
+  std::optional<double> passing_lateral_m;  // ... and the robot's offset from the taught path (odometry)
   bool backing_off = false;            // stuck: backing off (stuck_recovery.hpp)
   double goal_gain = 1.0;              // the heading damper's gain on the goal (heading_damper.hpp)
   std::optional<double> heading_error_deg;    // the proportional steering's measured error (heading_controller.hpp)

@@ -33,6 +33,7 @@ struct GuidanceResult {
   MotionDecision decision;
   double goal_deg = 0.0;           // left positive
   double wanted_speed = 0.0;       // m/s
+  double confident_speed = 0.0;    // m/s: the wanted speed at full confidence (p(straight) aside), corners and the end braked for
   double upcoming_turn_deg = 0.0;  // largest taught heading change within the look-ahead
   double feedforward_deg = 0.0;    // taught turn added to the goal (turn_feedforward), left positive
   std::optional<double> taught_speed;  // m/s at the tracked keyframe

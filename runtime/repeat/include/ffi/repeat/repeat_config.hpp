@@ -14,6 +14,7 @@
 #include "ffi/repeat/keyframe_tracker.hpp"
 #include "ffi/repeat/motion_probability.hpp"
 #include "ffi/repeat/moving_obstacles.hpp"
+#include "ffi/repeat/passing_lane.hpp"
 #include "ffi/repeat/passive_safety.hpp"
 #include "ffi/repeat/obstacle_grid.hpp"
 #include "ffi/repeat/odometry_bridge.hpp"
@@ -51,6 +52,7 @@ struct RepeatConfig {
   SteeringConfig steering;
   HeadingDamperConfig damping;
   DetourConfig detour;
+  PassingConfig passing;
   RecoveryConfig recovery;
   OdometryBridgeConfig bridge;
   PublishedBehaviourConfig published;  // repeat.method: published only

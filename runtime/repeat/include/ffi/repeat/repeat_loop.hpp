@@ -6,7 +6,8 @@
 //   planning     (LiDAR -> obstacle grid, plus the moving objects tracked across scans and predicted
 //                 over the horizon, moving_obstacles.hpp; near someone who has walked, no faster than
 //                 the robot can be at rest before they could reach it, passive_safety.hpp -> trajectory candidates under the acceleration
-//                 limits; moving out of a moving object's way, moving_evasion.hpp; a bounded detour round an obstacle that stays in the way, detour_planner.hpp; turning
+//                 limits; moving out of a moving object's way, moving_evasion.hpp; into a lane beside the taught path past a
+//                 standing obstacle, passing_lane.hpp; a bounded detour round an obstacle that stays in the way, detour_planner.hpp; turning
 //                 on the spot, turn_in_place.hpp; backing off when stuck, stuck_recovery.hpp)
 //   bridge       (images stop matching shortly after a confident match: drive on along the taught
 //                 odometry for a bounded distance, odometry_bridge.hpp)
@@ -38,6 +39,7 @@
 #include "ffi/repeat/moving_obstacles.hpp"
 #include "ffi/repeat/odometry_bridge.hpp"
 #include "ffi/repeat/odometry_replay.hpp"
+#include "ffi/repeat/passing_lane.hpp"
 #include "ffi/repeat/published_behaviour.hpp"
 #include "ffi/repeat/repeat_config.hpp"
 #include "ffi/repeat/stuck_recovery.hpp"
@@ -126,6 +128,7 @@ class RepeatLoop {
   Localisation localisation_;
   ArrivalDetector arrival_;
   DetourPlanner detour_;
+  PassingPlanner passing_;  // past a standing obstacle beside the route (passing_lane.hpp)
   StuckRecovery recovery_;
   HeadingDamper damper_;
   OdometryBridge bridge_;
