@@ -102,8 +102,8 @@ TEST(PassingLane, APlaceOnThePathHasItsAlongDistanceAndItsSideAndAPathPointItsOf
   const auto p = pathPoint(path, 3.0, 0.5);
   EXPECT_NEAR(p[0], 1.5, 1e-12);
   EXPECT_NEAR(p[1], 1.0, 1e-12);
-  const auto end = pathPoint(path, 99.0, 0.0);  // clamped to the path
-  EXPECT_NEAR(end[1], 2.0, 1e-12);
+  const auto start = pathPoint(path, -1.0, 0.0);  // before the start: the start
+  EXPECT_NEAR(start[0], 0.0, 1e-12);
 }
 
 // The corridor of the session-37 finding: walls 1.2 m to each side, a person 0.65 m to the right of the
@@ -215,22 +215,96 @@ TEST(PassingPlanner, ALostTrackerADetourOrMissingOdometryEndsAPassUnderWay) {
 
 // Between two people (0.65 m to the right and 0.95 m to the left of the path, both 2.5 m ahead) the free
 // lanes run from about 0.1 m to 0.25 m left (the left one's surface 0.65 m away, less 0.4 m): the lane
-// is their middle, not 0.2 m beyond the nearest (which would be off their free range). When the left
-// person steps nearer and shuts every lane on the side chosen, the planner holds its lane rather than
-// swing the robot across (the candidates, which alone decide what is free, stop it if the way is shut).
-TEST(PassingPlanner, TakesTheMiddleOfANarrowGapAndHoldsItsSideWhenItShuts) {
+// is their middle, not 0.2 m beyond the nearest (which would be off their free range).
+TEST(PassingPlanner, TakesTheMiddleOfANarrowGap) {
   const auto route = straightRoute();
   PassingPlanner planner;
   const Pose2D start{0.0, 0.0, 0.0};
-  const PassingPlan p0 = planner.update(inputsAt(route, start, 0.0), gridAt(start, {kPersonBeside, {2.5, 0.95, 0.3}}));
+  const PassingPlan p = planner.update(inputsAt(route, start, 0.0), gridAt(start, {kPersonBeside, {2.5, 0.95, 0.3}}));
+  ASSERT_TRUE(p.active);
+  EXPECT_GT(p.lane_m, 0.05);
+  EXPECT_LT(p.lane_m, 0.25);
+}
+
+// The side chosen first is kept: when the person on the right has gone and another stands 0.55 m to the
+// left (shutting every lane on that side, while the right lanes from about 0.1 m are free), the planner
+// holds its lane rather than swing the robot across the path (the candidates, which alone decide what is
+// free, stop it if the way is shut).
+TEST(PassingPlanner, HoldsItsSideWhenItsLanesShut) {
+  const auto route = straightRoute();
+  PassingPlanner planner;
+  const Pose2D start{0.0, 0.0, 0.0};
+  const PassingPlan p0 = planner.update(inputsAt(route, start, 0.0), gridAt(start, {kPersonBeside}));
   ASSERT_TRUE(p0.active);
-  EXPECT_GT(p0.lane_m, 0.05);
-  EXPECT_LT(p0.lane_m, 0.25);
+  ASSERT_GT(p0.lane_m, 0.0);
   PassingInputs in = inputsAt(route, start, 0.0);
   in.may_start = false;
-  const PassingPlan p1 = planner.update(in, gridAt(start, {kPersonBeside, {2.5, 0.55, 0.3}}));
+  const PassingPlan p1 = planner.update(in, gridAt(start, {{2.5, 0.55, 0.3}}));
   ASSERT_TRUE(p1.active);
   EXPECT_EQ(p1.lane_m, p0.lane_m);
+  PassingPlanner fresh;  // a planner starting now would go right
+  const PassingPlan p2 = fresh.update(inputsAt(route, start, 0.0), gridAt(start, {{2.5, 0.55, 0.3}}));
+  ASSERT_TRUE(p2.active);
+  EXPECT_LT(p2.lane_m, 0.0);
+}
+
+// Hysteresis: the person steps away (the path reads free) while the robot is still short of where the
+// path was blocked: it keeps to its lane until it has passed that point, then returns.
+TEST(PassingPlanner, ReturnsOnlyPastWhereThePathWasBlocked) {
+  const auto route = straightRoute();
+  PassingPlanner planner;
+  const Pose2D start{0.0, 0.0, 0.0};
+  const PassingPlan p0 = planner.update(inputsAt(route, start, 0.0), gridAt(start, {kPersonBeside}));
+  ASSERT_TRUE(p0.active);
+  PassingInputs in = inputsAt(route, start, 0.0);
+  in.may_start = false;
+  in.odometry = Pose2D{1.0, 0.05, 0.0};
+  const PassingPlan p1 = planner.update(in, gridAt(*in.odometry, {}));
+  ASSERT_TRUE(p1.active) << "the pass ended beside the place the path was blocked";
+  EXPECT_EQ(p1.lane_m, p0.lane_m);
+  in.odometry = Pose2D{3.3, 0.25, 0.0};  // past their inflated disc (to x = 2.5 + 0.7 and a cell)
+  const PassingPlan p2 = planner.update(in, gridAt(*in.odometry, {}));
+  ASSERT_TRUE(p2.active);
+  EXPECT_EQ(p2.lane_m, 0.0);
+}
+
+// A pass that has gone max_distance_m along the path ends, and no new one is laid from the robot's
+// offset place until it has travelled lookahead_m on (offsets would otherwise add up pass after pass).
+TEST(PassingPlanner, ALongPassEndsAndIsNotLaidAgainAtOnce) {
+  const auto route = straightRoute(30.0);
+  PassingConfig config;
+  config.max_distance_m = 2.0;
+  PassingPlanner planner(config);
+  const Pose2D start{0.0, 0.0, 0.0};
+  // A row of people 0.6 m to the right all along: the path stays blocked, also laid 5 cm to the left.
+  std::vector<Circle> row;
+  for (int i = 1; i <= 12; ++i) row.push_back({0.7 * i, -0.6, 0.3});
+  ASSERT_TRUE(planner.update(inputsAt(route, start, 0.0, config), gridAt(start, row)).active);
+  PassingInputs in = inputsAt(route, start, 0.0, config);
+  const Pose2D on{2.5, 0.05, 0.0};
+  in.odometry = on;
+  const PassingPlan p = planner.update(in, gridAt(on, row));
+  EXPECT_FALSE(p.active);
+  EXPECT_TRUE(p.ended);
+  in = inputsAt(route, on, 5.0, config);
+  EXPECT_FALSE(planner.update(in, gridAt(on, row)).active) << "laid again at once from the offset place";
+  const Pose2D later{2.5 + config.lookahead_m + 0.1, 0.05, 0.0};
+  in = inputsAt(route, later, (2.5 + config.lookahead_m + 0.1) / 0.5, config);
+  EXPECT_TRUE(planner.update(in, gridAt(later, row)).active);
+}
+
+// A route that comes back past itself 0.6 m to the side (an out-and-back): a robot passing in a lane
+// 0.35 m towards the other leg is still projected on its own leg.
+TEST(PassingLane, AProjectionWithinAWindowStaysOnItsOwnLegOfTheRoute) {
+  const TaughtPath path{{0, 0, 0}, {5, 0, 5}, {5, 0.6, 5.6}, {0, 0.6, 10.6}};
+  const Pose2D robot{2.0, 0.35, 0.0};
+  EXPECT_NEAR(placeOnPath(path, robot).along_m, 8.6, 1e-9);  // nearest over the whole path: the other leg
+  const PathPlace own = placeOnPath(path, robot, 1.0, 3.0);
+  EXPECT_NEAR(own.along_m, 2.0, 1e-9);
+  EXPECT_NEAR(own.lateral_m, 0.35, 1e-9);
+  const auto beyond = pathPoint(TaughtPath{{0, 0, 0}, {1, 0, 1}}, 1.5, 0.2);  // on along the last edge
+  EXPECT_NEAR(beyond[0], 1.5, 1e-12);
+  EXPECT_NEAR(beyond[1], 0.2, 1e-12);
 }
 
 TEST(PassingConfig, RulesBetweenValuesAreRefusedByName) {
@@ -251,4 +325,9 @@ TEST(PassingConfig, RulesBetweenValuesAreRefusedByName) {
   c = RepeatConfig{};
   c.passing.lookahead_m = std::nan("");
   EXPECT_THROW(validate(c), ffi::config::ConfigError);
+  c = RepeatConfig{};
+  c.passing.lookahead_m = 5.0;  // beyond the 8 m grid's half
+  EXPECT_THROW(validate(c), ffi::config::ConfigError);
+  c.grid.size_m = 10.0;
+  EXPECT_NO_THROW(validate(c));
 }

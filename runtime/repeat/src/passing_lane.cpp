@@ -10,6 +10,7 @@ namespace ffi::repeat {
 namespace {
 
 constexpr double kMinVertexSpacingM = 1e-3;  // closer vertices (a turn on the spot) add nothing
+constexpr double kProjectionWindowM = 1.0;   // a pass under way projects the robot within this of its last place
 
 // The odometry-frame point (x, y) in the robot frame at odometry pose `robot`.
 std::array<double, 2> inRobotFrame(const msg::Pose2D& robot, double x, double y) {
@@ -46,7 +47,7 @@ TaughtPath taughtPathInOdometry(const KeyframeSource& route, double position, do
   return path;
 }
 
-PathPlace placeOnPath(const TaughtPath& path, const msg::Pose2D& pose) {
+PathPlace placeOnPath(const TaughtPath& path, const msg::Pose2D& pose, double from_m, double to_m) {
   PathPlace place;
   if (path.empty()) return place;
   if (path.size() == 1) {
@@ -57,6 +58,7 @@ PathPlace placeOnPath(const TaughtPath& path, const msg::Pose2D& pose) {
   for (std::size_t k = 0; k + 1 < path.size(); ++k) {
     const PathVertex& p = path[k];
     const PathVertex& q = path[k + 1];
+    if (q.along_m < from_m || p.along_m > to_m) continue;  // outside the window
     const double sx = q.x - p.x, sy = q.y - p.y, len = std::hypot(sx, sy);
     const double t = std::clamp(((pose.x - p.x) * sx + (pose.y - p.y) * sy) / (len * len), 0.0, 1.0);
     const double px = p.x + t * sx, py = p.y + t * sy, d = std::hypot(pose.x - px, pose.y - py);
@@ -69,10 +71,14 @@ PathPlace placeOnPath(const TaughtPath& path, const msg::Pose2D& pose) {
   return place;
 }
 
+PathPlace placeOnPath(const TaughtPath& path, const msg::Pose2D& pose) {
+  return placeOnPath(path, pose, -std::numeric_limits<double>::infinity(), std::numeric_limits<double>::infinity());
+}
+
 std::array<double, 2> pathPoint(const TaughtPath& path, double along_m, double offset_m) {
   if (path.empty()) return {0.0, 0.0};
   if (path.size() == 1) return {path[0].x, path[0].y};
-  const double s = std::clamp(along_m, 0.0, path.back().along_m);
+  const double s = std::max(along_m, 0.0);  // beyond the end: on along the last edge's direction
   std::size_t k = 0;
   while (k + 2 < path.size() && path[k + 1].along_m < s) ++k;
   const PathVertex& p = path[k];
@@ -94,6 +100,21 @@ std::optional<double> laneBlockedAt(const ObstacleGrid& grid, const TaughtPath& 
   }
   return std::nullopt;
 }
+
+namespace {
+
+// The last along-path distance in [from_m, to_m] where the lane at offset 0 meets an inflated cell.
+std::optional<double> pathBlockedLastAt(const ObstacleGrid& grid, const TaughtPath& path, const msg::Pose2D& robot, double from_m, double to_m) {
+  std::optional<double> last;
+  for (double s = from_m; s <= to_m + 1e-9; s += grid.cell_m) {
+    const auto p = pathPoint(path, s, 0.0);
+    const auto r = inRobotFrame(robot, p[0], p[1]);
+    if (grid.blocked(r[0], r[1])) last = s;
+  }
+  return last;
+}
+
+}  // namespace
 
 std::optional<double> nearestFreeLane(const ObstacleGrid& grid, const TaughtPath& path, const msg::Pose2D& robot, double from_m, double to_m,
                                       const PassingConfig& config, int side) {
@@ -130,7 +151,10 @@ PassingPlan PassingPlanner::update(const PassingInputs& in, const ObstacleGrid& 
     return plan;
   }
   if (!path_) {
-    if (!in.may_start || !in.fresh_path || !in.odometry || in.fresh_path->size() < 2) return plan;
+    if (in.odometry && restart_from_ && std::hypot(in.odometry->x - restart_from_->x, in.odometry->y - restart_from_->y) >= config_.lookahead_m) {
+      restart_from_.reset();
+    }
+    if (restart_from_ || !in.may_start || !in.fresh_path || !in.odometry || in.fresh_path->size() < 2) return plan;
     const TaughtPath& fresh = *in.fresh_path;
     const PathPlace here = placeOnPath(fresh, *in.odometry);
     const double to = std::min(here.along_m + config_.lookahead_m, fresh.back().along_m);
@@ -141,30 +165,42 @@ PassingPlan PassingPlanner::update(const PassingInputs& in, const ObstacleGrid& 
     if (!lane || *lane == 0.0) return plan;  // no way past within max_offset_m: the candidates wait as before
     path_ = fresh;
     start_along_m_ = here.along_m;
+    last_along_m_ = here.along_m;
+    last_pose_ = *in.odometry;
+    blocked_until_m_ = pathBlockedLastAt(grid, fresh, *in.odometry, here.along_m, to).value_or(*blocked);
     lane_m_ = *lane;
     side_ = *lane > 0.0 ? 1 : -1;
     plan.started = true;
   }
   const TaughtPath& path = *path_;
   const msg::Pose2D& robot = *in.odometry;
-  const PathPlace here = placeOnPath(path, robot);
+  // Near where it was last cycle (a route that comes back past itself is not projected onto its other leg).
+  // (ahead, as far as the odometry moved since: the loop may have skipped cycles).
+  const double moved = last_pose_ ? std::hypot(robot.x - last_pose_->x, robot.y - last_pose_->y) : 0.0;
+  const PathPlace here = placeOnPath(path, robot, last_along_m_ - kProjectionWindowM, last_along_m_ + kProjectionWindowM + moved);
+  last_along_m_ = here.along_m;
+  last_pose_ = robot;
   plan.lateral_m = here.lateral_m;
   const double end = path.back().along_m;
   const double to = std::min(here.along_m + config_.lookahead_m, end);
   if (const auto blocked = laneBlockedAt(grid, path, robot, here.along_m, to, 0.0, grid.cell_m)) {
     plan.blocked_ahead_m = *blocked - here.along_m;
+    blocked_until_m_ = std::max(blocked_until_m_, pathBlockedLastAt(grid, path, robot, *blocked, to).value_or(*blocked));
     if (const auto lane = passingLane(grid, path, robot, here.along_m, to, config_, side_); lane && *lane != 0.0) lane_m_ = *lane;
-  } else {
-    lane_m_ = 0.0;  // past it: back onto the taught path
+  } else if (here.along_m > blocked_until_m_) {
+    lane_m_ = 0.0;  // past the last place the path was seen blocked, and free ahead: back onto the taught path
   }
   const bool back = lane_m_ == 0.0 && std::abs(here.lateral_m) <= config_.done_lateral_m;
-  if (back || here.along_m - start_along_m_ > config_.max_distance_m || here.along_m >= end) {
+  const bool too_far = here.along_m - start_along_m_ > config_.max_distance_m || here.along_m >= end;
+  if (back || too_far) {
     path_.reset();
+    if (too_far) restart_from_ = robot;  // the images steer for lookahead_m before another pass is laid from here
     plan.ended = true;
     plan.started = false;
     return plan;
   }
-  const auto target = pathPoint(path, std::min(here.along_m + config_.aim_m, end), lane_m_);
+  // Pure pursuit of the lane, aim_m ahead (beyond the path's end, on along its last edge).
+  const auto target = pathPoint(path, here.along_m + config_.aim_m, lane_m_);
   const auto t = inRobotFrame(robot, target[0], target[1]);
   plan.goal_deg = std::atan2(t[1], t[0]) * 180.0 / M_PI;
   plan.lane_m = lane_m_;

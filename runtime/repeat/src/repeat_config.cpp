@@ -242,10 +242,11 @@ const FieldTable<DetourConfig> kDetour{
 const FieldTable<PassingConfig> kPassing{
     {"enabled", &PassingConfig::enabled, "", 0, 0,
      "true (default): a standing obstacle on the taught path within lookahead_m, with a lane beside the path free over it within max_offset_m, is passed in that lane, steered by odometry from where the pass began, and the robot returns onto the path after it (runtime/repeat/passing_lane.hpp; in a generated corridor with a person 0.65 m beside the path the robot otherwise waited 0.15 m from them in 3 of 4 seeds); false: the images steer along the path until its candidates are blocked, then the robot waits"},
-    {"lookahead_m", &PassingConfig::lookahead_m, "m", 0.3, 20, "the taught path, and a lane beside it, are checked in the inflated grid this far ahead of the robot"},
-    {"max_offset_m", &PassingConfig::max_offset_m, "m", 0.05, 5,
+    {"lookahead_m", &PassingConfig::lookahead_m, "m", 0.3, 10,
+     "the taught path, and a lane beside it, are checked in the inflated grid this far ahead of the robot (at most half repeat.grid.size_m: beyond the grid counts as free)"},
+    {"max_offset_m", &PassingConfig::max_offset_m, "m", 0.05, 2,
      "lanes at most this far to a side of the taught path (larger: a detour's job, repeat.detour; the camera stays on the route)"},
-    {"offset_step_m", &PassingConfig::offset_step_m, "m", 0.01, 1, "lanes are tried every this much to each side"},
+    {"offset_step_m", &PassingConfig::offset_step_m, "m", 0.01, 0.5, "lanes are tried every this much to each side"},
     {"clearance_m", &PassingConfig::clearance_m, "m", 0, 2,
      "the lane is set this much further from the obstacle than the nearest free one, where the lanes beyond it are free (at most their middle; 0: the nearest, which passes with the safety margin and no more)"},
     {"aim_m", &PassingConfig::aim_m, "m", 0.2, 10, "while passing, the goal direction points at the lane this far ahead (pure pursuit)"},
@@ -418,7 +419,11 @@ void validate(const RepeatConfig& c) {
   }
   if (c.passing.done_lateral_m >= c.passing.max_offset_m) {
     refuse("repeat.passing.done_lateral_m = " + config::shortDecimal(c.passing.done_lateral_m) + " is not below repeat.passing.max_offset_m = " +
-           config::shortDecimal(c.passing.max_offset_m) + ": a pass would end before it began");
+           config::shortDecimal(c.passing.max_offset_m) + ": the robot would count as back on the path in every lane");
+  }
+  if (c.passing.lookahead_m > 0.5 * c.grid.size_m) {
+    refuse("repeat.passing.lookahead_m = " + config::shortDecimal(c.passing.lookahead_m) + " reaches beyond the local grid (half of repeat.grid.size_m = " +
+           config::shortDecimal(c.grid.size_m) + "), where everything counts as free");
   }
   if (c.detour.done_lateral_m >= c.detour.max_lateral_m) {
     refuse("repeat.detour.done_lateral_m = " + config::shortDecimal(c.detour.done_lateral_m) + " is not below repeat.detour.max_lateral_m = " +

@@ -373,13 +373,13 @@ Velocity RepeatLoop::plan(const Localised& l, const GuidanceResult& guidance, bo
   // parallel to the taught path before the candidates that keep to the path are blocked.
   const bool vision_guided = !published_ && !by_odometry_ && !bridging && !guidance.turn_on_spot;
   PassingInputs passing_in;
-  passing_in.odometry = odometry_;
+  if (l.fresh_odometry) passing_in.odometry = odometry_;  // stale odometry: no pass (one under way ends)
   passing_in.suspend = !vision_guided || tracking.state == TrackingState::Lost || detour_.active() || recovery_.backingOff();
-  passing_in.may_start = !passing_in.suspend && tracking.state == TrackingState::Tracking && r.heading_error_deg && odometry_ &&
+  passing_in.may_start = !passing_in.suspend && tracking.state == TrackingState::Tracking && r.heading_error_deg && passing_in.odometry &&
                          grid.predicted.moving.empty();
   if (passing_in.may_start && config_.passing.enabled) {
     const auto& p = config_.passing;
-    passing_in.fresh_path = taughtPathInOdometry(route_, tracking.cell_position, *r.heading_error_deg * M_PI / 180.0, *odometry_,
+    passing_in.fresh_path = taughtPathInOdometry(route_, tracking.cell_position, *r.heading_error_deg * M_PI / 180.0, *passing_in.odometry,
                                                  p.max_distance_m + p.lookahead_m + p.aim_m);
   }
   const PassingPlan pass = passing_.update(passing_in, grid);

@@ -24,11 +24,21 @@
 // centimetres; a path re-laid from the robot's own place each cycle would move with it) and the goal is
 // pure pursuit of the lane: the direction to the point aim_m ahead of the robot's projection, o to the
 // side. The lane is chosen again every cycle on the side first chosen (no dithering between sides);
-// with the taught path free again from the robot's projection on, the lane is o = 0 (back onto the
-// route); back within done_lateral_m of it, the pass is over and the images steer again. A pass also ends
-// after max_distance_m along the path, with tracking lost, or when a detour or a back-off takes over. No
-// free lane: the pass keeps its last lane and the candidates, which alone decide what is free, stop the
-// robot as before. Only the goal and a speed cap change: the grid, the candidates, passive safety and the
+// with the taught path free ahead of the robot's projection and the robot past the furthest point where
+// the pass saw it blocked (hysteresis: a path that reads free for one scan at the inflation's edge does
+// not end the pass beside the obstacle), the lane is o = 0 (back onto the route); back within
+// done_lateral_m of it, the pass is over and the images steer again. The projection is sought within
+// 1 m of the last one, ahead also as far as the odometry moved since (a route that comes back past
+// itself is not projected onto its other leg); the aim point beyond the path's end lies on along its
+// last edge. A pass also ends after max_distance_m along
+// the path or at the path's end (a segment's end: another odometry frame; then no pass is laid again for
+// lookahead_m of travel, so offsets do not add up pass after pass), with tracking lost, stale odometry,
+// or when a detour or a back-off takes over. No free lane: the pass keeps its last lane and the
+// candidates, which alone decide what is free, stop the robot as before.
+//
+// Left as they are: lane points jump across the outside of a taught corner (offset x turn angle; the
+// candidates check what is driven there), and the path is laid from one frame's heading error (1 degree
+// is 5 cm at 3 m). Only the goal and a speed cap change: the grid, the candidates, passive safety and the
 // supervisor are the same.
 //
 // Pure: the taught poses, odometry and the grid in; the goal out.
@@ -77,9 +87,11 @@ struct PathPlace {
   double lateral_m = 0.0;
 };
 PathPlace placeOnPath(const TaughtPath& path, const msg::Pose2D& pose);
+// The same over the path's edges that reach into [from_m, to_m] only (along-path distances).
+PathPlace placeOnPath(const TaughtPath& path, const msg::Pose2D& pose, double from_m, double to_m);
 
-// The point `offset_m` to the left of the path at along-path distance `along_m` (clamped to the path),
-// in the path's (odometry) frame.
+// The point `offset_m` to the left of the path at along-path distance `along_m` (before the start: the
+// start; beyond the end: on along the last edge's direction), in the path's (odometry) frame.
 std::array<double, 2> pathPoint(const TaughtPath& path, double along_m, double offset_m);
 
 // The first along-path distance in [from_m, to_m] where the lane at `offset_m` meets an inflated cell of
@@ -123,6 +135,10 @@ class PassingPlanner {
   PassingConfig config_;
   std::optional<TaughtPath> path_;  // laid when the pass began
   double start_along_m_ = 0.0;
+  double last_along_m_ = 0.0;       // the robot's projection last cycle
+  std::optional<msg::Pose2D> last_pose_;  // ... and its odometry then
+  double blocked_until_m_ = 0.0;    // the furthest along the path it was seen blocked during this pass
+  std::optional<msg::Pose2D> restart_from_;  // a pass ended by max_distance_m or the path's end here: none before lookahead_m on
   double lane_m_ = 0.0;
   int side_ = 0;
 };
