@@ -64,7 +64,14 @@ PassingInputs inputsAt(const PoseOnlyKeyframes& route, const Pose2D& odometry, d
   return in;
 }
 
-const Circle kPersonBeside{2.5, -0.65, 0.3};  // 0.35 m from the path to their surface, 0.05 m inside radius + margin
+const Circle kPersonBeside{2.5, -0.65, 0.3};
+
+// The defaults without the start's wait (confirm_s), for the geometry; the wait has its own test.
+PassingConfig instant() {
+  PassingConfig c;
+  c.confirm_s = 0.0;
+  return c;
+}  // 0.35 m from the path to their surface, 0.05 m inside radius + margin
 
 }  // namespace
 
@@ -114,7 +121,7 @@ TEST(PassingLane, APlaceOnThePathHasItsAlongDistanceAndItsSideAndAPathPointItsOf
 // still blocked beside it; once past them it steers back (lane 0), and back within done_lateral_m it ends.
 TEST(PassingPlanner, PassesAPersonStandingBesideThePathInALaneThatKeepsClearAndReturnsOntoThePath) {
   const auto route = straightRoute();
-  const PassingConfig config;
+  const PassingConfig config = instant();
   PassingPlanner planner(config);
   const Pose2D start{0.0, 0.0, 0.0};
   const PassingPlan p0 = planner.update(inputsAt(route, start, 0.0), gridAt(start, {kPersonBeside}));
@@ -157,38 +164,38 @@ TEST(PassingPlanner, DoesNotStartOnAFreePathNorWithoutALaneNorWhileSomethingMove
   const auto route = straightRoute();
   const Pose2D start{0.0, 0.0, 0.0};
   {
-    PassingPlanner planner;
+    PassingPlanner planner(instant());
     const PassingPlan p = planner.update(inputsAt(route, start, 0.0), gridAt(start, {}));
     EXPECT_FALSE(p.active);
     EXPECT_FALSE(p.blocked_ahead_m);
   }
   {  // A person in the middle of the path: a lane needs 0.7 m and more (radius + inflation), beyond max_offset_m.
-    PassingPlanner planner;
+    PassingPlanner planner(instant());
     const PassingPlan p = planner.update(inputsAt(route, start, 0.0), gridAt(start, {{2.5, 0.0, 0.3}}));
     EXPECT_FALSE(p.active);
     ASSERT_TRUE(p.blocked_ahead_m);  // blocked, and said so, but no way past: the candidates wait
   }
   {  // A 1.2 m walkway (walls 0.6 m to each side: lanes up to 0.2 m free) and a person 0.45 m to the right
      // of the path (a lane needs 0.25 m to the left): no way past.
-    PassingPlanner planner;
+    PassingPlanner planner(instant());
     const PassingPlan p = planner.update(inputsAt(route, start, 0.0), gridAt(start, {{2.5, -0.45, 0.3}}, 0.6, -0.6));
     EXPECT_FALSE(p.active);
     EXPECT_TRUE(p.blocked_ahead_m);
   }
   {  // Something in the grid moves (or tracking is not confident): the planner may not start.
-    PassingPlanner planner;
+    PassingPlanner planner(instant());
     PassingInputs in = inputsAt(route, start, 0.0);
     in.may_start = false;
     EXPECT_FALSE(planner.update(in, gridAt(start, {kPersonBeside})).active);
   }
   {  // No taught path this cycle (no heading error measured): nothing.
-    PassingPlanner planner;
+    PassingPlanner planner(instant());
     PassingInputs in = inputsAt(route, start, 0.0);
     in.fresh_path.reset();
     EXPECT_FALSE(planner.update(in, gridAt(start, {kPersonBeside})).active);
   }
   {
-    PassingConfig off;
+    PassingConfig off = instant();
     off.enabled = false;
     PassingPlanner planner(off);
     EXPECT_FALSE(planner.update(inputsAt(route, start, 0.0), gridAt(start, {kPersonBeside})).active);
@@ -199,7 +206,7 @@ TEST(PassingPlanner, ALostTrackerADetourOrMissingOdometryEndsAPassUnderWay) {
   const auto route = straightRoute();
   const Pose2D start{0.0, 0.0, 0.0};
   for (const bool suspend : {true, false}) {
-    PassingPlanner planner;
+    PassingPlanner planner(instant());
     ASSERT_TRUE(planner.update(inputsAt(route, start, 0.0), gridAt(start, {kPersonBeside})).active);
     PassingInputs in = inputsAt(route, start, 0.0);
     if (suspend) {
@@ -218,7 +225,7 @@ TEST(PassingPlanner, ALostTrackerADetourOrMissingOdometryEndsAPassUnderWay) {
 // is their middle, not 0.2 m beyond the nearest (which would be off their free range).
 TEST(PassingPlanner, TakesTheMiddleOfANarrowGap) {
   const auto route = straightRoute();
-  PassingPlanner planner;
+  PassingPlanner planner(instant());
   const Pose2D start{0.0, 0.0, 0.0};
   const PassingPlan p = planner.update(inputsAt(route, start, 0.0), gridAt(start, {kPersonBeside, {2.5, 0.95, 0.3}}));
   ASSERT_TRUE(p.active);
@@ -232,7 +239,7 @@ TEST(PassingPlanner, TakesTheMiddleOfANarrowGap) {
 // free, stop it if the way is shut).
 TEST(PassingPlanner, HoldsItsSideWhenItsLanesShut) {
   const auto route = straightRoute();
-  PassingPlanner planner;
+  PassingPlanner planner(instant());
   const Pose2D start{0.0, 0.0, 0.0};
   const PassingPlan p0 = planner.update(inputsAt(route, start, 0.0), gridAt(start, {kPersonBeside}));
   ASSERT_TRUE(p0.active);
@@ -242,7 +249,7 @@ TEST(PassingPlanner, HoldsItsSideWhenItsLanesShut) {
   const PassingPlan p1 = planner.update(in, gridAt(start, {{2.5, 0.55, 0.3}}));
   ASSERT_TRUE(p1.active);
   EXPECT_EQ(p1.lane_m, p0.lane_m);
-  PassingPlanner fresh;  // a planner starting now would go right
+  PassingPlanner fresh(instant());  // a planner starting now would go right
   const PassingPlan p2 = fresh.update(inputsAt(route, start, 0.0), gridAt(start, {{2.5, 0.55, 0.3}}));
   ASSERT_TRUE(p2.active);
   EXPECT_LT(p2.lane_m, 0.0);
@@ -252,7 +259,7 @@ TEST(PassingPlanner, HoldsItsSideWhenItsLanesShut) {
 // path was blocked: it keeps to its lane until it has passed that point, then returns.
 TEST(PassingPlanner, ReturnsOnlyPastWhereThePathWasBlocked) {
   const auto route = straightRoute();
-  PassingPlanner planner;
+  PassingPlanner planner(instant());
   const Pose2D start{0.0, 0.0, 0.0};
   const PassingPlan p0 = planner.update(inputsAt(route, start, 0.0), gridAt(start, {kPersonBeside}));
   ASSERT_TRUE(p0.active);
@@ -272,7 +279,7 @@ TEST(PassingPlanner, ReturnsOnlyPastWhereThePathWasBlocked) {
 // offset place until it has travelled lookahead_m on (offsets would otherwise add up pass after pass).
 TEST(PassingPlanner, ALongPassEndsAndIsNotLaidAgainAtOnce) {
   const auto route = straightRoute(30.0);
-  PassingConfig config;
+  PassingConfig config = instant();
   config.max_distance_m = 2.0;
   PassingPlanner planner(config);
   const Pose2D start{0.0, 0.0, 0.0};
@@ -305,6 +312,56 @@ TEST(PassingLane, AProjectionWithinAWindowStaysOnItsOwnLegOfTheRoute) {
   const auto beyond = pathPoint(TaughtPath{{0, 0, 0}, {1, 0, 1}}, 1.5, 0.2);  // on along the last edge
   EXPECT_NEAR(beyond[0], 1.5, 1e-12);
   EXPECT_NEAR(beyond[1], 0.2, 1e-12);
+}
+
+// A pass starts only when its conditions held on every cycle for confirm_s (1 s): someone who has just
+// begun to walk into the path is not yet tracked as moving, and a cycle in which something moves (or the
+// path reads free, or no lane is free) starts the wait again.
+TEST(PassingPlanner, StartsOnlyWhenThePathStayedBlockedForConfirmSeconds) {
+  const auto route = straightRoute();
+  const PassingConfig config;  // confirm_s 1 s
+  PassingPlanner planner(config);
+  const Pose2D start{0.0, 0.0, 0.0};
+  const auto grid = gridAt(start, {kPersonBeside});
+  PassingInputs in = inputsAt(route, start, 0.0);
+  auto at = [&](double t, bool may_start) {
+    in.t_s = t;
+    in.may_start = may_start;
+    return planner.update(in, grid);
+  };
+  EXPECT_FALSE(at(0.0, true).active);
+  EXPECT_FALSE(at(0.6, true).active);
+  EXPECT_FALSE(at(0.7, false).active);  // something moved: the wait starts again
+  EXPECT_FALSE(at(0.8, true).active);
+  EXPECT_FALSE(at(1.7, true).active);
+  const PassingPlan p = at(1.8, true);
+  EXPECT_TRUE(p.active);
+  EXPECT_TRUE(p.started);
+}
+
+// With no free lane on its side for give_up_s (2 s) the pass ends, and a new one, laid from where the
+// robot is, may take the other side.
+TEST(PassingPlanner, GivesUpASideThatStaysShut) {
+  const auto route = straightRoute();
+  PassingPlanner planner(instant());
+  const Pose2D start{0.0, 0.0, 0.0};
+  ASSERT_GT(planner.update(inputsAt(route, start, 0.0), gridAt(start, {kPersonBeside})).lane_m, 0.0);
+  const auto shut = gridAt(start, {{2.5, 0.55, 0.3}});  // the left lanes shut, the right ones free
+  PassingInputs in = inputsAt(route, start, 0.0);
+  in.may_start = false;
+  in.t_s = 0.1;
+  EXPECT_TRUE(planner.update(in, shut).active);
+  in.t_s = 2.0;
+  EXPECT_TRUE(planner.update(in, shut).active);
+  in.t_s = 2.2;
+  const PassingPlan ended = planner.update(in, shut);
+  EXPECT_FALSE(ended.active);
+  EXPECT_TRUE(ended.ended);
+  in.may_start = true;
+  in.t_s = 2.3;
+  const PassingPlan again = planner.update(in, shut);
+  ASSERT_TRUE(again.active);
+  EXPECT_LT(again.lane_m, 0.0);
 }
 
 TEST(PassingConfig, RulesBetweenValuesAreRefusedByName) {

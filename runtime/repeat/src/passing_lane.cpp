@@ -147,6 +147,7 @@ PassingPlan PassingPlanner::update(const PassingInputs& in, const ObstacleGrid& 
   if (!config_.enabled) return plan;
   if (path_ && (in.suspend || !in.odometry)) {
     path_.reset();
+    no_lane_since_.reset();
     plan.ended = true;
     return plan;
   }
@@ -154,15 +155,28 @@ PassingPlan PassingPlanner::update(const PassingInputs& in, const ObstacleGrid& 
     if (in.odometry && restart_from_ && std::hypot(in.odometry->x - restart_from_->x, in.odometry->y - restart_from_->y) >= config_.lookahead_m) {
       restart_from_.reset();
     }
-    if (restart_from_ || !in.may_start || !in.fresh_path || !in.odometry || in.fresh_path->size() < 2) return plan;
+    if (restart_from_ || !in.may_start || !in.fresh_path || !in.odometry || in.fresh_path->size() < 2) {
+      blocked_since_.reset();
+      return plan;
+    }
     const TaughtPath& fresh = *in.fresh_path;
     const PathPlace here = placeOnPath(fresh, *in.odometry);
     const double to = std::min(here.along_m + config_.lookahead_m, fresh.back().along_m);
     const auto blocked = laneBlockedAt(grid, fresh, *in.odometry, here.along_m, to, 0.0, grid.cell_m);
-    if (!blocked) return plan;
+    if (!blocked) {
+      blocked_since_.reset();
+      return plan;
+    }
     plan.blocked_ahead_m = *blocked - here.along_m;
     const auto lane = passingLane(grid, fresh, *in.odometry, here.along_m, to, config_, 0);
-    if (!lane || *lane == 0.0) return plan;  // no way past within max_offset_m: the candidates wait as before
+    if (!lane || *lane == 0.0) {  // no way past within max_offset_m: the candidates wait as before
+      blocked_since_.reset();
+      return plan;
+    }
+    if (!blocked_since_) blocked_since_ = in.t_s;
+    if (in.t_s - *blocked_since_ < config_.confirm_s) return plan;  // not yet: someone may be walking in
+    blocked_since_.reset();
+    no_lane_since_.reset();
     path_ = fresh;
     start_along_m_ = here.along_m;
     last_along_m_ = here.along_m;
@@ -186,13 +200,20 @@ PassingPlan PassingPlanner::update(const PassingInputs& in, const ObstacleGrid& 
   if (const auto blocked = laneBlockedAt(grid, path, robot, here.along_m, to, 0.0, grid.cell_m)) {
     plan.blocked_ahead_m = *blocked - here.along_m;
     blocked_until_m_ = std::max(blocked_until_m_, pathBlockedLastAt(grid, path, robot, *blocked, to).value_or(*blocked));
-    if (const auto lane = passingLane(grid, path, robot, here.along_m, to, config_, side_); lane && *lane != 0.0) lane_m_ = *lane;
+    if (const auto lane = passingLane(grid, path, robot, here.along_m, to, config_, side_); lane && *lane != 0.0) {
+      lane_m_ = *lane;
+      no_lane_since_.reset();
+    } else if (!no_lane_since_) {
+      no_lane_since_ = in.t_s;
+    }
   } else if (here.along_m > blocked_until_m_) {
     lane_m_ = 0.0;  // past the last place the path was seen blocked, and free ahead: back onto the taught path
   }
   const bool back = lane_m_ == 0.0 && std::abs(here.lateral_m) <= config_.done_lateral_m;
   const bool too_far = here.along_m - start_along_m_ > config_.max_distance_m || here.along_m >= end;
-  if (back || too_far) {
+  const bool shut = no_lane_since_ && in.t_s - *no_lane_since_ >= config_.give_up_s;
+  if (back || too_far || shut) {
+    no_lane_since_.reset();
     path_.reset();
     if (too_far) restart_from_ = robot;  // the images steer for lookahead_m before another pass is laid from here
     plan.ended = true;

@@ -252,6 +252,10 @@ const FieldTable<PassingConfig> kPassing{
     {"aim_m", &PassingConfig::aim_m, "m", 0.2, 10, "while passing, the goal direction points at the lane this far ahead (pure pursuit)"},
     {"done_lateral_m", &PassingConfig::done_lateral_m, "m", 0.01, 2,
      "back within this of the taught path, with the path free ahead: the pass is over and the images steer again"},
+    {"confirm_s", &PassingConfig::confirm_s, "s", 0, 10,
+     "the taught path blocked, a lane free and nothing moving in the grid on every cycle for this long before a pass starts (someone walking into the path is tracked as moving only after a few scans; without the wait passes began on them)"},
+    {"give_up_s", &PassingConfig::give_up_s, "s", 0.1, 60,
+     "no free lane on the side the pass chose for this long: the pass ends (the images steer again; a new pass may take the other side)"},
     {"max_speed", &PassingConfig::max_speed, "m/s", 0.01, 5, "speed cap while passing"},
     {"max_distance_m", &PassingConfig::max_distance_m, "m", 0.5, 100, "a pass that has gone this far along the taught path ends (odometry drift; the images steer again)"},
 };

@@ -373,6 +373,7 @@ Velocity RepeatLoop::plan(const Localised& l, const GuidanceResult& guidance, bo
   // parallel to the taught path before the candidates that keep to the path are blocked.
   const bool vision_guided = !published_ && !by_odometry_ && !bridging && !guidance.turn_on_spot;
   PassingInputs passing_in;
+  passing_in.t_s = r.t;
   if (l.fresh_odometry) passing_in.odometry = odometry_;  // stale odometry: no pass (one under way ends)
   passing_in.suspend = !vision_guided || tracking.state == TrackingState::Lost || detour_.active() || recovery_.backingOff();
   passing_in.may_start = !passing_in.suspend && tracking.state == TrackingState::Tracking && r.heading_error_deg && passing_in.odometry &&

@@ -17,9 +17,12 @@
 //                   beyond it are free: |o| = min(|o1| + clearance_m, (|o1| + |o2|) / 2), o2 the last
 //                   free lane on from o1 within max_offset_m (o1 alone passes a person with the safety
 //                   margin and no more: 0.17 m in the corridor above);
-//   start:          blocked ahead, a lane found, tracking confident and nothing in the grid moving (a
-//                   person still walking is the moving-obstacle tracker's and passive safety's; one who
-//                   stands is an obstacle to pass).
+//   start:          blocked ahead, a lane found, tracking confident and nothing in the grid moving, on
+//                   every cycle for confirm_s (a person still walking is the moving-obstacle tracker's
+//                   and passive safety's; one who stands is an obstacle to pass). Without the wait, 15
+//                   of 18 passes in the generated worlds began on someone who had just started to walk
+//                   into the path (not yet tracked as moving) and 2 of them went to the side the person
+//                   was heading for (docs/benchmarks.md, session 38).
 // While a pass is under way the path stays where it was laid (odometry over a few metres drifts by
 // centimetres; a path re-laid from the robot's own place each cycle would move with it) and the goal is
 // pure pursuit of the lane: the direction to the point aim_m ahead of the robot's projection, o to the
@@ -34,7 +37,9 @@
 // the path or at the path's end (a segment's end: another odometry frame; then no pass is laid again for
 // lookahead_m of travel, so offsets do not add up pass after pass), with tracking lost, stale odometry,
 // or when a detour or a back-off takes over. No free lane: the pass keeps its last lane and the
-// candidates, which alone decide what is free, stop the robot as before.
+// candidates, which alone decide what is free, stop the robot; after give_up_s without a free lane on its
+// side the pass ends (the images steer, and a new pass, laid from where the robot is, may take the other
+// side).
 //
 // Left as they are: lane points jump across the outside of a taught corner (offset x turn angle; the
 // candidates check what is driven there), and the path is laid from one frame's heading error (1 degree
@@ -61,6 +66,8 @@ struct PassingConfig {
   double clearance_m = 0.2;     // m: the lane this much further out than the nearest free one (at most the free lanes' middle)
   double aim_m = 1.5;           // m: the goal points at the lane this far ahead
   double done_lateral_m = 0.1;  // m: back within this of the taught path, with it free ahead: over
+  double confirm_s = 1.0;       // s: blocked with a lane free and nothing moving this long before a pass starts
+  double give_up_s = 2.0;       // s: no free lane on the side chosen this long: the pass ends
   double max_speed = 0.3;       // m/s while passing
   double max_distance_m = 8.0;  // m along the path: a pass that long ends (the images steer again)
 };
@@ -110,6 +117,7 @@ std::optional<double> passingLane(const ObstacleGrid& grid, const TaughtPath& pa
                                   const PassingConfig& config, int side);
 
 struct PassingInputs {
+  double t_s = 0.0;                      // robot clock
   std::optional<msg::Pose2D> odometry;   // the newest odometry pose; none: no pass (one under way ends)
   std::optional<TaughtPath> fresh_path;  // the taught path laid this cycle (none: no confident place and heading)
   bool may_start = false;                // tracking confident, nothing moving in the grid, no detour or back-off
@@ -138,6 +146,8 @@ class PassingPlanner {
   double last_along_m_ = 0.0;       // the robot's projection last cycle
   std::optional<msg::Pose2D> last_pose_;  // ... and its odometry then
   double blocked_until_m_ = 0.0;    // the furthest along the path it was seen blocked during this pass
+  std::optional<double> blocked_since_;  // the start's conditions held on every cycle since
+  std::optional<double> no_lane_since_;  // a pass under way without a free lane on its side since
   std::optional<msg::Pose2D> restart_from_;  // a pass ended by max_distance_m or the path's end here: none before lookahead_m on
   double lane_m_ = 0.0;
   int side_ = 0;
