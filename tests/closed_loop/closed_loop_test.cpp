@@ -434,8 +434,9 @@ std::filesystem::path generatedCorridor() {
 // 2.4 m corridor, leaving a 1.5 m gap for a robot 0.6 m wide. Found in session 37: the robot got past in
 // 1 of 4 seeds and otherwise waited 0.15 m from them until its time limit. Since the planner passes a
 // standing obstacle in a lane beside the taught path (repeat.passing, passing_lane.hpp) it arrives in
-// 4 of 4 seeds, 0.39 to 0.42 m clear of them (docs/benchmarks.md): the test asks that it arrives, within
-// 0.3 m of the end, and keeps more than the safety margin (0.1 m) from them all the way.
+// 4 of 4 seeds, 0.05 to 0.07 m from the end, 0.19 to 0.20 m clear of them (the pass begins once they
+// have stood still for a second, 0.5 to 0.65 m before them; docs/benchmarks.md): the test asks that it
+// arrives, within 0.3 m of the end, and keeps more than the safety margin (0.1 m) from them all the way.
 TEST(ClosedLoop, AGeneratedCorridorIsRepeatedAsTaughtAndSafelyWithAPersonBesideThePath) {
   const auto dir = generatedCorridor();
   const std::string world_file = (dir / "world.yaml").string();

@@ -19,10 +19,12 @@
 //                   margin and no more: 0.17 m in the corridor above);
 //   start:          blocked ahead, a lane found, tracking confident and nothing in the grid moving, on
 //                   every cycle for confirm_s (a person still walking is the moving-obstacle tracker's
-//                   and passive safety's; one who stands is an obstacle to pass). Without the wait, 15
-//                   of 18 passes in the generated worlds began on someone who had just started to walk
-//                   into the path (not yet tracked as moving) and 2 of them went to the side the person
-//                   was heading for (docs/benchmarks.md, session 38).
+//                   and passive safety's; one who stands is an obstacle to pass). Without the wait, 21
+//                   of 24 passes in the generated worlds began with the path blocked at the far end of
+//                   the look-ahead, as someone walked into it before the tracker called them moving,
+//                   and in 2 of the 6 indoor runs with people the pass went to the side the person was
+//                   heading for and the robot waited there until its time limit (docs/benchmarks.md,
+//                   session 38).
 // While a pass is under way the path stays where it was laid (odometry over a few metres drifts by
 // centimetres; a path re-laid from the robot's own place each cycle would move with it) and the goal is
 // pure pursuit of the lane: the direction to the point aim_m ahead of the robot's projection, o to the
