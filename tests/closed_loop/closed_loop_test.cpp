@@ -433,7 +433,7 @@ std::filesystem::path generatedCorridor() {
 // the corridor 2.5 to 5 m before the robot and stay on the far side for good, 0.65 m beside the path in a
 // 2.4 m corridor, leaving a 1.5 m gap for a robot 0.6 m wide. Found in session 37: the robot got past in
 // 1 of 4 seeds and otherwise waited 0.15 m from them until its time limit. Since the planner passes a
-// standing obstacle in a lane beside the taught path (repeat.passing, passing_lane.hpp) it arrives in
+// standing obstacle in a lane beside the taught path (repeat.passing, opt-in, passing_lane.hpp) it arrives in
 // 4 of 4 seeds, 0.05 to 0.07 m from the end, 0.19 to 0.20 m clear of them (the pass begins once they
 // have stood still for a second, 0.5 to 0.65 m before them; docs/benchmarks.md): the test asks that it
 // arrives, within 0.3 m of the end, and keeps more than the safety margin (0.1 m) from them all the way.
@@ -445,7 +445,7 @@ TEST(ClosedLoop, AGeneratedCorridorIsRepeatedAsTaughtAndSafelyWithAPersonBesideT
     expectArrived(repeatRun(dir / "corridor.ffimap", world_file, "--scenario static", out), 0.3, kStaticDurationRatio);
   }
   ffi::test::TempDir out;
-  std::ofstream(out / "cap.yaml") << "repeat: {max_duration_s: 100}\n";
+  std::ofstream(out / "cap.yaml") << "repeat: {max_duration_s: 100, passing: {enabled: true}}\n";  // opt-in (passing_lane.hpp)
   const auto r = runCommand(std::string(FFI_REPEAT_EXE) + " --map " + (dir / "corridor.ffimap").string() + " --world " + world_file +
                                 " --scenario dynamic --config " + (out / "cap.yaml").string() + " -o " + out.path().string(), out.path());
   ASSERT_TRUE(std::filesystem::exists(out / "summary.json")) << r.err;

@@ -69,6 +69,7 @@ const Circle kPersonBeside{2.5, -0.65, 0.3};
 // The defaults without the start's wait (confirm_s), for the geometry; the wait has its own test.
 PassingConfig instant() {
   PassingConfig c;
+  c.enabled = true;  // opt-in
   c.confirm_s = 0.0;
   return c;
 }  // 0.35 m from the path to their surface, 0.05 m inside radius + margin
@@ -319,7 +320,8 @@ TEST(PassingLane, AProjectionWithinAWindowStaysOnItsOwnLegOfTheRoute) {
 // path reads free, or no lane is free) starts the wait again.
 TEST(PassingPlanner, StartsOnlyWhenThePathStayedBlockedForConfirmSeconds) {
   const auto route = straightRoute();
-  const PassingConfig config;  // confirm_s 1 s
+  PassingConfig config;  // confirm_s 1 s
+  config.enabled = true;
   PassingPlanner planner(config);
   const Pose2D start{0.0, 0.0, 0.0};
   const auto grid = gridAt(start, {kPersonBeside});

@@ -241,7 +241,7 @@ const FieldTable<DetourConfig> kDetour{
 
 const FieldTable<PassingConfig> kPassing{
     {"enabled", &PassingConfig::enabled, "", 0, 0,
-     "true (default): a standing obstacle on the taught path within lookahead_m, with a lane beside the path free over it within max_offset_m, is passed in that lane, steered by odometry from where the pass began, and the robot returns onto the path after it (runtime/repeat/passing_lane.hpp; in a generated corridor with a person 0.65 m beside the path the robot otherwise waited 0.15 m from them in 3 of 4 seeds); false: the images steer along the path until its candidates are blocked, then the robot waits"},
+     "true: a standing obstacle on the taught path within lookahead_m, with a lane beside the path free over it within max_offset_m, is passed in that lane, steered by odometry from where the pass began, and the robot returns onto the path after it (runtime/repeat/passing_lane.hpp; in a generated corridor with a person 0.65 m beside the path the robot otherwise waited 0.15 m from them in 3 of 4 seeds); false (default): the images steer along the path until its candidates are blocked, then the robot waits (under load a pass began at the office's corner and the run ended 0.35 m off: docs/benchmarks.md)"},
     {"lookahead_m", &PassingConfig::lookahead_m, "m", 0.3, 10,
      "the taught path, and a lane beside it, are checked in the inflated grid this far ahead of the robot (at most half repeat.grid.size_m: beyond the grid counts as free)"},
     {"max_offset_m", &PassingConfig::max_offset_m, "m", 0.05, 2,

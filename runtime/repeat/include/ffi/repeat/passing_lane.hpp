@@ -48,6 +48,13 @@
 // is 5 cm at 3 m). Only the goal and a speed cap change: the grid, the candidates, passive safety and the
 // supervisor are the same.
 //
+// Opt-in (passing.enabled: false by default). Found by the clean-clone CI of session 38: with the machine
+// loaded (7.6 to 9.3 decisions/s, half the frames dropped) the office robot overshot the walkway's
+// corner, found the taught path within the desks' inflation 0.9 m ahead in the static world, and a pass
+// took the corner by odometry from a path laid mid-turn: the run ended 0.35 to 0.39 m from the end
+// instead of 0.05. Passes should not start where the taught route turns within the look-ahead; until
+// that is built and measured, the robot waits beside such obstacles as before unless this is turned on.
+//
 // Pure: the taught poses, odometry and the grid in; the goal out.
 
 #include <array>
@@ -61,7 +68,7 @@
 namespace ffi::repeat {
 
 struct PassingConfig {
-  bool enabled = true;
+  bool enabled = false;         // opt-in: see below (a pass begun at a corner under load)
   double lookahead_m = 3.0;     // m: the taught path checked this far ahead
   double max_offset_m = 0.5;    // m: lanes at most this far to a side of the taught path
   double offset_step_m = 0.05;  // m: lanes tried every this much
